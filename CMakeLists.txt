@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.22)
+project(coop VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Control and simulation of cooperative multi-arm robot systems")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_TESTING "Build the tests" ON)
+option(COOP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(coop_warnings INTERFACE)
+target_compile_options(coop_warnings INTERFACE -Wall -Wextra -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${COOP_WARNINGS_AS_ERRORS}>:-Werror>)
+
+add_library(coop
+  src/arm/arm_model.cpp
+  src/arm/kinematics.cpp
+  src/arm/dynamics.cpp
+  src/object/elastic_object.cpp
+  src/cooperative/grasp.cpp
+  src/cooperative/cooperative_model.cpp
+  src/cooperative/task_space.cpp
+  src/planning/trajectory.cpp
+  src/planning/task_reference.cpp
+  src/planning/kinematic_inversion.cpp
+  src/control/controller.cpp
+  src/sim/plant.cpp
+  src/sim/simulator.cpp
+  src/io/scenario.cpp
+  src/io/results.cpp
+)
+add_library(coop::coop ALIAS coop)
+set_target_properties(coop PROPERTIES EXPORT_NAME coop POSITION_INDEPENDENT_CODE ON)
+target_include_directories(coop PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(coop PUBLIC cxx_std_20)
+target_link_libraries(coop PUBLIC Eigen3::Eigen PRIVATE Boost::boost yaml-cpp fmt::fmt
+                      nlohmann_json::nlohmann_json $<BUILD_INTERFACE:coop_warnings>)
+target_compile_definitions(coop PRIVATE COOP_VERSION="${PROJECT_VERSION}")
+
+add_executable(coop_cli apps/coop/main.cpp)
+set_target_properties(coop_cli PROPERTIES OUTPUT_NAME coop)
+target_link_libraries(coop_cli PRIVATE coop CLI11::CLI11 fmt::fmt coop_warnings)
+target_compile_definitions(coop_cli PRIVATE COOP_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS coop EXPORT coopTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS coop_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/coop DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT coopTargets NAMESPACE coop:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coop)
+configure_package_config_file(cmake/coopConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/coopConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coop)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/coopConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/coopConfig.cmake ${PROJECT_BINARY_DIR}/coopConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coop)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coop/scenarios)
+
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

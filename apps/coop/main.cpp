@@ -1,0 +1,153 @@
+// coop: command-line front end over coop::load_scenario() and coop::simulate().
+// Exit codes: 0 success, 2 bad input or usage, 3 simulation failure, 1 anything else.
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "coop/io/results.hpp"
+#include "coop/io/scenario.hpp"
+#include "coop/sim/simulator.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitOther = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitSimulation = 3;
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<const coop::RunSpec*> select_runs(const coop::Scenario& sc,
+                                              const std::vector<std::string>& names) {
+  std::vector<const coop::RunSpec*> out;
+  if (names.empty()) {
+    for (const coop::RunSpec& r : sc.runs) out.push_back(&r);
+    return out;
+  }
+  for (const std::string& n : names) {
+    const coop::RunSpec* found = nullptr;
+    for (const coop::RunSpec& r : sc.runs) {
+      if (r.name == n) found = &r;
+    }
+    if (found == nullptr) {
+      std::string known;
+      for (const coop::RunSpec& r : sc.runs) known += (known.empty() ? "" : ", ") + r.name;
+      throw BadInput(fmt::format("{}: --run: no run named '{}' (runs: {})", sc.source, n, known));
+    }
+    out.push_back(found);
+  }
+  return out;
+}
+
+coop::SimulationSetup make_setup(const coop::Scenario& sc) {
+  coop::SimulationSetup setup;
+  setup.plant = sc.plant;
+  setup.controller = sc.controller_setup();
+  setup.options = sc.simulation;
+  setup.q0 = sc.initial.q;
+  setup.dq0 = sc.initial.dq;
+  return setup;
+}
+
+void print_summary_line(const coop::RunSummary& s) {
+  fmt::print("{:<24} h_r(0) = ({:9.3f}, {:8.3f}, {:8.4f})  h_r(T) = ({:9.4f}, {:8.4f}, {:8.5f})"
+             "  track rms {:.2e} m  {} steps, {} rhs, {:.3f} s\n",
+             s.name, s.h_r_initial.x(), s.h_r_initial.y(), s.h_r_initial.z(), s.h_r_final.x(),
+             s.h_r_final.y(), s.h_r_final.z(), s.tracking_rms, s.stats.steps,
+             s.stats.rhs_evaluations, s.stats.wall_time_s);
+}
+
+int run_command(const std::string& file, const std::vector<std::string>& run_names,
+                std::string out_dir, const std::vector<std::string>& overrides) {
+  const coop::Scenario sc = coop::load_scenario(file, overrides);
+  const std::vector<const coop::RunSpec*> runs = select_runs(sc, run_names);
+  if (out_dir.empty()) out_dir = "results/" + std::filesystem::path(file).stem().string();
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec || !std::filesystem::is_directory(out_dir)) {
+    throw BadInput(fmt::format("{}: --out: cannot create output folder: {}", out_dir,
+                               ec ? ec.message() : "not a directory"));
+  }
+  const std::filesystem::path dir(out_dir);
+  const coop::SimulationSetup setup = make_setup(sc);
+  std::vector<coop::RunSummary> summaries;
+  std::vector<std::pair<std::string, std::string>> failures;
+  int code = kExitOk;
+  for (const coop::RunSpec* run : runs) {
+    coop::SimulationStats stats;
+    try {
+      const coop::Recording rec = coop::simulate(setup, run->controller, &stats);
+      coop::write_file_atomically(dir / (run->name + ".csv"), coop::to_csv(rec));
+      summaries.push_back(
+          coop::summarize(run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
+      print_summary_line(summaries.back());
+    } catch (const coop::SimulationError& e) {
+      // Keep what was recorded under a name that says it is partial.
+      coop::write_file_atomically(dir / (run->name + ".partial.csv"), coop::to_csv(e.partial()));
+      const std::string msg = fmt::format("{}: run '{}': {}", sc.source, run->name, e.what());
+      fmt::print(stderr, "coop: {} (recorded up to the last good sample in {})\n", msg,
+                 (dir / (run->name + ".partial.csv")).string());
+      failures.emplace_back(run->name, e.what());
+      code = kExitSimulation;
+    }
+  }
+  coop::write_file_atomically(dir / "summary.json",
+                              coop::to_summary_json(sc.source, summaries, failures));
+  fmt::print("wrote {} run(s) and summary.json to {}\n", summaries.size(), dir.string());
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coop: simulation and control of cooperative multi-arm robot systems"};
+  app.set_version_flag("--version", std::string("coop ") + COOP_VERSION);
+  app.require_subcommand(1);
+
+  std::string file;
+  std::vector<std::string> run_names;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+
+  CLI::App* run = app.add_subcommand("run", "simulate the runs of a scenario, write CSV + summary");
+  run->add_option("scenario", file, "scenario file (YAML)")->required();
+  run->add_option("--run", run_names, "run to simulate (repeatable; default: all)");
+  run->add_option("--out", out_dir, "output folder (default: results/<scenario name>)");
+  run->add_option("--set", overrides, "override a value: key.path=value (repeatable)");
+
+  CLI::App* validate = app.add_subcommand("validate", "check a scenario file without running it");
+  validate->add_option("scenario", file, "scenario file (YAML)")->required();
+  validate->add_option("--set", overrides, "override a value: key.path=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  try {
+    if (*validate) {
+      const coop::Scenario sc = coop::load_scenario(file, overrides);
+      fmt::print("{}: ok ({} arms, {} runs)\n", file, sc.plant.arms.size(), sc.runs.size());
+      return kExitOk;
+    }
+    return run_command(file, run_names, out_dir, overrides);
+  } catch (const coop::ScenarioError& e) {
+    fmt::print(stderr, "coop: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const BadInput& e) {
+    fmt::print(stderr, "coop: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "coop: error: {}\n", e.what());
+    return kExitOther;
+  }
+}

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Writing results: per-run CSV files and the summary. Files appear under their final name only
+/// when complete (written to a temporary file in the same folder, then renamed).
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "coop/sim/simulator.hpp"
+
+namespace coop {
+
+/// Figures of merit of one run, computed from its recording.
+struct RunSummary {
+  std::string name;
+  std::string controller;
+  Vector3 h_r_initial = Vector3::Zero();  ///< h_r(0) [N, N, N·m]
+  Vector3 h_r_final = Vector3::Zero();    ///< h_r at the horizon
+  Vector3 h_r_peak = Vector3::Zero();     ///< max_t |h_r| per component
+  double tracking_rms = 0.0;              ///< RMS over the output samples of |p̄_a − p_a| [m]
+  double tracking_max = 0.0;              ///< max of |p̄_a − p_a| [m]
+  SimulationStats stats;
+  std::size_t rows = 0;
+};
+
+RunSummary summarize(const std::string& name, const std::string& controller,
+                     const Recording& recording, const SimulationStats& stats);
+
+/// Writes `path` atomically: text goes to a temporary sibling that is renamed on success.
+/// @throws std::runtime_error naming the file on any I/O failure (the temporary is removed).
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+/// The recording as CSV: a header of column names, then one row per output step, numbers in
+/// shortest round-trip form.
+std::string to_csv(const Recording& recording);
+
+/// summary.json: {"coop_version", "scenario", "runs": {name: {...}}}.
+/// `failures` maps the names of runs that stopped early to their error message.
+std::string to_summary_json(const std::string& scenario, const std::vector<RunSummary>& runs,
+                            const std::vector<std::pair<std::string, std::string>>& failures = {});
+
+}  // namespace coop

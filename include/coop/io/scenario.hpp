@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// Scenario files (YAML): parse, validate, apply `--set` overrides. The schema is documented in
+/// docs/scenario.md.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coop/control/controller.hpp"
+#include "coop/planning/task_reference.hpp"
+#include "coop/sim/plant.hpp"
+#include "coop/sim/simulation_options.hpp"
+
+namespace coop {
+
+/// A rejected scenario: where (file:line:column), which key (e.g. `arms[0].links[1].mass`) and
+/// what was expected. what() is "file:line:column: key: message".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, int line, int column, std::string key, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }      ///< 1-based; 0 if unknown
+  int column() const { return column_; }  ///< 1-based; 0 if unknown
+  const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string key_;
+  std::string message_;
+};
+
+/// One named run: a controller and its gains.
+struct RunSpec {
+  std::string name;
+  ControllerParams controller;
+};
+
+/// Optional initial state; empty vectors mean q(0) = q̄(0), q̇(0) = 0 (spec §7).
+struct InitialState {
+  Eigen::VectorXd q;   ///< stacked, size nq, or empty
+  Eigen::VectorXd dq;  ///< stacked, size nq, or empty
+};
+
+struct Scenario {
+  std::string source;             ///< file the scenario came from
+  PlantModel plant;               ///< arms, actual object, gravity
+  double model_length = 0.0;      ///< L the controllers assume [m]
+  JointReferenceModel reference;  ///< task reference, elbows (one per arm), CLIK options
+  InitialState initial;
+  SimulationOptions simulation;
+  std::vector<RunSpec> runs;  ///< in file order
+
+  /// The controllers' view: the plant's arms, sticks (model_length/2, 0) in each hand, gravity.
+  CooperativeModel controller_model() const;
+  ControllerSetup controller_setup() const;
+};
+
+/// Reads, overrides and validates a scenario file.
+/// @param overrides "key.path=value" strings (`--set`), applied in order before validation;
+///        value is YAML (a scalar or a flow sequence like [1, 2, 3]).
+/// @throws ScenarioError on any defect (missing file, syntax, unknown key, wrong type or size,
+///         out-of-range value, unreachable task reference).
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// As load_scenario() for YAML text; `source` names it in errors.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<std::string>& overrides = {});
+
+}  // namespace coop

@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// The massless elastic object held by two hands (spec §3), and the "none" object.
+///
+/// Rest geometry: contact 2 relative to contact 1 in the object frame, r̃ = (L, 0), θ̃ = π.
+/// With the symmetric object orientation φ_o = ½(φ_1 + φ_2 − θ̃):
+///   e   = R(φ_o) r̃ − (p_2 − p_1)        (positive along the axis = compressed)
+///   e_φ = θ̃ − (φ_2 − φ_1)
+///   V   = ½ k_p |e|² + ½ k_φ e_φ²
+/// and the wrenches the hands exert on the object are h_i = ∂V/∂x_i:
+///   f_1 =  k_p e,   m_1 =  k_φ e_φ + ½ k_p eᵀ R'(φ_o) r̃
+///   f_2 = −k_p e,   m_2 = −k_φ e_φ + ½ k_p eᵀ R'(φ_o) r̃
+/// Deviation from Eq. (5) of [Chiacchio et al. 1992], per spec §3 (shared/spec/paper-case-study.md):
+/// the shared lever-arm moment ½ k_p eᵀ R' r̃ = ½ (p_2 − p_1) × f_1, which Eq. (5) omits, is kept
+/// so that the massless object is in moment balance and the plant is conservative.
+
+#include "coop/core/types.hpp"
+
+namespace coop {
+
+enum class ObjectType { kNone, kElastic };
+
+struct ElasticObjectModel {
+  ObjectType type = ObjectType::kElastic;
+  Vector3 stiffness = Vector3::Zero();  ///< (k_x, k_y, k_φ) [N/m, N/m, N·m/rad]
+  double length = 0.0;                  ///< L, rest distance between the contacts [m]
+  double rest_angle = kPi;              ///< θ̃ [rad]
+
+  /// Throws std::invalid_argument unless stiffness ≥ 0 and length > 0 (for kElastic).
+  void validate() const;
+};
+
+/// Contact wrenches of the two hands on the object and the elastic energy.
+struct ObjectWrenches {
+  Vector3 h_1 = Vector3::Zero();  ///< wrench hand 1 exerts on the object at contact 1 (world)
+  Vector3 h_2 = Vector3::Zero();  ///< wrench hand 2 exerts on the object at contact 2 (world)
+  double energy = 0.0;            ///< V [J]
+};
+
+/// h_i = ∂V/∂x_i for contact poses x_1, x_2 (world). Zero for ObjectType::kNone.
+/// Computed in the object frame, e_o = R(φ_o)ᵀ e = r̃ − R(φ_o)ᵀ (p_2 − p_1), with
+///   V = ½ e_oᵀ diag(k_x, k_y) e_o + ½ k_φ e_φ²,
+///   f_1 = −f_2 = R(φ_o) diag(k_x, k_y) e_o,   m_{1,2} = ±k_φ e_φ + ½ ∂V/∂φ_o,
+///   ∂V/∂φ_o = −(diag(k_x, k_y) e_o)ᵀ R'(φ_o)ᵀ (p_2 − p_1),
+/// which equals the spec's formulas for k_x = k_y = k_p and extends them to an object that is
+/// stiffer along its axis than across it.
+/// @note Real-time safe.
+ObjectWrenches compute_object_wrenches(const ElasticObjectModel& model, const Vector3& x_1,
+                                       const Vector3& x_2);
+
+/// Moves a contact wrench h_i at contact pose x_i to the point at hand offset s:
+///   f_s = f,  m_s = m − (R(φ_i) s) × f                                               (spec §8)
+Vector3 shift_wrench(const Vector3& h, const Vector3& x_i, const Vector2& s);
+
+}  // namespace coop

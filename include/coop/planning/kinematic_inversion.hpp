@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// Kinematic inversion: closed form for 3R planar arms, and damped-least-squares closed-loop
+/// inverse kinematics (CLIK) on the two-arm cooperative task variables of Eqs. (10)–(14) for any
+/// number of joints.
+
+#include "coop/core/status.hpp"
+#include "coop/cooperative/cooperative_model.hpp"
+#include "coop/cooperative/task_space.hpp"
+#include "coop/planning/task_reference.hpp"
+
+namespace coop {
+
+/// Closed-form inverse kinematics of a 3R planar arm for the tip pose x = (p, φ):
+///   wrist w = p − ℓ_3 (cos φ, sin φ) − base,  c_2 = (|w|² − ℓ_1² − ℓ_2²) / (2 ℓ_1 ℓ_2),
+///   q_2 = ±acos c_2 (sign = elbow),  q_1 = atan2(w_y, w_x) − θ_b − atan2(ℓ_2 sin q_2, ℓ_1 + ℓ_2 c_2),
+///   q_3 = φ − θ_b − q_1 − q_2.
+/// q_1 is taken as the 2π-equivalent nearest to q_near(0) when q_near is given (continuity).
+/// @return kOk, kUnreachable (|c_2| > 1: q left untouched), or kSingular (model is not 3R).
+/// @note Real-time safe.
+Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow elbow,
+                             JointVector& q, const JointVector* q_near = nullptr);
+
+/// Joint velocity for a tip twist, q̇ = J(q)⁻¹ ẋ (square J), or the minimum-norm
+/// q̇ = Jᵀ(J Jᵀ)⁻¹ ẋ (redundant arm). @return kSingular if J Jᵀ is singular.
+/// @note Real-time safe.
+Status inverse_velocity(const ArmModel& model, ArmData& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& q, const Vector3& dx,
+                        JointVector& dq);
+
+struct ClikOptions {
+  int max_iterations = 200;
+  double tolerance = 1e-13;  ///< on |x̄ − x(q)|∞ (mixed units m and rad)
+  double damping = 1e-6;     ///< λ of Δq = Jᵀ(J Jᵀ + λ² I)⁻¹ e
+  double max_step = 0.5;     ///< bound on |Δq|∞ per iteration [rad]
+};
+
+struct ClikResult {
+  Status status = Status::kNoConvergence;
+  int iterations = 0;
+  double error_norm = 0.0;          ///< |x̄ − x(q)|∞ at exit
+  double min_singular_value = 0.0;  ///< σ_min of the task Jacobian at exit
+};
+
+/// Workspace of clik_solve(), built once (allocates).
+struct ClikData {
+  explicit ClikData(const CooperativeModel& model);
+  std::vector<ArmData> arms;
+  TaskJacobian J;
+  StackedJointVector dq;
+};
+
+/// Solves task_variables(x_1(q_1), x_2(q_2)) = x̄ by damped least squares (CLIK iteration):
+///   q ← q + Jᵀ(J Jᵀ + λ² I)⁻¹ (x̄ − x(q)),
+/// starting from q. A residual that stops decreasing above the tolerance is reported as
+/// kUnreachable; running out of iterations as kNoConvergence.
+/// @pre model.n_arms() == 2. @param[in,out] q stacked joints, size model.nq()
+/// @note Real-time safe (bounded iterations, no allocation).
+ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskVector& x_ref,
+                      Eigen::Ref<Eigen::VectorXd> q, const ClikOptions& options = {});
+
+/// Task-space velocity inversion q̇ = J⁺ ẋ̄ at q (minimum norm, undamped).
+Status clik_velocity(const CooperativeModel& model, ClikData& data,
+                     const Eigen::Ref<const Eigen::VectorXd>& q, const TaskVector& dx_ref,
+                     Eigen::Ref<Eigen::VectorXd> dq);
+
+/// Joint references q̄(t), q̄̇(t) for a task reference (the k⁻¹ block of Fig. 2).
+struct JointReferenceModel {
+  TaskReference task;
+  std::vector<Elbow> elbows;  ///< one per arm, used by the closed form and to seed CLIK
+  ClikOptions clik;
+};
+
+struct JointReferenceData {
+  explicit JointReferenceData(const CooperativeModel& model);
+  ClikData clik;
+  StackedJointVector q_bar, dq_bar;  ///< written by compute_joint_reference()
+  StackedJointVector q_warm;         ///< CLIK warm start (last solution)
+  bool warm = false;
+  ClikResult last;                   ///< diagnostics of the last CLIK solve
+};
+
+/// Writes data.q_bar, data.dq_bar for time t.
+/// Closed form: per arm, tip pose from tip_poses_from_task() then inverse_kinematics_3r(), and
+/// q̄̇_i = J_i⁻¹ ẋ̄_i (spec §5: exact derivative). CLIK: clik_solve() warm-started from the last
+/// solution (seeded by the closed form where the arms are 3R), q̄̇ = J⁺ ẋ̄.
+/// @note Real-time safe.
+Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
+                               JointReferenceData& data, double t);
+
+}  // namespace coop

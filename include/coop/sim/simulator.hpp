@@ -1,0 +1,129 @@
+#pragma once
+/// @file
+/// Closed-loop simulation: plant (arms + object) driven by a Controller, integrated by a
+/// fixed-step RK4 or an error-controlled Dormand–Prince 5(4) stepper (Boost.Odeint), with
+/// continuous or sampled-data (zero-order hold) control, recorded at a fixed output step.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coop/control/controller.hpp"
+#include "coop/sim/plant.hpp"
+#include "coop/sim/simulation_options.hpp"
+
+namespace coop {
+
+/// Outcome of Simulator::advance_to(); negative values are failures.
+enum class StepStatus : int {
+  kOk = 0,
+  kDiverged = -1,          ///< a state is NaN/Inf or a joint speed exceeds max_joint_speed
+  kStepTooSmall = -2,      ///< the adaptive step fell below min_step
+  kControllerFailed = -3,  ///< Controller::update() returned a failure status
+};
+
+/// Counters of one simulation; all measured, none estimated.
+struct SimulationStats {
+  long steps = 0;            ///< accepted integrator steps
+  long rejected_steps = 0;   ///< adaptive steps rejected by the error control
+  long rhs_evaluations = 0;  ///< evaluations of the closed-loop right-hand side
+  double wall_time_s = 0.0;  ///< wall-clock time of the integration (excludes recording I/O)
+};
+
+/// Steps the closed loop. Construction allocates; reset() and advance_to() do not, and do not
+/// throw (the real-time path).
+class Simulator {
+ public:
+  Simulator(const PlantModel& plant, Controller& controller, const SimulationOptions& options);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Sets x = (q; q̇) at time t (size 2·nq) and, for sampled control, samples the controller.
+  void reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
+
+  /// Integrates to t_end, stopping at every control sample instant on the way.
+  /// @note Real-time safe.
+  StepStatus advance_to(double t_end) noexcept;
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& state() const { return x_; }
+  /// Torque applied at the current state: the held sample, or (continuous control) the
+  /// controller evaluated at (t, x).
+  const Eigen::VectorXd& torque() noexcept;
+  const SimulationStats& stats() const { return stats_; }
+  /// After a failure: index into x of the first offending entry (−1 if none) and the status of
+  /// the controller.
+  int failed_index() const { return failed_index_; }
+  Status controller_status() const { return controller_status_; }
+
+  struct Impl;
+
+ private:
+  StepStatus check_state() noexcept;
+  StepStatus integrate_segment(double t_end) noexcept;
+
+  const PlantModel& plant_;
+  Controller& controller_;
+  SimulationOptions options_;
+  std::unique_ptr<Impl> impl_;
+  double t_ = 0.0;
+  double next_sample_ = 0.0;
+  long sample_index_ = 0;
+  Eigen::VectorXd x_;
+  Eigen::VectorXd tau_;
+  SimulationStats stats_;
+  int failed_index_ = -1;
+  Status controller_status_ = Status::kOk;
+};
+
+/// Recorded signals, one row per output step from t = 0; columns as in docs/scenario.md.
+struct Recording {
+  std::vector<std::string> columns;
+  std::vector<double> values;  ///< row-major, rows() × columns.size()
+
+  std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+  double at(std::size_t row, std::size_t col) const { return values[row * columns.size() + col]; }
+  /// Index of a column; throws std::out_of_range if absent.
+  std::size_t column(const std::string& name) const;
+  /// A copy of one column.
+  std::vector<double> column_values(const std::string& name) const;
+};
+
+/// A simulation that stopped early: when, why, and what was recorded up to then.
+class SimulationError : public std::runtime_error {
+ public:
+  SimulationError(const std::string& what, double time, Recording partial, SimulationStats stats)
+      : std::runtime_error(what), time_(time), partial_(std::move(partial)), stats_(stats) {}
+  double time() const { return time_; }
+  const Recording& partial() const { return partial_; }
+  const SimulationStats& stats() const { return stats_; }
+
+ private:
+  double time_;
+  Recording partial_;
+  SimulationStats stats_;
+};
+
+/// What simulate() needs beyond the plant and the controller.
+struct SimulationSetup {
+  PlantModel plant;
+  ControllerSetup controller;  ///< the controllers' model and task (for references, q̄(0))
+  SimulationOptions options;
+  /// x(0) = (q; q̇); empty q means q(0) = q̄(0) (spec §7), empty dq means q̇(0) = 0.
+  Eigen::VectorXd q0, dq0;
+};
+
+/// x(0) for a setup: the given state or q̄(0) and zero velocity.
+/// @throws std::invalid_argument if the reference cannot be inverted at t = 0.
+Eigen::VectorXd initial_state(const SimulationSetup& setup);
+
+/// Runs one controller from t = 0 to options.duration and records every output step.
+/// Columns: t; q_<arm>_<k>, dq_<arm>_<k>, tau_<arm>_<k>; the task variables of Eqs. (10)–(14);
+/// p_a_ref_x, p_a_ref_y; h_r and h_a (spec §8); energy (kinetic + elastic).
+/// @throws SimulationError on divergence, step-size underflow or a failed controller.
+Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
+                   SimulationStats* stats = nullptr);
+
+}  // namespace coop

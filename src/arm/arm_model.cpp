@@ -1,0 +1,63 @@
+#include "coop/arm/arm_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace coop {
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+}  // namespace
+
+void ArmModel::validate() const {
+  const std::string who = "arm '" + name + "': ";
+  require(!links.empty(), who + "needs at least one link");
+  require(nq() <= kMaxJoints, who + "has " + std::to_string(nq()) + " links, at most " +
+                                  std::to_string(kMaxJoints) + " are supported");
+  require(base.allFinite(), who + "base must be finite");
+  for (int k = 0; k < nq(); ++k) {
+    const Link& l = links[static_cast<std::size_t>(k)];
+    const std::string lk = who + "link " + std::to_string(k + 1) + ": ";
+    require(std::isfinite(l.length) && l.length > 0.0, lk + "length must be > 0");
+    require(std::isfinite(l.mass) && l.mass > 0.0, lk + "mass must be > 0");
+    require(std::isfinite(l.inertia) && l.inertia > 0.0, lk + "inertia must be > 0");
+    require(std::isfinite(l.damping) && l.damping >= 0.0, lk + "damping must be >= 0");
+    require(std::isfinite(l.com) && l.com >= 0.0 && l.com <= l.length,
+            lk + "com must lie in [0, length]");
+  }
+}
+
+ArmData::ArmData(const ArmModel& model)
+    : joint_positions(2, model.nq() + 1),
+      link_angles(model.nq()),
+      J(3, model.nq()),
+      M(model.nq(), model.nq()),
+      tau(model.nq()),
+      g(model.nq()),
+      b(model.nq()),
+      ddq(model.nq()),
+      M_llt(model.nq()),
+      a_joint(2, model.nq() + 1),
+      a_com(2, model.nq()),
+      omega(model.nq()),
+      alpha(model.nq()) {
+  model.validate();
+  joint_positions.setZero();
+  link_angles.setZero();
+  x_tip.setZero();
+  J.setZero();
+  M.setIdentity();
+  tau.setZero();
+  g.setZero();
+  b.setZero();
+  ddq.setZero();
+  a_joint.setZero();
+  a_com.setZero();
+  omega.setZero();
+  alpha.setZero();
+}
+
+}  // namespace coop

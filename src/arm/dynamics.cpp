@@ -1,0 +1,147 @@
+#include "coop/arm/dynamics.hpp"
+
+#include "coop/arm/kinematics.hpp"
+
+namespace coop {
+
+namespace {
+
+Vector2 unit(double theta) { return {std::cos(theta), std::sin(theta)}; }
+
+// Planar inertia of a body about the world origin, (v_x, v_y, ω) order:
+//   I = [m 0 −m c_y; 0 m m c_x; −m c_y m c_x I_c + m|c|²]
+Matrix3 planar_inertia_about_origin(double m, double I_c, const Vector2& c) {
+  Matrix3 I;
+  I << m, 0.0, -m * c.y(),  //
+      0.0, m, m * c.x(),    //
+      -m * c.y(), m * c.x(), I_c + m * c.squaredNorm();
+  return I;
+}
+
+}  // namespace
+
+const JointVector& rnea(const ArmModel& model, ArmData& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& dq,
+                        const Eigen::Ref<const Eigen::VectorXd>& ddq, const Vector2& gravity,
+                        const Vector3& h_tip) {
+  const int n = model.nq();
+  forward_kinematics(model, data, q);
+  // Forward pass. The base accelerates at −g, which adds gravity to every link.
+  data.a_joint.col(0) = -gravity;
+  double omega = 0.0;
+  double alpha = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Link& link = model.links[static_cast<std::size_t>(k)];
+    omega += dq[k];
+    alpha += ddq[k];
+    data.omega[k] = omega;
+    data.alpha[k] = alpha;
+    const Vector2 u = unit(data.link_angles[k]);
+    const Vector2 u_perp(-u.y(), u.x());
+    // a(o_k + ℓ u) = a(o_k) + α ℓ ẑ×u − ω² ℓ u
+    const Vector2 a_rel = alpha * u_perp - omega * omega * u;
+    data.a_com.col(k) = data.a_joint.col(k) + link.com * a_rel;
+    data.a_joint.col(k + 1) = data.a_joint.col(k) + link.length * a_rel;
+  }
+  // Backward pass: f, n are the force and moment link k−1 exerts on link k at joint k.
+  Vector2 f = h_tip.head<2>();
+  double m = h_tip.z();
+  for (int k = n - 1; k >= 0; --k) {
+    const Link& link = model.links[static_cast<std::size_t>(k)];
+    const Vector2 r_link = data.joint_positions.col(k + 1) - data.joint_positions.col(k);
+    const Vector2 r_com = link.com * unit(data.link_angles[k]);
+    const Vector2 f_com = link.mass * data.a_com.col(k);
+    // n_k = n_{k+1} + I α + r_c × m a_c + r_ℓ × f_{k+1};   f_k = m a_c + f_{k+1}
+    m = m + link.inertia * data.alpha[k] + cross2(r_com, f_com) + cross2(r_link, f);
+    f = f + f_com;
+    data.tau[k] = m;
+  }
+  return data.tau;
+}
+
+const JointVector& compute_gravity(const ArmModel& model, ArmData& data,
+                                   const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   const Vector2& gravity) {
+  const int n = model.nq();
+  forward_kinematics(model, data, q);
+  // g_k = −Σ_{j≥k} m_j gᵀ ∂c_j/∂q_k = −(Σ_{j≥k} (c_j − o_k) × m_j g)
+  Vector2 first_moment = Vector2::Zero();  // Σ_{j≥k} m_j c_j
+  double mass = 0.0;                       // Σ_{j≥k} m_j
+  for (int k = n - 1; k >= 0; --k) {
+    const Link& link = model.links[static_cast<std::size_t>(k)];
+    const Vector2 c = data.joint_positions.col(k) + link.com * unit(data.link_angles[k]);
+    first_moment += link.mass * c;
+    mass += link.mass;
+    const Vector2 r = first_moment - mass * data.joint_positions.col(k);
+    data.g[k] = -cross2(r, gravity);
+  }
+  return data.g;
+}
+
+const JointVector& compute_bias(const ArmModel& model, ArmData& data,
+                                const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                const Vector2& gravity) {
+  const JointVector zero = JointVector::Zero(model.nq());
+  data.b = rnea(model, data, q, dq, zero, gravity);
+  return data.b;
+}
+
+const JointMatrix& compute_mass_matrix(const ArmModel& model, ArmData& data) {
+  const int n = model.nq();
+  Matrix3 I_c = Matrix3::Zero();
+  for (int k = n - 1; k >= 0; --k) {
+    const Link& link = model.links[static_cast<std::size_t>(k)];
+    const Vector2 c = data.joint_positions.col(k) + link.com * unit(data.link_angles[k]);
+    // I^c_k = I^c_{k+1} + I_k
+    I_c += planar_inertia_about_origin(link.mass, link.inertia, c);
+    const Vector2 o = data.joint_positions.col(k);
+    const Vector3 S_k(o.y(), -o.x(), 1.0);
+    const Vector3 F = I_c * S_k;
+    // M_kj = S_jᵀ I^c_k S_k for j ≤ k
+    for (int j = k; j >= 0; --j) {
+      const Vector2 oj = data.joint_positions.col(j);
+      const double M_kj = oj.y() * F.x() - oj.x() * F.y() + F.z();
+      data.M(k, j) = M_kj;
+      data.M(j, k) = M_kj;
+    }
+  }
+  return data.M;
+}
+
+const JointVector& forward_dynamics(const ArmModel& model, ArmData& data,
+                                    const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                    const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                    const Vector2& gravity, const Vector3& h_tip) {
+  const int n = model.nq();
+  // c + g + Jᵀh in one Newton–Euler pass with q̈ = 0, into data.tau.
+  const JointVector zero = JointVector::Zero(n);
+  rnea(model, data, q, dq, zero, gravity, h_tip);
+  compute_jacobian(model, data);
+  compute_mass_matrix(model, data);
+  // M q̈ = τ − c − g − Jᵀh − D q̇
+  for (int k = 0; k < n; ++k) {
+    data.ddq[k] = tau[k] - data.tau[k] - model.links[static_cast<std::size_t>(k)].damping * dq[k];
+  }
+  data.M_llt.compute(data.M);
+  data.M_llt.solveInPlace(data.ddq);
+  return data.ddq;
+}
+
+double kinetic_energy(const ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  return 0.5 * dq.dot(data.M * dq);
+}
+
+double potential_energy(const ArmModel& model, const ArmData& data, const Vector2& gravity) {
+  double V = 0.0;
+  for (int k = 0; k < model.nq(); ++k) {
+    const Link& link = model.links[static_cast<std::size_t>(k)];
+    const Vector2 c = data.joint_positions.col(k) + link.com * unit(data.link_angles[k]);
+    V -= link.mass * gravity.dot(c);
+  }
+  return V;
+}
+
+}  // namespace coop

@@ -1,0 +1,132 @@
+#include "coop/io/results.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <unistd.h>
+
+#ifndef COOP_VERSION
+#define COOP_VERSION "unknown"
+#endif
+
+namespace coop {
+
+RunSummary summarize(const std::string& name, const std::string& controller,
+                     const Recording& recording, const SimulationStats& stats) {
+  RunSummary s;
+  s.name = name;
+  s.controller = controller;
+  s.stats = stats;
+  s.rows = recording.rows();
+  if (s.rows == 0) return s;
+  const std::size_t fx = recording.column("h_r_fx");
+  const std::size_t pax = recording.column("p_a_x");
+  const std::size_t refx = recording.column("p_a_ref_x");
+  double sum_sq = 0.0;
+  for (std::size_t r = 0; r < s.rows; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      s.h_r_peak[static_cast<Eigen::Index>(c)] =
+          std::max(s.h_r_peak[static_cast<Eigen::Index>(c)], std::abs(recording.at(r, fx + c)));
+    }
+    const double ex = recording.at(r, refx) - recording.at(r, pax);
+    const double ey = recording.at(r, refx + 1) - recording.at(r, pax + 1);
+    const double e2 = ex * ex + ey * ey;
+    sum_sq += e2;
+    s.tracking_max = std::max(s.tracking_max, std::sqrt(e2));
+  }
+  s.tracking_rms = std::sqrt(sum_sq / static_cast<double>(s.rows));
+  for (std::size_t c = 0; c < 3; ++c) {
+    s.h_r_initial[static_cast<Eigen::Index>(c)] = recording.at(0, fx + c);
+    s.h_r_final[static_cast<Eigen::Index>(c)] = recording.at(s.rows - 1, fx + c);
+  }
+  return s;
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp =
+      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw std::runtime_error(fmt::format("{}: cannot write: {}", path.string(),
+                                           std::strerror(errno)));
+    }
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error(fmt::format("{}: write failed", path.string()));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path.string(),
+                                         ec.message()));
+  }
+}
+
+std::string to_csv(const Recording& recording) {
+  std::string out;
+  out.reserve(recording.values.size() * 20 + 1024);
+  for (std::size_t c = 0; c < recording.columns.size(); ++c) {
+    if (c > 0) out += ',';
+    out += recording.columns[c];
+  }
+  out += '\n';
+  const std::size_t nc = recording.columns.size();
+  for (std::size_t r = 0; r < recording.rows(); ++r) {
+    for (std::size_t c = 0; c < nc; ++c) {
+      if (c > 0) out += ',';
+      fmt::format_to(std::back_inserter(out), "{}", recording.at(r, c));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+nlohmann::ordered_json vec(const Vector3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
+}  // namespace
+
+std::string to_summary_json(const std::string& scenario, const std::vector<RunSummary>& runs,
+                            const std::vector<std::pair<std::string, std::string>>& failures) {
+  nlohmann::ordered_json j;
+  j["coop_version"] = COOP_VERSION;
+  j["scenario"] = scenario;
+  j["units"] = {{"h_r", "[N, N, N m], tension positive"},
+                {"tracking", "m"},
+                {"wall_time", "s"}};
+  nlohmann::ordered_json jr = nlohmann::ordered_json::object();
+  for (const RunSummary& s : runs) {
+    jr[s.name] = {
+        {"controller", s.controller},
+        {"h_r_initial", vec(s.h_r_initial)},
+        {"h_r_final", vec(s.h_r_final)},
+        {"h_r_peak_abs", vec(s.h_r_peak)},
+        {"h_r_final_force_norm", s.h_r_final.head<2>().norm()},
+        {"tracking_error_rms", s.tracking_rms},
+        {"tracking_error_max", s.tracking_max},
+        {"steps", s.stats.steps},
+        {"rejected_steps", s.stats.rejected_steps},
+        {"rhs_evaluations", s.stats.rhs_evaluations},
+        {"wall_time", s.stats.wall_time_s},
+        {"rows", s.rows},
+    };
+  }
+  j["runs"] = jr;
+  nlohmann::ordered_json jf = nlohmann::ordered_json::object();
+  for (const auto& [name, message] : failures) jf[name] = message;
+  if (!failures.empty()) j["failed"] = jf;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace coop

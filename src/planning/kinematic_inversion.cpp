@@ -1,0 +1,209 @@
+#include "coop/planning/kinematic_inversion.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/Eigenvalues>
+
+#include "coop/arm/kinematics.hpp"
+
+namespace coop {
+
+Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow elbow,
+                             JointVector& q, const JointVector* q_near) {
+  if (model.nq() != 3) return Status::kSingular;
+  const double l1 = model.links[0].length;
+  const double l2 = model.links[1].length;
+  const double l3 = model.links[2].length;
+  const double theta_b = model.base.z();
+  const double phi = x_tip.z();
+  // Wrist position relative to the base: w = p − ℓ_3 (cos φ, sin φ) − base
+  const Vector2 w =
+      x_tip.head<2>() - l3 * Vector2(std::cos(phi), std::sin(phi)) - model.base.head<2>();
+  // c_2 = (|w|² − ℓ_1² − ℓ_2²) / (2 ℓ_1 ℓ_2)
+  const double c2 = (w.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  constexpr double kSlack = 1e-12;
+  if (!std::isfinite(c2) || c2 > 1.0 + kSlack || c2 < -1.0 - kSlack) return Status::kUnreachable;
+  const double c2c = std::clamp(c2, -1.0, 1.0);
+  const double s2 = (elbow == Elbow::kPositive ? 1.0 : -1.0) * std::sqrt(1.0 - c2c * c2c);
+  const double q2 = std::atan2(s2, c2c);
+  double q1 = std::atan2(w.y(), w.x()) - theta_b - std::atan2(l2 * s2, l1 + l2 * c2c);
+  if (q_near != nullptr) {
+    q1 += 2.0 * kPi * std::round(((*q_near)[0] - q1) / (2.0 * kPi));
+  }
+  q.resize(3);
+  q << q1, q2, phi - theta_b - q1 - q2;
+  return Status::kOk;
+}
+
+Status inverse_velocity(const ArmModel& model, ArmData& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& q, const Vector3& dx,
+                        JointVector& dq) {
+  forward_kinematics(model, data, q);
+  const PlanarJacobian& J = compute_jacobian(model, data);
+  // q̇ = Jᵀ (J Jᵀ)⁻¹ ẋ  (= J⁻¹ ẋ for a square J)
+  const Matrix3 JJt = J * J.transpose();
+  const Eigen::LDLT<Matrix3> ldlt(JJt);
+  const double scale = JJt.diagonal().maxCoeff();
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * scale)) {
+    return Status::kSingular;
+  }
+  dq.noalias() = J.transpose() * ldlt.solve(dx);
+  return Status::kOk;
+}
+
+ClikData::ClikData(const CooperativeModel& model) {
+  for (const ArmModel& arm : model.arms) arms.emplace_back(arm);
+  J.setZero(6, model.nq());
+  dq.setZero(model.nq());
+}
+
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+// x(q) and J(q) of the task variables for the stacked q.
+TaskVector task_kinematics(const CooperativeModel& model, ClikData& data,
+                           const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const ArmModel& a1 = model.arms[0];
+  const ArmModel& a2 = model.arms[1];
+  forward_kinematics(a1, data.arms[0], q.head(a1.nq()));
+  forward_kinematics(a2, data.arms[1], q.segment(a1.nq(), a2.nq()));
+  compute_jacobian(a1, data.arms[0]);
+  compute_jacobian(a2, data.arms[1]);
+  task_jacobian(data.arms[0].x_tip, data.arms[1].x_tip, data.arms[0].J, data.arms[1].J, data.J);
+  return task_variables(data.arms[0].x_tip, data.arms[1].x_tip);
+}
+
+double min_singular_value(const TaskJacobian& J) {
+  const Matrix6 JJt = J * J.transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(JJt, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
+}
+
+}  // namespace
+
+ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskVector& x_ref,
+                      Eigen::Ref<Eigen::VectorXd> q, const ClikOptions& options) {
+  ClikResult result;
+  if (model.n_arms() != 2) {
+    result.status = Status::kSingular;
+    return result;
+  }
+  double previous_error = std::numeric_limits<double>::infinity();
+  int stalled = 0;
+  for (int it = 0; it <= options.max_iterations; ++it) {
+    const TaskVector x = task_kinematics(model, data, q);
+    const TaskVector e = task_error(x_ref, x);
+    result.iterations = it;
+    result.error_norm = e.cwiseAbs().maxCoeff();
+    if (!std::isfinite(result.error_norm)) {
+      result.status = Status::kNoConvergence;
+      break;
+    }
+    if (result.error_norm <= options.tolerance) {
+      result.status = Status::kOk;
+      break;
+    }
+    // Stagnation above tolerance: the target is not reachable (least-squares minimum).
+    stalled = result.error_norm > 0.999 * previous_error ? stalled + 1 : 0;
+    if (stalled >= 20) {
+      result.status = Status::kUnreachable;
+      break;
+    }
+    previous_error = result.error_norm;
+    if (it == options.max_iterations) {
+      result.status = Status::kNoConvergence;
+      break;
+    }
+    // Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e
+    Matrix6 A = data.J * data.J.transpose();
+    A.diagonal().array() += options.damping * options.damping;
+    const Eigen::LLT<Matrix6> llt(A);
+    data.dq.noalias() = data.J.transpose() * llt.solve(e);
+    const double step = data.dq.cwiseAbs().maxCoeff();
+    if (step > options.max_step) data.dq *= options.max_step / step;
+    q += data.dq;
+  }
+  result.min_singular_value = min_singular_value(data.J);
+  return result;
+}
+
+Status clik_velocity(const CooperativeModel& model, ClikData& data,
+                     const Eigen::Ref<const Eigen::VectorXd>& q, const TaskVector& dx_ref,
+                     Eigen::Ref<Eigen::VectorXd> dq) {
+  if (model.n_arms() != 2) return Status::kSingular;
+  task_kinematics(model, data, q);
+  // q̇ = Jᵀ (J Jᵀ)⁻¹ ẋ̄
+  const Matrix6 A = data.J * data.J.transpose();
+  const Eigen::LDLT<Matrix6> ldlt(A);
+  const double scale = A.diagonal().maxCoeff();
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * scale)) {
+    return Status::kSingular;
+  }
+  dq.noalias() = data.J.transpose() * ldlt.solve(dx_ref);
+  return Status::kOk;
+}
+
+JointReferenceData::JointReferenceData(const CooperativeModel& model)
+    : clik(model),
+      q_bar(StackedJointVector::Zero(model.nq())),
+      dq_bar(StackedJointVector::Zero(model.nq())),
+      q_warm(StackedJointVector::Zero(model.nq())) {}
+
+namespace {
+
+// Closed form, arm by arm. q_near (optional) keeps q_1 continuous.
+Status closed_form_reference(const CooperativeModel& model, const JointReferenceModel& ref,
+                             JointReferenceData& data, const TaskVector& x, const TaskVector& dx,
+                             const StackedJointVector* q_near) {
+  Vector3 x_tip[2];
+  Vector3 dx_tip[2];
+  tip_poses_from_task(x, dx, x_tip[0], dx_tip[0], x_tip[1], dx_tip[1]);
+  int offset = 0;
+  for (int i = 0; i < 2; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    const ArmModel& arm = model.arms[iu];
+    JointVector q_i(arm.nq());
+    JointVector near_i;
+    if (q_near != nullptr) near_i = q_near->segment(offset, arm.nq());
+    Status s = inverse_kinematics_3r(arm, x_tip[i], ref.elbows[iu], q_i,
+                                     q_near != nullptr ? &near_i : nullptr);
+    if (!ok(s)) return s;
+    JointVector dq_i(arm.nq());
+    s = inverse_velocity(arm, data.clik.arms[iu], q_i, dx_tip[i], dq_i);
+    if (!ok(s)) return s;
+    data.q_bar.segment(offset, arm.nq()) = q_i;
+    data.dq_bar.segment(offset, arm.nq()) = dq_i;
+    offset += arm.nq();
+  }
+  return Status::kOk;
+}
+
+}  // namespace
+
+Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
+                               JointReferenceData& data, double t) {
+  if (model.n_arms() != 2) return Status::kSingular;
+  TaskVector x;
+  TaskVector dx;
+  evaluate_task_reference(ref.task, t, x, dx);
+  if (ref.task.inversion == InversionMethod::kClosedForm) {
+    return closed_form_reference(model, ref, data, x, dx, nullptr);
+  }
+  if (!data.warm) {
+    // Seed: closed form where both arms are 3R, else the zero configuration.
+    const bool three_r = model.arms[0].nq() == 3 && model.arms[1].nq() == 3;
+    if (!three_r || !ok(closed_form_reference(model, ref, data, x, dx, nullptr))) {
+      data.q_bar.setZero();
+    }
+    data.q_warm = data.q_bar;
+  }
+  data.q_bar = data.q_warm;
+  data.last = clik_solve(model, data.clik, x, data.q_bar, ref.clik);
+  if (!ok(data.last.status)) return data.last.status;
+  data.q_warm = data.q_bar;
+  data.warm = true;
+  return clik_velocity(model, data.clik, data.q_bar, dx, data.dq_bar);
+}
+
+}  // namespace coop

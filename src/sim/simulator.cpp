@@ -1,0 +1,346 @@
+#include "coop/sim/simulator.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "coop/cooperative/task_space.hpp"
+#include "coop/object/elastic_object.hpp"
+
+namespace coop {
+
+namespace odeint = boost::numeric::odeint;
+using OdeState = std::vector<double>;
+
+struct Simulator::Impl {
+  using Rk4 = odeint::runge_kutta4<OdeState>;
+  using Dopri5 = odeint::runge_kutta_dopri5<OdeState>;
+  using Controlled = odeint::controlled_runge_kutta<Dopri5>;
+
+  Impl(const PlantModel& plant_model, Controller& control, const SimulationOptions& options)
+      : plant(plant_model),
+        controller(control),
+        data(plant_model),
+        controlled(Controlled::error_checker_type(options.tolerance, options.tolerance)),
+        x(static_cast<std::size_t>(2 * plant_model.nq()), 0.0),
+        tau(plant_model.nq()),
+        continuous(options.control_period <= 0.0) {}
+
+  // ẋ = f(x, τ(t, x)) with τ from the controller (continuous) or the held sample.
+  void rhs(const OdeState& xs, OdeState& dxs, double t) noexcept {
+    ++evaluations;
+    const Eigen::Map<const Eigen::VectorXd> xm(xs.data(), static_cast<Eigen::Index>(xs.size()));
+    Eigen::Map<Eigen::VectorXd> dxm(dxs.data(), static_cast<Eigen::Index>(dxs.size()));
+    const Eigen::Index nq = tau.size();
+    if (continuous) {
+      const Status s = controller.update(t, xm.head(nq), xm.tail(nq), tau);
+      if (!ok(s)) controller_status = s;
+    }
+    plant_derivative(plant, data, xm, tau, dxm);
+  }
+
+  const PlantModel& plant;
+  Controller& controller;
+  PlantData data;
+  Rk4 rk4;
+  Controlled controlled;
+  OdeState x;
+  Eigen::VectorXd tau;
+  bool continuous;
+  double dt_adaptive = 0.0;
+  long evaluations = 0;
+  Status controller_status = Status::kOk;
+};
+
+Simulator::Simulator(const PlantModel& plant, Controller& controller,
+                     const SimulationOptions& options)
+    : plant_(plant),
+      controller_(controller),
+      options_(options),
+      impl_(std::make_unique<Impl>(plant, controller, options)),
+      x_(Eigen::VectorXd::Zero(2 * plant.nq())),
+      tau_(Eigen::VectorXd::Zero(plant.nq())) {
+  // Size the steppers' internal buffers now, so that stepping never allocates.
+  impl_->rk4.adjust_size(impl_->x);
+  impl_->controlled.adjust_size(impl_->x);
+  impl_->controlled.stepper().adjust_size(impl_->x);
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
+  t_ = t;
+  x_ = x;
+  std::copy(x.data(), x.data() + x.size(), impl_->x.begin());
+  impl_->dt_adaptive = options_.step;
+  impl_->controlled.reset();
+  impl_->controller_status = Status::kOk;
+  controller_status_ = Status::kOk;
+  failed_index_ = -1;
+  stats_ = {};
+  impl_->evaluations = 0;
+  sample_index_ = 0;
+  next_sample_ = t;
+  if (!impl_->continuous) {
+    // First zero-order-hold sample at t.
+    const Eigen::Index nq = tau_.size();
+    controller_status_ = controller_.update(t, x_.head(nq), x_.tail(nq), impl_->tau);
+    sample_index_ = 1;
+    next_sample_ = t + options_.control_period;
+  }
+}
+
+const Eigen::VectorXd& Simulator::torque() noexcept {
+  if (impl_->continuous) {
+    const Eigen::Index nq = tau_.size();
+    controller_.update(t_, x_.head(nq), x_.tail(nq), tau_);
+  } else {
+    tau_ = impl_->tau;
+  }
+  return tau_;
+}
+
+StepStatus Simulator::check_state() noexcept {
+  const Eigen::Index nq = tau_.size();
+  for (Eigen::Index i = 0; i < x_.size(); ++i) {
+    const double v = x_[i];
+    if (!std::isfinite(v) || (i >= nq && std::abs(v) > options_.max_joint_speed)) {
+      failed_index_ = static_cast<int>(i);
+      return StepStatus::kDiverged;
+    }
+  }
+  if (!ok(impl_->controller_status)) {
+    controller_status_ = impl_->controller_status;
+    return StepStatus::kControllerFailed;
+  }
+  return StepStatus::kOk;
+}
+
+StepStatus Simulator::integrate_segment(double t_end) noexcept {
+  Impl& im = *impl_;
+  auto system = [&im](const OdeState& xs, OdeState& dxs, double t) { im.rhs(xs, dxs, t); };
+  const double length = t_end - t_;
+  if (length <= 0.0) return StepStatus::kOk;
+  if (options_.integrator == IntegratorType::kRk4) {
+    // Whole number of equal steps no longer than options.step.
+    const long n = std::max(1L, static_cast<long>(std::ceil(length / options_.step - 1e-9)));
+    const double h = length / static_cast<double>(n);
+    for (long k = 0; k < n; ++k) {
+      const double t = t_ + static_cast<double>(k) * h;
+      im.rk4.do_step(system, im.x, t, h);
+      ++stats_.steps;
+    }
+    t_ = t_end;
+  } else {
+    double t = t_;
+    while (t < t_end) {
+      const double remaining = t_end - t;
+      const bool clamped = im.dt_adaptive >= remaining;
+      double dt = clamped ? remaining : im.dt_adaptive;
+      const double dt_tried = dt;
+      const odeint::controlled_step_result r = im.controlled.try_step(system, im.x, t, dt);
+      if (r == odeint::success) {
+        ++stats_.steps;
+        if (clamped) t = t_end;  // land exactly on the boundary
+        // Keep the proposal of an unclamped step; a clamped one must not shrink it.
+        im.dt_adaptive = clamped ? std::max(im.dt_adaptive, dt) : dt;
+        x_ = Eigen::Map<const Eigen::VectorXd>(im.x.data(), x_.size());
+        const StepStatus s = check_state();
+        if (s != StepStatus::kOk) {
+          t_ = t;
+          return s;
+        }
+      } else {
+        ++stats_.rejected_steps;
+        im.dt_adaptive = dt;
+        if (dt < options_.min_step || dt >= dt_tried) {
+          t_ = t;
+          return StepStatus::kStepTooSmall;
+        }
+      }
+    }
+    t_ = t_end;
+  }
+  x_ = Eigen::Map<const Eigen::VectorXd>(im.x.data(), x_.size());
+  return check_state();
+}
+
+StepStatus Simulator::advance_to(double t_end) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  StepStatus status = StepStatus::kOk;
+  while (status == StepStatus::kOk && t_ < t_end) {
+    if (impl_->continuous) {
+      status = integrate_segment(t_end);
+      break;
+    }
+    const double t_next = std::min(t_end, next_sample_);
+    status = integrate_segment(t_next);
+    if (status == StepStatus::kOk && t_ >= next_sample_) {
+      // Zero-order hold: sample the controller at t_k = t_0 + k T, hold until t_{k+1}.
+      const Eigen::Index nq = tau_.size();
+      const Status s = controller_.update(t_, x_.head(nq), x_.tail(nq), impl_->tau);
+      if (!ok(s)) {
+        controller_status_ = s;
+        status = StepStatus::kControllerFailed;
+      }
+      ++sample_index_;
+      next_sample_ = static_cast<double>(sample_index_) * options_.control_period;
+      impl_->controlled.reset();  // the right-hand side jumps: no FSAL reuse across samples
+    }
+  }
+  stats_.rhs_evaluations = impl_->evaluations;
+  stats_.wall_time_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return status;
+}
+
+std::size_t Recording::column(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i] == name) return i;
+  }
+  throw std::out_of_range("no column '" + name + "'");
+}
+
+std::vector<double> Recording::column_values(const std::string& name) const {
+  const std::size_t c = column(name);
+  std::vector<double> out(rows());
+  for (std::size_t r = 0; r < rows(); ++r) out[r] = at(r, c);
+  return out;
+}
+
+Eigen::VectorXd initial_state(const SimulationSetup& setup) {
+  const int nq = setup.plant.nq();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * nq);
+  if (setup.q0.size() == nq) {
+    x.head(nq) = setup.q0;
+  } else {
+    JointReferenceData ref(setup.controller.model);
+    const Status s = compute_joint_reference(setup.controller.model, setup.controller.reference,
+                                             ref, 0.0);
+    if (!ok(s)) {
+      throw std::invalid_argument(
+          fmt::format("the task reference cannot be inverted at t = 0: {}", to_string(s)));
+    }
+    x.head(nq) = ref.q_bar;
+  }
+  if (setup.dq0.size() == nq) x.tail(nq) = setup.dq0;
+  return x;
+}
+
+namespace {
+
+// Signals of one output row.
+class Recorder {
+ public:
+  Recorder(const SimulationSetup& setup, Recording& rec) : setup_(setup), rec_(rec), data_(setup.plant) {
+    const PlantModel& plant = setup.plant;
+    rec.columns.push_back("t");
+    for (const char* prefix : {"q", "dq", "tau"}) {
+      for (const ArmModel& arm : plant.arms) {
+        for (int k = 1; k <= arm.nq(); ++k) {
+          rec.columns.push_back(fmt::format("{}_{}_{}", prefix, arm.name, k));
+        }
+      }
+    }
+    for (const char* c : {"p_a_x", "p_a_y", "phi_a", "p_r", "phi_r1", "phi_r2", "p_a_ref_x",
+                          "p_a_ref_y", "h_r_fx", "h_r_fy", "h_r_m", "h_a_fx", "h_a_fy", "h_a_m",
+                          "energy"}) {
+      rec.columns.emplace_back(c);
+    }
+  }
+
+  void record(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
+    const PlantModel& plant = setup_.plant;
+    const Eigen::Index nq = tau.size();
+    rec_.values.push_back(t);
+    rec_.values.insert(rec_.values.end(), x.data(), x.data() + x.size());
+    rec_.values.insert(rec_.values.end(), tau.data(), tau.data() + nq);
+    const double energy = plant_energy(plant, data_, x, false);  // also runs plant_kinematics
+    const Vector3& x_1 = data_.x_tip[0];
+    const Vector3& x_2 = data_.x_tip[plant.n_arms() > 1 ? 1 : 0];
+    const TaskVector task = task_variables(x_1, x_2);
+    rec_.values.insert(rec_.values.end(), task.data(), task.data() + 6);
+    TaskVector x_ref;
+    TaskVector dx_ref;
+    evaluate_task_reference(setup_.controller.reference.task, t, x_ref, dx_ref);
+    rec_.values.push_back(x_ref[0]);
+    rec_.values.push_back(x_ref[1]);
+    // Spec §8: contact wrenches moved to the actual object centre, stick (L/2, 0) in each hand;
+    // h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
+    const Vector2 s(0.5 * plant.object.length, 0.0);
+    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, x_1, s);
+    const Vector3 h_2s = shift_wrench(data_.wrenches.h_2, x_2, s);
+    const Vector3 h_r = 0.5 * (h_2s - h_1s);
+    const Vector3 h_a = h_1s + h_2s;
+    rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
+    rec_.values.insert(rec_.values.end(), h_a.data(), h_a.data() + 3);
+    rec_.values.push_back(energy);
+  }
+
+ private:
+  const SimulationSetup& setup_;
+  Recording& rec_;
+  PlantData data_;
+};
+
+std::string describe_failure(const Simulator& sim, const Recording& rec, StepStatus status,
+                             const SimulationOptions& options) {
+  switch (status) {
+    case StepStatus::kDiverged: {
+      const int i = sim.failed_index();
+      // Columns 1 … 2nq of the recording are q then dq, as x.
+      const std::string signal =
+          i >= 0 && static_cast<std::size_t>(i + 1) < rec.columns.size()
+              ? rec.columns[static_cast<std::size_t>(i + 1)]
+              : "state";
+      const double v = sim.state()[i];
+      if (!std::isfinite(v)) {
+        return fmt::format("simulation diverged at t = {:.6g} s: {} is {}", sim.time(), signal, v);
+      }
+      return fmt::format(
+          "simulation diverged at t = {:.6g} s: |{}| = {:.6g} rad/s exceeds max_joint_speed = {}",
+          sim.time(), signal, std::abs(v), options.max_joint_speed);
+    }
+    case StepStatus::kStepTooSmall:
+      return fmt::format(
+          "adaptive integrator cannot meet tolerance {} at t = {:.9g} s: step below min_step = {} s",
+          options.tolerance, sim.time(), options.min_step);
+    case StepStatus::kControllerFailed:
+      return fmt::format("controller failed at t = {:.6g} s: kinematic inversion {}", sim.time(),
+                         to_string(sim.controller_status()));
+    case StepStatus::kOk: break;
+  }
+  return "ok";
+}
+
+}  // namespace
+
+Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
+                   SimulationStats* stats) {
+  const SimulationOptions& opt = setup.options;
+  std::unique_ptr<Controller> controller = make_configured_controller(setup.controller, params);
+  Simulator sim(setup.plant, *controller, opt);
+  sim.reset(0.0, initial_state(setup));
+
+  Recording rec;
+  Recorder recorder(setup, rec);
+  const long n_out = std::lround(opt.duration / opt.output_step);
+  rec.values.reserve(static_cast<std::size_t>(n_out + 1) * rec.columns.size());
+  recorder.record(0.0, sim.state(), sim.torque());
+  for (long k = 1; k <= n_out; ++k) {
+    // Output instants t_k = k Δt_out (no accumulated round-off); the last one is the horizon.
+    const double t_k = k == n_out ? opt.duration : static_cast<double>(k) * opt.output_step;
+    const StepStatus status = sim.advance_to(t_k);
+    if (status != StepStatus::kOk) {
+      if (stats != nullptr) *stats = sim.stats();
+      const std::string what = describe_failure(sim, rec, status, opt);
+      throw SimulationError(what, sim.time(), std::move(rec), sim.stats());
+    }
+    recorder.record(t_k, sim.state(), sim.torque());
+  }
+  if (stats != nullptr) *stats = sim.stats();
+  return rec;
+}
+
+}  // namespace coop

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# coop_add_test(<area>/<name>): builds tests/<area>/test_<name>.cpp into test_<area>_<name>.
+function(coop_add_test area name)
+  set(target test_${area}_${name})
+  add_executable(${target} ${area}/test_${name}.cpp)
+  target_link_libraries(${target} PRIVATE coop GTest::gtest_main coop_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    COOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" COOP_CLI="$<TARGET_FILE:coop_cli>")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+file(GLOB_RECURSE coop_test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test_*.cpp)
+foreach(src IN LISTS coop_test_sources)
+  get_filename_component(area ${src} DIRECTORY)
+  get_filename_component(stem ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" name ${stem})
+  coop_add_test(${area} ${name})
+endforeach()
