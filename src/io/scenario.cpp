@@ -1,0 +1,869 @@
+#include "coop/io/scenario.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace coop {
+
+namespace {
+
+std::string format_what(const std::string& file, int line, int column, const std::string& key,
+                        const std::string& message) {
+  // "file:line:column: key: message"; an unknown (0) line or column and an empty key are omitted.
+  std::string where = file;
+  if (line > 0) {
+    where += fmt::format(":{}", line);
+    if (column > 0) where += fmt::format(":{}", column);
+  }
+  if (key.empty()) return fmt::format("{}: {}", where, message);
+  return fmt::format("{}: {}: {}", where, key, message);
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, int column, std::string key,
+                             std::string message)
+    : std::runtime_error(format_what(file, line, column, key, message)),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      key_(std::move(key)),
+      message_(std::move(message)) {}
+
+namespace {
+
+constexpr const char* kOverrideSource = "--set";
+
+/// A `--set` that was applied: the canonical key path it wrote and its text.
+struct AppliedOverride {
+  std::string path;
+  std::string text;
+};
+
+/// A YAML node, its key path and the place that errors about it point to (the key for a null
+/// value, whose own mark yaml-cpp puts after the key).
+struct Field {
+  YAML::Node node;
+  std::string path;
+  YAML::Mark mark;
+};
+
+struct Entry {
+  std::string key;
+  YAML::Mark key_mark;
+  Field value;
+};
+
+enum class Sign { kAny, kPositive, kNonNegative };
+
+std::string child_path(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : fmt::format("{}.{}", parent, key);
+}
+
+std::string index_path(const std::string& parent, std::size_t i) {
+  return fmt::format("{}[{}]", parent, i);
+}
+
+/// True if `path` is `prefix` or lies below it.
+bool is_within(const std::string& path, const std::string& prefix) {
+  if (path.size() < prefix.size() || path.compare(0, prefix.size(), prefix) != 0) return false;
+  return path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[';
+}
+
+std::string join(const std::vector<std::string_view>& items, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += sep;
+    out += items[i];
+  }
+  return out;
+}
+
+/// A scalar written as a string: quoted ('…', "…") or tagged !!str.
+bool is_string_scalar(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  return tag == "!" || tag == "tag:yaml.org,2002:str";
+}
+
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Sequence:
+      return fmt::format("a sequence of {} item{}", node.size(), node.size() == 1 ? "" : "s");
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Scalar:
+      if (is_string_scalar(node)) return fmt::format("the string \"{}\"", node.Scalar());
+      return node.Scalar();
+  }
+  return "an unknown node";
+}
+
+/// YAML 1.2 core-schema float or int: [-+]? ( .d+ | d+ ( .d* )? ) ( [eE] [-+]? d+ )?
+bool looks_like_number(const std::string& s) {
+  static const std::regex pattern(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
+  return std::regex_match(s, pattern);
+}
+
+/// YAML's .inf, -.inf, .nan (all case variants of the core schema).
+bool is_yaml_special(const std::string& s) {
+  static const std::regex pattern(R"([-+]?\.(inf|Inf|INF)|\.(nan|NaN|NAN))");
+  return std::regex_match(s, pattern);
+}
+
+bool looks_like_integer(const std::string& s) {
+  static const std::regex pattern(R"([-+]?[0-9]+)");
+  return std::regex_match(s, pattern);
+}
+
+std::string_view sign_text(Sign sign) {
+  switch (sign) {
+    case Sign::kAny: return "";
+    case Sign::kPositive: return " > 0";
+    case Sign::kNonNegative: return " >= 0";
+  }
+  return "";
+}
+
+/// Reads a YAML tree, reporting defects as ScenarioError at the offending node. Errors about a
+/// key path written by a `--set` are reported at file "--set", line 0, with the override quoted.
+class Reader {
+ public:
+  Reader(std::string file, std::vector<AppliedOverride> overrides)
+      : file_(std::move(file)), overrides_(std::move(overrides)) {}
+
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& path,
+                         const std::string& message) const {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+      if (is_within(path, it->path)) {
+        throw ScenarioError(kOverrideSource, 0, 0, path,
+                            fmt::format("{} (from --set {})", message, it->text));
+      }
+    }
+    const int line = mark.is_null() ? 0 : mark.line + 1;
+    const int column = mark.is_null() ? 0 : mark.column + 1;
+    throw ScenarioError(file_, line, column, path, message);
+  }
+
+  [[noreturn]] void fail(const Field& field, const std::string& message) const {
+    fail(field.mark, field.path, message);
+  }
+
+  /// The entries of a map (a null node is an empty map); rejects non-scalar and duplicate keys.
+  std::vector<Entry> entries(const Field& field, std::string_view expected) const {
+    std::vector<Entry> out;
+    if (field.node.IsNull()) return out;
+    if (!field.node.IsMap()) {
+      fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
+    }
+    for (auto it = field.node.begin(); it != field.node.end(); ++it) {
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      if (!key.IsScalar()) {
+        fail(key.Mark(), field.path, fmt::format("expected a key name, got {}", describe(key)));
+      }
+      const std::string& name = key.Scalar();
+      const std::string path = child_path(field.path, name);
+      for (const Entry& e : out) {
+        if (e.key == name) {
+          fail(key.Mark(), path,
+               fmt::format("duplicate key '{}' (first at line {})", name, e.key_mark.line + 1));
+        }
+      }
+      const YAML::Mark mark = value.IsNull() ? key.Mark() : value.Mark();
+      out.push_back(Entry{name, key.Mark(), Field{value, path, mark}});
+    }
+    return out;
+  }
+
+  std::string scalar(const Field& field, std::string_view expected) const {
+    if (!field.node.IsScalar()) {
+      fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
+    }
+    return field.node.Scalar();
+  }
+
+  double number(const Field& field, Sign sign = Sign::kAny) const {
+    const std::string expected = fmt::format("a number{}", sign_text(sign));
+    if (!field.node.IsScalar() || is_string_scalar(field.node)) {
+      fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
+    }
+    const std::string& text = field.node.Scalar();
+    if (is_yaml_special(text)) {
+      fail(field, fmt::format("expected a finite number{}, got {}", sign_text(sign), text));
+    }
+    if (!looks_like_number(text)) fail(field, fmt::format("expected {}, got {}", expected, text));
+    const char* first = text.data() + (text.front() == '+' ? 1 : 0);
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
+    if (ec == std::errc::result_out_of_range || !std::isfinite(value)) {
+      fail(field, fmt::format("expected a finite number{}, got {} (out of range)", sign_text(sign),
+                              text));
+    }
+    if (ec != std::errc() || end != text.data() + text.size()) {
+      fail(field, fmt::format("expected {}, got {}", expected, text));
+    }
+    if ((sign == Sign::kPositive && !(value > 0.0)) ||
+        (sign == Sign::kNonNegative && !(value >= 0.0))) {
+      fail(field, fmt::format("expected {}, got {}", expected, text));
+    }
+    return value;
+  }
+
+  int integer(const Field& field, int min_value) const {
+    const std::string expected = fmt::format("an integer >= {}", min_value);
+    if (!field.node.IsScalar() || is_string_scalar(field.node)) {
+      fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
+    }
+    const std::string& text = field.node.Scalar();
+    if (!looks_like_integer(text)) fail(field, fmt::format("expected {}, got {}", expected, text));
+    const char* first = text.data() + (text.front() == '+' ? 1 : 0);
+    long long value = 0;
+    const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size() || value < min_value ||
+        value > std::numeric_limits<int>::max()) {
+      fail(field, fmt::format("expected {}, got {}", expected, text));
+    }
+    return static_cast<int>(value);
+  }
+
+  /// A sequence of exactly n numbers; `what` describes them, e.g. "3 values (x, y, angle)".
+  Eigen::VectorXd vector(const Field& field, std::size_t n, Sign sign,
+                         std::string_view what) const {
+    if (!field.node.IsSequence()) {
+      fail(field, fmt::format("expected a sequence of {}, got {}", what, describe(field.node)));
+    }
+    if (field.node.size() != n) fail(field, fmt::format("expected {}, got {}", what, field.node.size()));
+    Eigen::VectorXd v(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const YAML::Node element = field.node[i];
+      const YAML::Mark mark = element.IsNull() ? field.mark : element.Mark();
+      v(static_cast<Eigen::Index>(i)) = number(Field{element, index_path(field.path, i), mark}, sign);
+    }
+    return v;
+  }
+
+  template <class E>
+  E choice(const Field& field, std::initializer_list<std::pair<std::string_view, E>> options) const {
+    std::vector<std::string_view> names;
+    for (const auto& option : options) names.push_back(option.first);
+    const std::string expected = fmt::format("one of {}", join(names, ", "));
+    const std::string text = scalar(field, expected);
+    for (const auto& option : options) {
+      if (option.first == text) return option.second;
+    }
+    fail(field, fmt::format("expected {}; got {}", expected, text));
+  }
+
+  /// A name usable in file and CSV column names: [A-Za-z0-9_]+.
+  std::string name(const YAML::Mark& mark, const std::string& path, const YAML::Node& node) const {
+    static const std::regex pattern("[A-Za-z0-9_]+");
+    constexpr std::string_view expected = "a name of letters, digits and underscores ([A-Za-z0-9_]+)";
+    if (!node.IsScalar()) fail(mark, path, fmt::format("expected {}, got {}", expected, describe(node)));
+    const std::string& text = node.Scalar();
+    if (!std::regex_match(text, pattern)) {
+      fail(mark, path, fmt::format("expected {}, got '{}'", expected, text));
+    }
+    return text;
+  }
+
+ private:
+  std::string file_;
+  std::vector<AppliedOverride> overrides_;
+};
+
+/// The entries of a map with a fixed set of keys; rejects unknown keys.
+class MapView {
+ public:
+  MapView(const Reader& reader, Field field, std::vector<std::string_view> allowed)
+      : reader_(reader), field_(std::move(field)) {
+    const std::string allowed_text = join(allowed, ", ");
+    entries_ = reader_.entries(field_, fmt::format("a map with keys {}", allowed_text));
+    for (const Entry& e : entries_) {
+      if (std::find(allowed.begin(), allowed.end(), e.key) == allowed.end()) {
+        reader_.fail(e.key_mark, e.value.path,
+                     fmt::format("unknown key '{}'; allowed keys: {}", e.key, allowed_text));
+      }
+    }
+  }
+
+  const Field& field() const { return field_; }
+
+  std::optional<Field> get(std::string_view key) const {
+    for (const Entry& e : entries_) {
+      if (e.key == key) return e.value;
+    }
+    return std::nullopt;
+  }
+
+  Field require(std::string_view key) const {
+    if (auto f = get(key)) return *f;
+    reader_.fail(field_.mark, child_path(field_.path, key),
+                 fmt::format("missing required key '{}'", key));
+  }
+
+ private:
+  const Reader& reader_;
+  Field field_;
+  std::vector<Entry> entries_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// --set overrides
+
+struct PathSegment {
+  std::string text;
+  bool bracket = false;  ///< written as [i]
+};
+
+bool is_index(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t");
+  return std::string(s.substr(first, last - first + 1));
+}
+
+[[noreturn]] void fail_override(const std::string& path, const std::string& message) {
+  throw ScenarioError(kOverrideSource, 0, 0, path, message);
+}
+
+/// Splits `a.b[2].c` / `a.b.2.c` into segments.
+std::vector<PathSegment> split_path(const std::string& path) {
+  std::vector<PathSegment> segments;
+  std::size_t i = 0;
+  bool expect_segment = true;  // after '.' or at the start
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const auto close = path.find(']', i);
+      if (close == std::string::npos) fail_override(path, "unclosed '[' in the key path");
+      const std::string index = path.substr(i + 1, close - i - 1);
+      if (!is_index(index)) {
+        fail_override(path, fmt::format("expected a non-negative index inside [], got '{}'", index));
+      }
+      if (segments.empty()) fail_override(path, "a key path cannot start with an index");
+      segments.push_back({index, true});
+      i = close + 1;
+      expect_segment = false;
+      if (i < path.size() && path[i] != '.' && path[i] != '[') {
+        fail_override(path, "expected '.' or '[' after ']'");
+      }
+      continue;
+    }
+    if (path[i] == '.') {
+      if (expect_segment) fail_override(path, "empty segment in the key path");
+      expect_segment = true;
+      ++i;
+      continue;
+    }
+    const auto end = path.find_first_of(".[", i);
+    const std::string text = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (!expect_segment) fail_override(path, "expected '.' before a key");
+    segments.push_back({text, false});
+    expect_segment = false;
+    i = end == std::string::npos ? path.size() : end;
+  }
+  if (expect_segment) fail_override(path, "empty segment in the key path");
+  return segments;
+}
+
+/// Applies one `path=value` to the tree; returns the canonical key path it wrote.
+AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) {
+    fail_override(trim(text), fmt::format("expected key.path=value, got '{}'", text));
+  }
+  const std::string path = trim(std::string_view(text).substr(0, eq));
+  if (path.empty()) fail_override(path, fmt::format("empty key path in '{}'", text));
+  const std::string value_text = text.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(value_text);
+  } catch (const YAML::Exception& e) {
+    fail_override(path, fmt::format("cannot parse the value '{}' as YAML: {}", value_text, e.msg));
+  }
+
+  const std::vector<PathSegment> segments = split_path(path);
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node current;
+  current.reset(root);
+  std::string canonical;
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    const PathSegment& seg = segments[s];
+    const bool last = s + 1 == segments.size();
+    const std::string here = canonical.empty() ? "the top level" : fmt::format("'{}'", canonical);
+    YAML::Node next;
+    if (current.IsSequence()) {
+      std::size_t index = 0;
+      if (is_index(seg.text)) {
+        index = std::stoul(seg.text);
+        if (index >= current.size()) {
+          fail_override(path, fmt::format("index {} is out of range: {} has {} item{}", index, here,
+                                          current.size(), current.size() == 1 ? "" : "s"));
+        }
+      } else if (canonical == "arms") {
+        // arms.<name> addresses an arm by its name.
+        bool found = false;
+        for (std::size_t i = 0; i < current.size() && !found; ++i) {
+          const YAML::Node arm = current[i];
+          if (arm.IsMap() && arm["name"] && arm["name"].IsScalar() &&
+              arm["name"].Scalar() == seg.text) {
+            index = i;
+            found = true;
+          }
+        }
+        if (!found) fail_override(path, fmt::format("no arm is named '{}'", seg.text));
+      } else {
+        fail_override(path, fmt::format("{} is a sequence: expected an index, got '{}'", here,
+                                        seg.text));
+      }
+      canonical = index_path(canonical, index);
+      if (last) {
+        current[index] = value;
+      } else {
+        next.reset(current[index]);
+      }
+    } else if (current.IsMap() || current.IsNull()) {
+      if (seg.bracket) fail_override(path, fmt::format("{} is not a sequence: cannot index it", here));
+      canonical = child_path(canonical, seg.text);
+      if (last) {
+        current[seg.text] = value;
+      } else {
+        next.reset(current[seg.text]);
+      }
+    } else {
+      fail_override(path, fmt::format("{} is a scalar: cannot index it with '{}'", here, seg.text));
+    }
+    if (!last) current.reset(next);
+  }
+  return {canonical, trim(text)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Schema
+
+constexpr std::string_view kBaseWhat = "3 values (x [m], y [m], angle [rad])";
+
+Link read_link(const Reader& r, const Field& field) {
+  const MapView m(r, field, {"length", "com", "mass", "inertia", "damping"});
+  Link link;
+  link.length = r.number(m.require("length"), Sign::kPositive);
+  const Field com = m.require("com");
+  link.com = r.number(com, Sign::kNonNegative);
+  if (link.com > link.length) {
+    r.fail(com, fmt::format("expected a number in [0, length] = [0, {:g}], got {}", link.length,
+                            com.node.Scalar()));
+  }
+  link.mass = r.number(m.require("mass"), Sign::kPositive);
+  link.inertia = r.number(m.require("inertia"), Sign::kPositive);
+  if (auto f = m.get("damping")) link.damping = r.number(*f, Sign::kNonNegative);
+  return link;
+}
+
+struct ArmEntry {
+  ArmModel arm;
+  Elbow elbow = Elbow::kPositive;
+  Field name, links;
+};
+
+ArmEntry read_arm(const Reader& r, const Field& field) {
+  const MapView m(r, field, {"name", "base", "elbow", "links"});
+  ArmEntry out;
+  ArmModel& arm = out.arm;
+  Elbow& elbow = out.elbow;
+  out.name = m.require("name");
+  arm.name = r.name(out.name.mark, out.name.path, out.name.node);
+  if (auto f = m.get("base")) arm.base = r.vector(*f, 3, Sign::kAny, kBaseWhat);
+  elbow = Elbow::kPositive;
+  if (auto f = m.get("elbow")) {
+    elbow = r.choice<Elbow>(*f, {{"positive", Elbow::kPositive}, {"negative", Elbow::kNegative}});
+  }
+  out.links = m.require("links");
+  const Field& links = out.links;
+  const std::string links_what = fmt::format("a sequence of 1 to {} links", kMaxJoints);
+  if (!links.node.IsSequence()) {
+    r.fail(links, fmt::format("expected {}, got {}", links_what, describe(links.node)));
+  }
+  if (links.node.size() == 0 || links.node.size() > static_cast<std::size_t>(kMaxJoints)) {
+    r.fail(links, fmt::format("expected {}, got {}", links_what, links.node.size()));
+  }
+  for (std::size_t k = 0; k < links.node.size(); ++k) {
+    const YAML::Node link = links.node[k];
+    const YAML::Mark mark = link.IsNull() ? links.mark : link.Mark();
+    arm.links.push_back(read_link(r, Field{link, index_path(links.path, k), mark}));
+  }
+  return out;
+}
+
+/// Reads `object` into sc.plant.object and sc.model_length; returns the model_length field if given.
+std::optional<Field> read_object(const Reader& r, const Field& field, Scenario& sc) {
+  const MapView m(r, field, {"type", "stiffness", "length", "model_length"});
+  ElasticObjectModel& object = sc.plant.object;
+  object.type = r.choice<ObjectType>(m.require("type"),
+                                     {{"elastic", ObjectType::kElastic}, {"none", ObjectType::kNone}});
+  // Type none: stiffness and length are optional.
+  const bool elastic = object.type == ObjectType::kElastic;
+  constexpr std::string_view stiffness_what = "3 values (k_x [N/m], k_y [N/m], k_phi [N m/rad])";
+  if (auto f = elastic ? std::optional<Field>(m.require("stiffness")) : m.get("stiffness")) {
+    object.stiffness = r.vector(*f, 3, Sign::kNonNegative, stiffness_what);
+  }
+  if (auto f = elastic ? std::optional<Field>(m.require("length")) : m.get("length")) {
+    object.length = r.number(*f, Sign::kPositive);
+  }
+  object.rest_angle = kPi;
+  sc.model_length = object.length;
+  const std::optional<Field> model_length = m.get("model_length");
+  if (model_length) sc.model_length = r.number(*model_length, Sign::kPositive);
+  return model_length;
+}
+
+void read_task(const Reader& r, const Field& field, Scenario& sc) {
+  const MapView m(r, field, {"absolute_position", "absolute_orientation", "relative_distance",
+                             "grasp_angles", "inversion", "clik"});
+  TaskReference& task = sc.reference.task;
+  {
+    const MapView p(r, m.require("absolute_position"), {"start", "goal", "duration"});
+    constexpr std::string_view what = "2 values (x [m], y [m])";
+    task.absolute_position.start = r.vector(p.require("start"), 2, Sign::kAny, what);
+    task.absolute_position.goal = r.vector(p.require("goal"), 2, Sign::kAny, what);
+    task.absolute_position.duration = r.number(p.require("duration"), Sign::kPositive);
+  }
+  if (auto f = m.get("absolute_orientation")) task.absolute_orientation = r.number(*f);
+  task.relative_distance = r.number(m.require("relative_distance"), Sign::kPositive);
+  if (auto f = m.get("grasp_angles")) {
+    task.grasp_angles = r.vector(*f, 2, Sign::kAny, "2 values (phi_r1 [rad], phi_r2 [rad])");
+  }
+  if (auto f = m.get("inversion")) {
+    task.inversion = r.choice<InversionMethod>(
+        *f, {{"closed_form", InversionMethod::kClosedForm}, {"clik", InversionMethod::kClik}});
+  }
+  if (auto f = m.get("clik")) {
+    const MapView c(r, *f, {"max_iterations", "tolerance", "damping", "max_step"});
+    ClikOptions& clik = sc.reference.clik;
+    if (auto g = c.get("max_iterations")) clik.max_iterations = r.integer(*g, 1);
+    if (auto g = c.get("tolerance")) clik.tolerance = r.number(*g, Sign::kPositive);
+    if (auto g = c.get("damping")) clik.damping = r.number(*g, Sign::kNonNegative);
+    if (auto g = c.get("max_step")) clik.max_step = r.number(*g, Sign::kPositive);
+  }
+}
+
+void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim) {
+  const MapView m(r, field, {"duration", "integrator", "step", "tolerance", "min_step",
+                             "output_step", "control_period", "max_joint_speed"});
+  if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("integrator")) {
+    sim.integrator = r.choice<IntegratorType>(
+        *f, {{"rk4", IntegratorType::kRk4}, {"adaptive", IntegratorType::kAdaptive}});
+  }
+  if (auto f = m.get("step")) sim.step = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("tolerance")) sim.tolerance = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("min_step")) sim.min_step = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("output_step")) {
+    sim.output_step = r.number(*f, Sign::kPositive);
+    if (sim.output_step > sim.duration) {
+      r.fail(*f, fmt::format("expected a number <= simulation.duration = {:g}, got {}",
+                             sim.duration, f->node.Scalar()));
+    }
+  } else if (sim.output_step > sim.duration) {
+    r.fail(m.field().mark, child_path(m.field().path, "output_step"),
+           fmt::format("the default output_step {:g} exceeds simulation.duration = {:g}; set "
+                       "output_step <= duration",
+                       sim.output_step, sim.duration));
+  }
+  if (auto f = m.get("control_period")) sim.control_period = r.number(*f, Sign::kNonNegative);
+  if (auto f = m.get("max_joint_speed")) sim.max_joint_speed = r.number(*f, Sign::kPositive);
+}
+
+bool uses_object_space(ControllerType type) {
+  return type == ControllerType::kObjectSpace || type == ControllerType::kObjectSpaceTaskSpec;
+}
+
+RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq) {
+  RunSpec run;
+  run.name = r.name(entry.key_mark, entry.value.path, YAML::Node(entry.key));
+  const MapView m(r, entry.value, {"controller", "kp", "kd"});
+  run.controller.type = r.choice<ControllerType>(
+      m.require("controller"), {{"none", ControllerType::kNone},
+                                {"gravity", ControllerType::kGravity},
+                                {"object_space", ControllerType::kObjectSpace},
+                                {"joint_space", ControllerType::kJointSpace},
+                                {"object_space_task_spec", ControllerType::kObjectSpaceTaskSpec}});
+  const ControllerType type = run.controller.type;
+  if (type == ControllerType::kNone || type == ControllerType::kGravity) {
+    for (const char* gain : {"kp", "kd"}) {
+      if (auto f = m.get(gain)) {
+        r.fail(f->mark, f->path,
+               fmt::format("controller {} takes no gains; remove '{}'", to_string(type), gain));
+      }
+    }
+    return run;
+  }
+  const bool joint = type == ControllerType::kJointSpace;
+  const std::size_t n = static_cast<std::size_t>(joint ? nq : kPlanarTaskDim * n_arms);
+  const std::string what =
+      joint ? fmt::format("{} values (one per joint)", n) : fmt::format("{} values (3 per arm)", n);
+  run.controller.kp = r.vector(m.require("kp"), n, Sign::kNonNegative, what);
+  run.controller.kd = r.vector(m.require("kd"), n, Sign::kNonNegative, what);
+  return run;
+}
+
+/// Per-arm initial state as read (empty = not given).
+struct ArmInitial {
+  Eigen::VectorXd q, dq;
+};
+
+std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
+                                     const std::vector<ArmModel>& arms) {
+  std::vector<ArmInitial> out(arms.size());
+  std::vector<std::string_view> names;
+  for (const ArmModel& arm : arms) names.push_back(arm.name);
+  for (const Entry& e : r.entries(field, "a map from arm name to {q, dq}")) {
+    const auto it = std::find(names.begin(), names.end(), e.key);
+    if (it == names.end()) {
+      r.fail(e.key_mark, e.value.path,
+             fmt::format("unknown arm '{}'; arms are: {}", e.key, join(names, ", ")));
+    }
+    const auto i = static_cast<std::size_t>(it - names.begin());
+    const std::size_t nq = arms[i].links.size();
+    const std::string what = fmt::format("{} values (one per joint of {})", nq, arms[i].name);
+    const MapView m(r, e.value, {"q", "dq"});
+    if (auto f = m.get("q")) out[i].q = r.vector(*f, nq, Sign::kAny, what);
+    if (auto f = m.get("dq")) out[i].dq = r.vector(*f, nq, Sign::kAny, what);
+  }
+  return out;
+}
+
+/// Rejects a task reference that the kinematic inversion cannot follow over the horizon.
+/// @return q̄(0), stacked.
+Eigen::VectorXd check_reachable(const Reader& r, const Field& task, const Scenario& sc,
+                                const CooperativeModel& model) {
+  JointReferenceData data(model);
+  const double horizon = sc.simulation.duration;
+  constexpr int kSamples = 200;
+  std::vector<double> times;
+  times.reserve(kSamples + 1);
+  for (int k = 0; k < kSamples; ++k) times.push_back(horizon * k / (kSamples - 1));
+  times.push_back(sc.reference.task.absolute_position.duration);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+
+  Eigen::VectorXd q0;
+  for (const double t : times) {
+    const Status status = compute_joint_reference(model, sc.reference, data, t);
+    if (!ok(status)) {
+      std::string detail;
+      if (sc.reference.task.inversion == InversionMethod::kClik) {
+        detail = fmt::format(" (CLIK residual {:.3g} after {} iterations)", data.last.error_norm,
+                             data.last.iterations);
+      }
+      r.fail(task, fmt::format("the task reference cannot be inverted at t = {:g} s: "
+                               "compute_joint_reference returned '{}'{}",
+                               t, to_string(status), detail));
+    }
+    if (!data.q_bar.allFinite()) {
+      r.fail(task, fmt::format("the task reference cannot be inverted at t = {:g} s: "
+                               "compute_joint_reference returned a non-finite q",
+                               t));
+    }
+    if (t == 0.0) q0 = data.q_bar;
+  }
+  return q0;
+}
+
+Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
+  Scenario sc;
+  sc.source = source;
+  const YAML::Mark root_mark = root.IsNull() ? YAML::Mark() : root.Mark();
+  const MapView top(r, Field{root, "", root_mark},
+                    {"gravity", "arms", "object", "task", "simulation", "runs", "initial"});
+
+  if (auto f = top.get("gravity")) {
+    sc.plant.gravity = r.vector(*f, 2, Sign::kAny, "2 values (g_x, g_y) [m/s^2]");
+  }
+
+  // arms
+  const Field arms = top.require("arms");
+  if (!arms.node.IsSequence()) {
+    r.fail(arms, fmt::format("expected a sequence of arms, got {}", describe(arms.node)));
+  }
+  std::vector<ArmEntry> arm_entries;
+  for (std::size_t i = 0; i < arms.node.size(); ++i) {
+    const YAML::Node arm = arms.node[i];
+    arm_entries.push_back(
+        read_arm(r, Field{arm, index_path(arms.path, i), arm.IsNull() ? arms.mark : arm.Mark()}));
+    sc.plant.arms.push_back(arm_entries.back().arm);
+    sc.reference.elbows.push_back(arm_entries.back().elbow);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (sc.plant.arms[j].name == sc.plant.arms[i].name) {
+        r.fail(arm_entries.back().name, fmt::format("duplicate arm name '{}' (also {})", sc.plant.arms[i].name,
+                                 index_path(arms.path, j)));
+      }
+    }
+  }
+  // The two-arm task of Eqs. (10)-(14) and the elastic object both need exactly two arms.
+  if (sc.plant.arms.size() != 2) {
+    r.fail(arms, fmt::format("expected exactly 2 arms (the task of Eqs. (10)-(14) is defined for "
+                             "two arms), got {}",
+                             sc.plant.arms.size()));
+  }
+  const int n_arms = static_cast<int>(sc.plant.arms.size());
+  int nq = 0;
+  for (const ArmModel& arm : sc.plant.arms) nq += arm.nq();
+
+  const Field object = top.require("object");
+  const std::optional<Field> model_length = read_object(r, object, sc);
+  const Field task = top.require("task");
+  read_task(r, task, sc);
+  if (auto f = top.get("simulation")) read_simulation(r, *f, sc.simulation);
+
+  // runs, in file order
+  const Field runs = top.require("runs");
+  const std::vector<Entry> run_entries = r.entries(runs, "a map from run name to {controller, kp, kd}");
+  if (run_entries.empty()) r.fail(runs, "expected at least one run");
+  for (const Entry& e : run_entries) {
+    sc.runs.push_back(read_run(r, e, n_arms, nq));
+    const ControllerType type = sc.runs.back().controller.type;
+    if (uses_object_space(type) && !(sc.model_length > 0.0)) {
+      const std::string message =
+          fmt::format("expected a number > 0: run '{}' (controller {}) needs the modelled object "
+                      "length, got {:g}",
+                      e.key, to_string(type), sc.model_length);
+      if (model_length) r.fail(*model_length, message);
+      r.fail(object.mark, child_path(object.path, "model_length"), message);
+    }
+  }
+
+  std::vector<ArmInitial> initial;
+  const std::optional<Field> initial_field = top.get("initial");
+  if (initial_field) initial = read_initial(r, *initial_field, sc.plant.arms);
+
+  // The closed-form inversion is for 3R arms.
+  if (sc.reference.task.inversion == InversionMethod::kClosedForm) {
+    for (std::size_t i = 0; i < sc.plant.arms.size(); ++i) {
+      if (sc.plant.arms[i].nq() != 3) {
+        r.fail(arm_entries[i].links, fmt::format("expected 3 links (task.inversion closed_form is for 3R arms; "
+                                  "use clik otherwise), got {}",
+                                  sc.plant.arms[i].nq()));
+      }
+    }
+  }
+
+  // Backstop: the models' own validation.
+  for (std::size_t i = 0; i < sc.plant.arms.size(); ++i) {
+    try {
+      sc.plant.arms[i].validate();
+    } catch (const std::invalid_argument& e) {
+      r.fail(arms.node[i].Mark(), index_path(arms.path, i), e.what());
+    }
+  }
+  try {
+    sc.plant.object.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(object, e.what());
+  }
+
+  // Reachability of the task reference, last: it needs everything above.
+  CooperativeModel model;
+  try {
+    model = sc.controller_model();
+  } catch (const std::invalid_argument& e) {
+    r.fail(arms, e.what());
+  }
+  const Eigen::VectorXd q0 = check_reachable(r, task, sc, model);
+
+  if (initial_field) {
+    sc.initial.q = q0;
+    sc.initial.dq = Eigen::VectorXd::Zero(nq);
+    for (int i = 0; i < n_arms; ++i) {
+      const ArmInitial& given = initial[static_cast<std::size_t>(i)];
+      const int offset = model.joint_offset(i);
+      const int n = model.arms[static_cast<std::size_t>(i)].nq();
+      if (given.q.size() > 0) sc.initial.q.segment(offset, n) = given.q;
+      if (given.dq.size() > 0) sc.initial.dq.segment(offset, n) = given.dq;
+    }
+  }
+  return sc;
+}
+
+}  // namespace
+
+CooperativeModel Scenario::controller_model() const {
+  CooperativeModel model;
+  model.arms = plant.arms;
+  // Spec §4: s_i = (L_model/2, 0) in hand frame i, for every hand.
+  model.sticks.assign(plant.arms.size(), Vector2(0.5 * model_length, 0.0));
+  model.gravity = plant.gravity;
+  model.finalize();
+  return model;
+}
+
+ControllerSetup Scenario::controller_setup() const {
+  ControllerSetup setup;
+  setup.model = controller_model();
+  setup.reference = reference;
+  return setup;
+}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source, e.mark.line + 1, e.mark.column + 1, "",
+                        fmt::format("YAML syntax error: {}", e.msg));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source, 0, 0, "", fmt::format("cannot read YAML: {}", e.msg));
+  }
+  std::vector<AppliedOverride> applied;
+  for (const std::string& text : overrides) applied.push_back(apply_override(root, text));
+  const Reader reader(source, std::move(applied));
+  try {
+    return read_scenario(reader, root, source);
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+    const int column = e.mark.is_null() ? 0 : e.mark.column + 1;
+    throw ScenarioError(source, line, column, "", fmt::format("cannot read YAML: {}", e.msg));
+  }
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError(path, 0, 0, "", "cannot read the scenario file: it is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const std::string reason = std::filesystem::exists(path, ec) ? "permission denied or unreadable"
+                                                                 : "no such file";
+    throw ScenarioError(path, 0, 0, "", fmt::format("cannot open the scenario file: {}", reason));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path, 0, 0, "", "cannot read the scenario file");
+  return parse_scenario(text.str(), path, overrides);
+}
+
+}  // namespace coop

@@ -1,0 +1,106 @@
+#pragma once
+// The paper's case study built directly in C++ from shared/spec/paper-case-study.md,
+// independently of scenarios/paper.yaml (so tests can check the loader against it).
+
+#include <vector>
+
+#include "coop/control/controller.hpp"
+#include "coop/sim/plant.hpp"
+#include "coop/sim/simulator.hpp"
+
+namespace coop::test {
+
+// Spec §2 link table.
+inline std::vector<Link> paper_links() {
+  return {{0.4, 0.2, 15.0, 0.228, 1.5}, {0.3, 0.15, 10.0, 0.080, 1.5}, {0.2, 0.1, 5.0, 0.019, 1.5}};
+}
+
+inline ArmModel paper_arm(int i) {
+  ArmModel arm;
+  arm.name = i == 0 ? "arm1" : "arm2";
+  arm.base = i == 0 ? Vector3(0.0, 0.0, 0.0) : Vector3(0.6, 0.0, 0.0);
+  arm.links = paper_links();
+  return arm;
+}
+
+inline PlantModel paper_plant() {
+  PlantModel p;
+  p.arms = {paper_arm(0), paper_arm(1)};
+  p.object.type = ObjectType::kElastic;
+  p.object.stiffness = Vector3(1e5, 1e5, 1e5);
+  p.object.length = 0.201;
+  p.gravity = Vector2(0.0, -9.81);
+  return p;
+}
+
+inline TaskReference paper_task() {
+  TaskReference t;
+  t.absolute_position = {Vector2(0.3, 0.5), Vector2(0.2, 0.4), 2.0};
+  t.absolute_orientation = 0.0;
+  t.relative_distance = 0.2;
+  t.grasp_angles = Vector2::Zero();
+  return t;
+}
+
+inline CooperativeModel paper_cooperative_model(double model_length = 0.200) {
+  CooperativeModel m;
+  m.arms = {paper_arm(0), paper_arm(1)};
+  m.sticks = {Vector2(0.5 * model_length, 0.0), Vector2(0.5 * model_length, 0.0)};
+  m.gravity = Vector2(0.0, -9.81);
+  m.finalize();
+  return m;
+}
+
+inline ControllerSetup paper_controller_setup() {
+  ControllerSetup s;
+  s.model = paper_cooperative_model();
+  s.reference.task = paper_task();
+  s.reference.elbows = {Elbow::kNegative, Elbow::kPositive};
+  return s;
+}
+
+inline Eigen::VectorXd vec(std::initializer_list<double> v) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
+// Spec §6 gains.
+inline ControllerParams paper_params(ControllerType type) {
+  ControllerParams p;
+  p.type = type;
+  switch (type) {
+    case ControllerType::kObjectSpace:
+      p.kp = vec({20000, 20000, 2000, 0, 0, 0});
+      p.kd = vec({15000, 15000, 1500, 5000, 5000, 1250});
+      break;
+    case ControllerType::kJointSpace:
+      p.kp = Eigen::VectorXd::Constant(6, 25000);
+      p.kd = Eigen::VectorXd::Constant(6, 500);
+      break;
+    case ControllerType::kObjectSpaceTaskSpec:
+      p.kp = vec({360000, 360000, 36000, 0, 0, 0});
+      p.kd = vec({5000, 5000, 500, 2500, 2500, 625});
+      break;
+    default: break;
+  }
+  return p;
+}
+
+inline SimulationSetup paper_setup() {
+  SimulationSetup s;
+  s.plant = paper_plant();
+  s.controller = paper_controller_setup();
+  s.options.duration = 4.0;
+  s.options.output_step = 1e-3;
+  return s;
+}
+
+// q̄(0) of spec §5.
+inline Eigen::VectorXd paper_q0() {
+  constexpr double a = 0.64350110879328438680;  // atan2(3, 4)
+  return vec({kPi / 2 + a, -kPi / 2, -a, kPi / 2 - a, kPi / 2, a});
+}
+
+}  // namespace coop::test
