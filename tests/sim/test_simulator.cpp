@@ -1,0 +1,192 @@
+// Simulator: energy invariants, integrator order, zero-order hold, and failure reporting.
+
+#include "coop/sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include "coop/arm/dynamics.hpp"
+#include "support/compare.hpp"
+#include "support/paper_fixture.hpp"
+
+namespace coop {
+namespace {
+
+// The paper's arms and elastic object (compressed 1 mm at q̄(0)) with chosen friction/gravity.
+SimulationSetup free_plant(double damping, Vector2 gravity) {
+  SimulationSetup s = test::paper_setup();
+  for (ArmModel& arm : s.plant.arms) {
+    for (Link& l : arm.links) l.damping = damping;
+  }
+  s.plant.gravity = gravity;
+  s.controller.model.gravity = gravity;
+  s.options.integrator = IntegratorType::kAdaptive;
+  s.options.tolerance = 1e-11;
+  s.options.duration = 0.5;
+  s.options.output_step = 1e-3;
+  // Start with some speed so that the whole chain moves.
+  s.q0 = test::paper_q0();
+  s.dq0 = test::vec({0.3, -0.2, 0.5, -0.1, 0.4, -0.3});
+  return s;
+}
+
+const ControllerParams kNone{ControllerType::kNone, {}, {}};
+
+TEST(Simulator, EnergyIsConservedWithoutFrictionGravityOrControl) {
+  const SimulationSetup s = free_plant(0.0, Vector2::Zero());
+  const Recording rec = simulate(s, kNone);
+  const std::vector<double> E = rec.column_values("energy");
+  const std::vector<double> fx = rec.column_values("h_r_fx");
+  // The object exchanges energy with the arms: its force swings, the total does not.
+  EXPECT_GT(*std::max_element(fx.begin(), fx.end()) - *std::min_element(fx.begin(), fx.end()),
+            10.0);
+  double drift = 0.0;
+  for (double e : E) drift = std::max(drift, std::abs(e - E.front()));
+  // Tolerance 1e-11 per step over ~1e4 steps; E(0) ≈ 0.5 J.
+  EXPECT_LT(drift, 1e-7 * std::abs(E.front()));
+}
+
+TEST(Simulator, FrictionDissipatesExactlyTheFrictionPower) {
+  const SimulationSetup s = free_plant(1.5, Vector2::Zero());
+  const Recording rec = simulate(s, kNone);
+  const std::vector<double> E = rec.column_values("energy");
+  // dE/dt = −q̇ᵀ D q̇ ≤ 0: non-increasing at every sample.
+  for (std::size_t r = 1; r < E.size(); ++r) ASSERT_LE(E[r], E[r - 1] + 1e-12) << r;
+  // E(T) − E(0) = −∫ q̇ᵀ D q̇ dt (trapezoid on the 1 ms samples).
+  const std::size_t dq0 = rec.column("dq_arm1_1");
+  double dissipated = 0.0;
+  auto power = [&](std::size_t r) {
+    double p = 0.0;
+    for (std::size_t j = 0; j < 6; ++j) p += 1.5 * rec.at(r, dq0 + j) * rec.at(r, dq0 + j);
+    return p;
+  };
+  for (std::size_t r = 1; r < rec.rows(); ++r) {
+    dissipated += 0.5 * (power(r) + power(r - 1)) * (rec.at(r, 0) - rec.at(r - 1, 0));
+  }
+  EXPECT_GT(E.front() - E.back(), 0.05 * E.front());
+  // The trapezoid rule on 1 ms samples of a signal oscillating at ~100 Hz is good to ~1e-3.
+  EXPECT_NEAR(E.front() - E.back(), dissipated, 2e-3 * dissipated);
+}
+
+// One free 3R arm swinging under gravity: smooth, non-stiff, no object.
+SimulationSetup pendulum(IntegratorType integrator, double step, double tol) {
+  SimulationSetup s;
+  ArmModel arm = test::paper_arm(0);
+  for (Link& l : arm.links) l.damping = 0.0;
+  s.plant.arms = {arm};
+  s.plant.object.type = ObjectType::kNone;
+  s.controller.model.arms = {arm};
+  s.controller.model.sticks = {Vector2::Zero()};
+  s.controller.model.finalize();
+  s.options.integrator = integrator;
+  s.options.step = step;
+  s.options.tolerance = tol;
+  s.options.duration = 0.4;
+  s.options.output_step = 0.4;
+  s.q0 = test::vec({0.3, 0.6, -0.4});
+  s.dq0 = test::vec({0.0, 1.0, 0.0});
+  return s;
+}
+
+Eigen::VectorXd final_state(const Recording& rec) {
+  Eigen::VectorXd x(6);
+  for (int j = 0; j < 6; ++j) x[j] = rec.at(rec.rows() - 1, static_cast<std::size_t>(1 + j));
+  return x;
+}
+
+TEST(Simulator, Rk4ConvergesWithFourthOrder) {
+  const Eigen::VectorXd ref =
+      final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-13), kNone));
+  double previous = 0.0;
+  for (double h : {4e-3, 2e-3, 1e-3}) {
+    const double err =
+        (final_state(simulate(pendulum(IntegratorType::kRk4, h, 0), kNone)) - ref).norm();
+    if (previous > 0.0) {
+      // Halving h divides the global error by 2⁴ = 16.
+      EXPECT_GT(previous / err, 13.0) << "h = " << h;
+      EXPECT_LT(previous / err, 19.0) << "h = " << h;
+    }
+    previous = err;
+  }
+}
+
+TEST(Simulator, AdaptiveErrorFollowsTheTolerance) {
+  const Eigen::VectorXd ref =
+      final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-13), kNone));
+  SimulationStats loose_stats, tight_stats;
+  const double loose = (final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-6),
+                                             kNone, &loose_stats)) - ref).norm();
+  const double tight = (final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-9),
+                                             kNone, &tight_stats)) - ref).norm();
+  EXPECT_LT(tight, loose / 30.0);
+  EXPECT_LT(loose, 1e-4);
+  EXPECT_GT(tight_stats.rhs_evaluations, loose_stats.rhs_evaluations);
+  // Dormand–Prince: 6 new evaluations per step (FSAL), plus the first.
+  EXPECT_NEAR(static_cast<double>(tight_stats.rhs_evaluations),
+              6.0 * static_cast<double>(tight_stats.steps + tight_stats.rejected_steps), 10.0);
+}
+
+TEST(Simulator, ZeroOrderHoldHoldsTorqueAndConvergesToContinuousControl) {
+  SimulationSetup s = test::paper_setup();
+  s.options.duration = 0.05;
+  s.options.output_step = 5e-6;
+  s.options.control_period = 2e-5;
+  const ControllerParams p = test::paper_params(ControllerType::kJointSpace);
+  const Recording held = simulate(s, p);
+  const std::size_t tau = held.column("tau_arm1_1");
+  // Rows 4k … 4k+3 lie in the same sample interval [k T, (k+1) T).
+  for (std::size_t r = 0; r + 4 < held.rows(); r += 4) {
+    for (std::size_t j = 1; j < 4; ++j) ASSERT_EQ(held.at(r + j, tau), held.at(r, tau)) << r;
+  }
+  EXPECT_NE(held.at(4, tau), held.at(0, tau));
+  // h_r deviates from continuous control by O(T): halving T halves the deviation.
+  s.options.output_step = 1e-3;
+  auto deviation = [&](double period) {
+    SimulationSetup c = s;
+    c.options.control_period = 0.0;
+    const std::vector<double> cont = simulate(c, p).column_values("h_r_fx");
+    c.options.control_period = period;
+    const std::vector<double> zoh = simulate(c, p).column_values("h_r_fx");
+    double d = 0.0;
+    for (std::size_t r = 0; r < cont.size(); ++r) d = std::max(d, std::abs(cont[r] - zoh[r]));
+    return d;
+  };
+  const double d1 = deviation(2e-5);
+  const double d2 = deviation(1e-5);
+  EXPECT_GT(d1 / d2, 1.6);
+  EXPECT_LT(d1 / d2, 2.5);
+}
+
+TEST(Simulator, DivergenceStopsWithTimeSignalAndPartialRecording) {
+  SimulationSetup s = test::paper_setup();
+  s.options.integrator = IntegratorType::kRk4;
+  s.options.step = 1e-3;  // far above the stability limit of the stiff closed loop
+  try {
+    simulate(s, test::paper_params(ControllerType::kJointSpace));
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("diverged at t = "), std::string::npos) << what;
+    EXPECT_NE(what.find("dq_arm"), std::string::npos) << what;
+    EXPECT_GT(e.time(), 0.0);
+    EXPECT_LT(e.time(), 1.0);
+    ASSERT_GT(e.partial().rows(), 0u);
+    EXPECT_LT(e.partial().rows(), 4001u);
+    // Every recorded sample is finite: the CSV ends at the last good sample.
+    for (double v : e.partial().values) ASSERT_TRUE(std::isfinite(v));
+  }
+}
+
+TEST(Simulator, AdaptiveStepUnderflowIsReportedNotLooped) {
+  SimulationSetup s = test::paper_setup();
+  s.options.tolerance = 1e-14;
+  s.options.min_step = 1e-4;
+  try {
+    simulate(s, test::paper_params(ControllerType::kObjectSpace));
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot meet tolerance"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace coop
