@@ -135,9 +135,12 @@ bool looks_like_integer(const std::string& s) {
 
 std::string_view sign_text(Sign sign) {
   switch (sign) {
-    case Sign::kAny: return "";
-    case Sign::kPositive: return " > 0";
-    case Sign::kNonNegative: return " >= 0";
+    case Sign::kAny:
+      return "";
+    case Sign::kPositive:
+      return " > 0";
+    case Sign::kNonNegative:
+      return " >= 0";
   }
   return "";
 }
@@ -148,8 +151,6 @@ class Reader {
  public:
   Reader(std::string file, std::vector<AppliedOverride> overrides)
       : file_(std::move(file)), overrides_(std::move(overrides)) {}
-
-  const std::string& file() const { return file_; }
 
   [[noreturn]] void fail(const YAML::Mark& mark, const std::string& path,
                          const std::string& message) const {
@@ -216,8 +217,8 @@ class Reader {
     double value = 0.0;
     const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
     if (ec == std::errc::result_out_of_range || !std::isfinite(value)) {
-      fail(field, fmt::format("expected a finite number{}, got {} (out of range)", sign_text(sign),
-                              text));
+      fail(field,
+           fmt::format("expected a finite number{}, got {} (out of range)", sign_text(sign), text));
     }
     if (ec != std::errc() || end != text.data() + text.size()) {
       fail(field, fmt::format("expected {}, got {}", expected, text));
@@ -252,18 +253,22 @@ class Reader {
     if (!field.node.IsSequence()) {
       fail(field, fmt::format("expected a sequence of {}, got {}", what, describe(field.node)));
     }
-    if (field.node.size() != n) fail(field, fmt::format("expected {}, got {}", what, field.node.size()));
+    if (field.node.size() != n) {
+      fail(field, fmt::format("expected {}, got {}", what, field.node.size()));
+    }
     Eigen::VectorXd v(static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) {
       const YAML::Node element = field.node[i];
       const YAML::Mark mark = element.IsNull() ? field.mark : element.Mark();
-      v(static_cast<Eigen::Index>(i)) = number(Field{element, index_path(field.path, i), mark}, sign);
+      v(static_cast<Eigen::Index>(i)) =
+          number(Field{element, index_path(field.path, i), mark}, sign);
     }
     return v;
   }
 
   template <class E>
-  E choice(const Field& field, std::initializer_list<std::pair<std::string_view, E>> options) const {
+  E choice(const Field& field,
+           std::initializer_list<std::pair<std::string_view, E>> options) const {
     std::vector<std::string_view> names;
     for (const auto& option : options) names.push_back(option.first);
     const std::string expected = fmt::format("one of {}", join(names, ", "));
@@ -277,8 +282,11 @@ class Reader {
   /// A name usable in file and CSV column names: [A-Za-z0-9_]+.
   std::string name(const YAML::Mark& mark, const std::string& path, const YAML::Node& node) const {
     static const std::regex pattern("[A-Za-z0-9_]+");
-    constexpr std::string_view expected = "a name of letters, digits and underscores ([A-Za-z0-9_]+)";
-    if (!node.IsScalar()) fail(mark, path, fmt::format("expected {}, got {}", expected, describe(node)));
+    constexpr std::string_view expected =
+        "a name of letters, digits and underscores ([A-Za-z0-9_]+)";
+    if (!node.IsScalar()) {
+      fail(mark, path, fmt::format("expected {}, got {}", expected, describe(node)));
+    }
     const std::string& text = node.Scalar();
     if (!std::regex_match(text, pattern)) {
       fail(mark, path, fmt::format("expected {}, got '{}'", expected, text));
@@ -361,7 +369,8 @@ std::vector<PathSegment> split_path(const std::string& path) {
       if (close == std::string::npos) fail_override(path, "unclosed '[' in the key path");
       const std::string index = path.substr(i + 1, close - i - 1);
       if (!is_index(index)) {
-        fail_override(path, fmt::format("expected a non-negative index inside [], got '{}'", index));
+        fail_override(path,
+                      fmt::format("expected a non-negative index inside [], got '{}'", index));
       }
       if (segments.empty()) fail_override(path, "a key path cannot start with an index");
       segments.push_back({index, true});
@@ -436,8 +445,8 @@ AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
         }
         if (!found) fail_override(path, fmt::format("no arm is named '{}'", seg.text));
       } else {
-        fail_override(path, fmt::format("{} is a sequence: expected an index, got '{}'", here,
-                                        seg.text));
+        fail_override(path,
+                      fmt::format("{} is a sequence: expected an index, got '{}'", here, seg.text));
       }
       canonical = index_path(canonical, index);
       if (last) {
@@ -446,11 +455,18 @@ AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
         next.reset(current[index]);
       }
     } else if (current.IsMap() || current.IsNull()) {
-      if (seg.bracket) fail_override(path, fmt::format("{} is not a sequence: cannot index it", here));
+      if (seg.bracket) {
+        fail_override(path, fmt::format("{} is not a sequence: cannot index it", here));
+      }
       canonical = child_path(canonical, seg.text);
       if (last) {
         current[seg.text] = value;
       } else {
+        // A missing (or null) intermediate key becomes an empty map.
+        const YAML::Node child = current[seg.text];
+        if (!child.IsDefined() || child.IsNull()) {
+          current[seg.text] = YAML::Node(YAML::NodeType::Map);
+        }
         next.reset(current[seg.text]);
       }
     } else {
@@ -517,12 +533,13 @@ ArmEntry read_arm(const Reader& r, const Field& field) {
   return out;
 }
 
-/// Reads `object` into sc.plant.object and sc.model_length; returns the model_length field if given.
+/// Reads `object` into sc.plant.object and sc.model_length; returns the model_length field if
+/// given.
 std::optional<Field> read_object(const Reader& r, const Field& field, Scenario& sc) {
   const MapView m(r, field, {"type", "stiffness", "length", "model_length"});
   ElasticObjectModel& object = sc.plant.object;
-  object.type = r.choice<ObjectType>(m.require("type"),
-                                     {{"elastic", ObjectType::kElastic}, {"none", ObjectType::kNone}});
+  object.type = r.choice<ObjectType>(
+      m.require("type"), {{"elastic", ObjectType::kElastic}, {"none", ObjectType::kNone}});
   // Type none: stiffness and length are optional.
   const bool elastic = object.type == ObjectType::kElastic;
   constexpr std::string_view stiffness_what = "3 values (k_x [N/m], k_y [N/m], k_phi [N m/rad])";
@@ -540,8 +557,9 @@ std::optional<Field> read_object(const Reader& r, const Field& field, Scenario& 
 }
 
 void read_task(const Reader& r, const Field& field, Scenario& sc) {
-  const MapView m(r, field, {"absolute_position", "absolute_orientation", "relative_distance",
-                             "grasp_angles", "inversion", "clik"});
+  const MapView m(r, field,
+                  {"absolute_position", "absolute_orientation", "relative_distance", "grasp_angles",
+                   "inversion", "clik"});
   TaskReference& task = sc.reference.task;
   {
     const MapView p(r, m.require("absolute_position"), {"start", "goal", "duration"});
@@ -570,8 +588,9 @@ void read_task(const Reader& r, const Field& field, Scenario& sc) {
 }
 
 void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim) {
-  const MapView m(r, field, {"duration", "integrator", "step", "tolerance", "min_step",
-                             "output_step", "control_period", "max_joint_speed"});
+  const MapView m(r, field,
+                  {"duration", "integrator", "step", "tolerance", "min_step", "output_step",
+                   "control_period", "max_joint_speed"});
   if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
   if (auto f = m.get("integrator")) {
     sim.integrator = r.choice<IntegratorType>(
@@ -695,7 +714,7 @@ Eigen::VectorXd check_reachable(const Reader& r, const Field& task, const Scenar
 Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
   Scenario sc;
   sc.source = source;
-  const YAML::Mark root_mark = root.IsNull() ? YAML::Mark() : root.Mark();
+  const YAML::Mark root_mark = root.IsNull() ? YAML::Mark::null_mark() : root.Mark();
   const MapView top(r, Field{root, "", root_mark},
                     {"gravity", "arms", "object", "task", "simulation", "runs", "initial"});
 
@@ -717,8 +736,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
     sc.reference.elbows.push_back(arm_entries.back().elbow);
     for (std::size_t j = 0; j < i; ++j) {
       if (sc.plant.arms[j].name == sc.plant.arms[i].name) {
-        r.fail(arm_entries.back().name, fmt::format("duplicate arm name '{}' (also {})", sc.plant.arms[i].name,
-                                 index_path(arms.path, j)));
+        r.fail(arm_entries.back().name,
+               fmt::format("duplicate arm name '{}' (also {})", sc.plant.arms[i].name,
+                           index_path(arms.path, j)));
       }
     }
   }
@@ -736,20 +756,33 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const std::optional<Field> model_length = read_object(r, object, sc);
   const Field task = top.require("task");
   read_task(r, task, sc);
+  // The closed-form inversion is for 3R arms.
+  if (sc.reference.task.inversion == InversionMethod::kClosedForm) {
+    for (std::size_t i = 0; i < sc.plant.arms.size(); ++i) {
+      if (sc.plant.arms[i].nq() != 3) {
+        r.fail(arm_entries[i].links,
+               fmt::format("expected 3 links (task.inversion closed_form is for 3R arms; "
+                           "use clik otherwise), got {}",
+                           sc.plant.arms[i].nq()));
+      }
+    }
+  }
+
   if (auto f = top.get("simulation")) read_simulation(r, *f, sc.simulation);
 
   // runs, in file order
   const Field runs = top.require("runs");
-  const std::vector<Entry> run_entries = r.entries(runs, "a map from run name to {controller, kp, kd}");
+  const std::vector<Entry> run_entries =
+      r.entries(runs, "a map from run name to {controller, kp, kd}");
   if (run_entries.empty()) r.fail(runs, "expected at least one run");
   for (const Entry& e : run_entries) {
     sc.runs.push_back(read_run(r, e, n_arms, nq));
     const ControllerType type = sc.runs.back().controller.type;
     if (uses_object_space(type) && !(sc.model_length > 0.0)) {
-      const std::string message =
-          fmt::format("expected a number > 0: run '{}' (controller {}) needs the modelled object "
-                      "length, got {:g}",
-                      e.key, to_string(type), sc.model_length);
+      const std::string message = fmt::format(
+          "expected a number > 0: run '{}' (controller {}) needs the modelled object "
+          "length, got {:g}",
+          e.key, to_string(type), sc.model_length);
       if (model_length) r.fail(*model_length, message);
       r.fail(object.mark, child_path(object.path, "model_length"), message);
     }
@@ -758,17 +791,6 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   std::vector<ArmInitial> initial;
   const std::optional<Field> initial_field = top.get("initial");
   if (initial_field) initial = read_initial(r, *initial_field, sc.plant.arms);
-
-  // The closed-form inversion is for 3R arms.
-  if (sc.reference.task.inversion == InversionMethod::kClosedForm) {
-    for (std::size_t i = 0; i < sc.plant.arms.size(); ++i) {
-      if (sc.plant.arms[i].nq() != 3) {
-        r.fail(arm_entries[i].links, fmt::format("expected 3 links (task.inversion closed_form is for 3R arms; "
-                                  "use clik otherwise), got {}",
-                                  sc.plant.arms[i].nq()));
-      }
-    }
-  }
 
   // Backstop: the models' own validation.
   for (std::size_t i = 0; i < sc.plant.arms.size(); ++i) {
@@ -856,8 +878,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    const std::string reason = std::filesystem::exists(path, ec) ? "permission denied or unreadable"
-                                                                 : "no such file";
+    const std::string reason =
+        std::filesystem::exists(path, ec) ? "permission denied or unreadable" : "no such file";
     throw ScenarioError(path, 0, 0, "", fmt::format("cannot open the scenario file: {}", reason));
   }
   std::ostringstream text;

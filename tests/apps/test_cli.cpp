@@ -1,0 +1,153 @@
+// End-to-end tests of the `coop` executable: outputs, CSV header, exit codes, atomic files.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(COOP_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pipe != nullptr ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::string kPaper = std::string(COOP_SOURCE_DIR) + "/scenarios/paper.yaml";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("coop_cli_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string first_line(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+std::size_t count_lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+TEST(Cli, RunWritesCsvWithTheDocumentedHeaderAndASummary) {
+  const fs::path out = fresh_dir("run");
+  const Result r = run("run " + kPaper + " --run joint_space --run object_space --out " +
+                       out.string() + " --set simulation.duration=0.1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string header =
+      "t,q_arm1_1,q_arm1_2,q_arm1_3,q_arm2_1,q_arm2_2,q_arm2_3,"
+      "dq_arm1_1,dq_arm1_2,dq_arm1_3,dq_arm2_1,dq_arm2_2,dq_arm2_3,"
+      "tau_arm1_1,tau_arm1_2,tau_arm1_3,tau_arm2_1,tau_arm2_2,tau_arm2_3,"
+      "p_a_x,p_a_y,phi_a,p_r,phi_r1,phi_r2,p_a_ref_x,p_a_ref_y,"
+      "h_r_fx,h_r_fy,h_r_m,h_a_fx,h_a_fy,h_a_m,energy";
+  EXPECT_EQ(first_line(out / "joint_space.csv"), header);
+  EXPECT_EQ(count_lines(out / "joint_space.csv"), 1u + 101u);  // header + t = 0 … 0.1 s by 1 ms
+  EXPECT_TRUE(fs::exists(out / "object_space.csv"));
+  EXPECT_FALSE(fs::exists(out / "object_space_task_spec.csv"));  // not selected
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j["runs"].contains("joint_space"));
+  const auto& js = j["runs"]["joint_space"];
+  EXPECT_EQ(js["controller"], "joint_space");
+  EXPECT_NEAR(js["h_r_initial"][0].get<double>(), -100.0, 1e-6);
+  EXPECT_GT(js["steps"].get<long>(), 0);
+  EXPECT_GT(js["rhs_evaluations"].get<long>(), js["steps"].get<long>());
+  EXPECT_GT(js["wall_time"].get<double>(), 0.0);
+  EXPECT_EQ(js["rows"].get<long>(), 101);
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST(Cli, SetChangesThePlant) {
+  const fs::path out = fresh_dir("set");
+  const Result r = run("run " + kPaper + " --run joint_space --out " + out.string() +
+                       " --set simulation.duration=0.01 --set object.length=0.202");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  // 2 mm of compression: −200 N.
+  EXPECT_NEAR(j["runs"]["joint_space"]["h_r_initial"][0].get<double>(), -200.0, 1e-6);
+}
+
+TEST(Cli, ValidateAcceptsThePaperScenario) {
+  const Result r = run("validate " + kPaper);
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST(Cli, BadInputExitsWithTwoAndNamesFileLineAndKey) {
+  const fs::path dir = fresh_dir("bad");
+  fs::create_directories(dir);
+  const fs::path bad = dir / "bad.yaml";
+  {
+    std::ifstream in(kPaper);
+    std::ofstream out(bad);
+    out << in.rdbuf() << "bogus_key: 1\n";
+  }
+  const Result r = run("validate " + bad.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(bad.string() + ":"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bogus_key"), std::string::npos) << r.out;
+
+  const Result missing = run("run " + (dir / "nope.yaml").string() + " --out " + dir.string());
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+
+  const Result unknown_run = run("run " + kPaper + " --run nope --out " + dir.string());
+  EXPECT_EQ(unknown_run.code, 2) << unknown_run.out;
+  EXPECT_NE(unknown_run.out.find("nope"), std::string::npos);
+
+  const Result bad_set = run("validate " + kPaper + " --set arms.0.links.1.mass=-3");
+  EXPECT_EQ(bad_set.code, 2) << bad_set.out;
+  EXPECT_NE(bad_set.out.find("mass"), std::string::npos) << bad_set.out;
+}
+
+TEST(Cli, UsageErrorsExitWithTwoHelpAndVersionWithZero) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("run").code, 2);
+  const Result help = run("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("validate"), std::string::npos);
+  const Result version = run("--version");
+  EXPECT_EQ(version.code, 0);
+  EXPECT_NE(version.out.find("coop 0."), std::string::npos) << version.out;
+}
+
+TEST(Cli, SimulationFailureExitsWithThreeAndKeepsAPartialCsv) {
+  const fs::path out = fresh_dir("diverge");
+  const Result r = run("run " + kPaper + " --run joint_space --out " + out.string() +
+                       " --set simulation.integrator=rk4 --set simulation.step=0.001");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("diverged at t ="), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out / "joint_space.csv"));
+  EXPECT_TRUE(fs::exists(out / "joint_space.partial.csv"));
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["failed"].contains("joint_space"));
+}
+
+}  // namespace
