@@ -78,7 +78,7 @@ class Simulator {
   Status controller_status_ = Status::kOk;
 };
 
-/// Recorded signals, one row per output step from t = 0; columns as in docs/scenario.md.
+/// Recorded signals, one row per output step from t = 0; columns as in docs/output.md.
 struct Recording {
   std::vector<std::string> columns;
   std::vector<double> values;  ///< row-major, rows() × columns.size()
