@@ -21,3 +21,9 @@ foreach(src IN LISTS coop_test_sources)
   string(REGEX REPLACE "^test_" "" name ${stem})
   coop_add_test(${area} ${name})
 endforeach()
+
+# find_package(coop) from an installed tree, used by a downstream project.
+add_test(NAME Install.DownstreamProjectFindsCoop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.DownstreamProjectFindsCoop PROPERTIES TIMEOUT 300)
