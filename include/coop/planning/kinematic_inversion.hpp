@@ -83,7 +83,9 @@ struct JointReferenceData {
 /// Writes data.q_bar, data.dq_bar for time t.
 /// Closed form: per arm, tip pose from tip_poses_from_task() then inverse_kinematics_3r(), and
 /// q̄̇_i = J_i⁻¹ ẋ̄_i (spec §5: exact derivative). CLIK: clik_solve() warm-started from the last
-/// solution (seeded by the closed form where the arms are 3R), q̄̇ = J⁺ ẋ̄.
+/// solution (seeded by the closed form where the arms are 3R, else by q = 0), q̄̇ = J⁺ ẋ̄.
+/// CLIK measures angle errors wrapped to (−π, π], so for non-3R arms q̄ may differ from the
+/// unwrapped angle convention of spec §1 by a multiple of 2π in the hand angles (the same pose).
 /// @note Real-time safe.
 Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t);
