@@ -102,6 +102,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
   nlohmann::ordered_json j;
   j["coop_version"] = COOP_VERSION;
   j["scenario"] = scenario;
+  j["scenario_file"] = "scenario.yaml";
   j["units"] = {{"h_r", "[N, N, N m], tension positive"},
                 {"tracking", "m"},
                 {"wall_time", "s"}};

@@ -863,7 +863,18 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   for (const std::string& text : overrides) applied.push_back(apply_override(root, text));
   const Reader reader(source, std::move(applied));
   try {
-    return read_scenario(reader, root, source);
+    Scenario sc = read_scenario(reader, root, source);
+    if (overrides.empty()) {
+      sc.text = yaml_text;
+    } else {
+      // The effective scenario: the overridden tree, re-emitted (comments are lost).
+      std::string header = fmt::format("# {} with", source);
+      for (const std::string& o : overrides) header += fmt::format(" --set {}", o);
+      YAML::Emitter emitter;
+      emitter << root;
+      sc.text = header + "\n" + emitter.c_str() + "\n";
+    }
+    return sc;
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     const int column = e.mark.is_null() ? 0 : e.mark.column + 1;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -700,6 +702,32 @@ TEST(ScenarioOverride, ErrorsInOverriddenValuesNameTheKey) {
   const std::string text = replace(kBase, "mass: 10,", "mass: 0,");
   expect_error(error_of(text, {"simulation.step=1e-4"}), locate(text, "0, inertia: 0.080"),
                "arms[0].links[1].mass", "expected a number > 0, got 0");
+}
+
+}  // namespace
+}  // namespace coop
+
+namespace coop {
+namespace {
+
+TEST(ScenarioText, EffectiveYamlReloadsToTheSameScenario) {
+  const std::string paper = std::string(COOP_SOURCE_DIR) + "/scenarios/paper.yaml";
+  const Scenario plain = load_scenario(paper);
+  std::ifstream in(paper);
+  std::stringstream file_text;
+  file_text << in.rdbuf();
+  EXPECT_EQ(plain.text, file_text.str());  // no override: the file, comments and all
+
+  const Scenario overridden =
+      load_scenario(paper, {"object.length=0.203", "runs.joint_space.kp=[1, 2, 3, 4, 5, 6]"});
+  EXPECT_EQ(overridden.text.rfind("# ", 0), 0u);
+  const Scenario again = parse_scenario(overridden.text, "again");
+  EXPECT_DOUBLE_EQ(again.plant.object.length, 0.203);
+  ASSERT_EQ(again.runs.size(), 3u);
+  EXPECT_EQ(again.runs[1].name, "joint_space");
+  EXPECT_DOUBLE_EQ(again.runs[1].controller.kp[5], 6.0);
+  EXPECT_DOUBLE_EQ(again.model_length, plain.model_length);
+  EXPECT_EQ(again.plant.arms[1].links[2].inertia, plain.plant.arms[1].links[2].inertia);
 }
 
 }  // namespace

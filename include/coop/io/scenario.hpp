@@ -47,6 +47,9 @@ struct InitialState {
 
 struct Scenario {
   std::string source;             ///< file the scenario came from
+  /// The effective scenario as YAML: the file's text, or, after `--set` overrides, the
+  /// overridden tree re-emitted (loading it again gives the same Scenario).
+  std::string text;
   PlantModel plant;               ///< arms, actual object, gravity
   double model_length = 0.0;      ///< L the controllers assume [m]
   JointReferenceModel reference;  ///< task reference, elbows (one per arm), CLIK options
