@@ -12,6 +12,7 @@ endif()
 
 option(BUILD_TESTING "Build the tests" ON)
 option(COOP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(COOP_BUILD_PYTHON "Build the Python bindings (pybind11, numpy)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -74,6 +75,10 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/coopConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/coopConfig.cmake ${PROJECT_BINARY_DIR}/coopConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coop)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coop/scenarios)
+
+if(COOP_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
 
 if(BUILD_TESTING)
   enable_testing()

@@ -27,3 +27,12 @@ add_test(NAME Install.DownstreamProjectFindsCoop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.DownstreamProjectFindsCoop PROPERTIES TIMEOUT 300)
+
+# Python bindings, figures and report (pytest with Debian's interpreter).
+if(COOP_BUILD_PYTHON)
+  add_test(NAME Python.pytest
+           COMMAND ${COOP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/bindings/python/tests)
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${COOP_PYTHON_DIR};COOP_BUILD_DIR=${PROJECT_BINARY_DIR};MPLBACKEND=Agg")
+endif()
