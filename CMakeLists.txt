@@ -78,6 +78,12 @@ install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coop/scenarios
 
 if(COOP_BUILD_PYTHON)
   add_subdirectory(bindings/python)
+  # `coop plot` runs `python3 -m coop.plot` from the build tree, else from the installed package.
+  target_compile_definitions(coop_cli PRIVATE
+    COOP_PYTHON_EXECUTABLE="${COOP_PYTHON_EXECUTABLE}"
+    COOP_PYTHON_BUILD_DIR="${COOP_PYTHON_DIR}"
+    COOP_PYTHON_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${COOP_PYTHON_INSTALL_DIR}")
+  add_dependencies(coop_cli coop_python)
 endif()
 
 if(BUILD_TESTING)

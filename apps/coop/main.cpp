@@ -4,6 +4,10 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -68,7 +72,6 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
                 std::string out_dir, const std::vector<std::string>& overrides) {
   const coop::Scenario sc = coop::load_scenario(file, overrides);
   const std::vector<const coop::RunSpec*> runs = select_runs(sc, run_names);
-  if (out_dir.empty()) out_dir = "results/" + std::filesystem::path(file).stem().string();
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec || !std::filesystem::is_directory(out_dir)) {
@@ -105,6 +108,45 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   return code;
 }
 
+// Runs `python3 -m coop.plot DIR` (figures, animation, report.html) and returns its exit code.
+int plot_command(const std::string& dir, bool animation) {
+#ifdef COOP_PYTHON_EXECUTABLE
+  if (!std::filesystem::is_directory(dir)) {
+    throw BadInput(fmt::format("{}: no such results folder", dir));
+  }
+  std::string package_dir;
+  if (const char* env = std::getenv("COOP_PYTHONPATH")) {
+    package_dir = env;
+  } else if (std::filesystem::exists(std::string(COOP_PYTHON_BUILD_DIR) + "/coop/__init__.py")) {
+    package_dir = COOP_PYTHON_BUILD_DIR;
+  } else {
+    package_dir = COOP_PYTHON_INSTALL_DIR;
+  }
+  const char* old = std::getenv("PYTHONPATH");
+  const std::string path = old != nullptr && *old != '\0' ? package_dir + ":" + old : package_dir;
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  ::setenv("MPLBACKEND", "Agg", 0);
+  std::vector<std::string> args = {COOP_PYTHON_EXECUTABLE, "-m", "coop.plot", dir};
+  if (!animation) args.emplace_back("--no-animation");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, COOP_PYTHON_EXECUTABLE, nullptr, nullptr, argv.data(), environ) != 0) {
+    throw std::runtime_error(fmt::format("cannot start {}", COOP_PYTHON_EXECUTABLE));
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) {
+    throw std::runtime_error("the plotting process did not finish");
+  }
+  return WEXITSTATUS(status);
+#else
+  (void)dir;
+  (void)animation;
+  throw std::runtime_error("this coop was built without Python (COOP_BUILD_PYTHON=OFF): no plots");
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -122,6 +164,16 @@ int main(int argc, char** argv) {
   run->add_option("--run", run_names, "run to simulate (repeatable; default: all)");
   run->add_option("--out", out_dir, "output folder (default: results/<scenario name>)");
   run->add_option("--set", overrides, "override a value: key.path=value (repeatable)");
+  bool plot = false;
+  bool no_animation = false;
+  run->add_flag("--plot", plot, "also write figures, animation and report.html (coop plot)");
+  run->add_flag("--no-animation", no_animation, "with --plot: skip the GIF/MP4");
+
+  CLI::App* plot_cmd =
+      app.add_subcommand("plot", "figures, animation and report.html for existing results");
+  std::string results_dir;
+  plot_cmd->add_option("dir", results_dir, "results folder written by coop run")->required();
+  plot_cmd->add_flag("--no-animation", no_animation, "skip the GIF/MP4");
 
   CLI::App* validate = app.add_subcommand("validate", "check a scenario file without running it");
   validate->add_option("scenario", file, "scenario file (YAML)")->required();
@@ -140,7 +192,17 @@ int main(int argc, char** argv) {
       fmt::print("{}: ok ({} arms, {} runs)\n", file, sc.plant.arms.size(), sc.runs.size());
       return kExitOk;
     }
-    return run_command(file, run_names, out_dir, overrides);
+    if (*plot_cmd) {
+      const int code = plot_command(results_dir, !no_animation);
+      return code == 0 ? kExitOk : (code == 2 ? kExitBadInput : kExitOther);
+    }
+    if (out_dir.empty()) out_dir = "results/" + std::filesystem::path(file).stem().string();
+    const int code = run_command(file, run_names, out_dir, overrides);
+    if (plot) {
+      const int plot_code = plot_command(out_dir, !no_animation);
+      if (plot_code != 0 && code == kExitOk) return plot_code == 2 ? kExitBadInput : kExitOther;
+    }
+    return code;
   } catch (const coop::ScenarioError& e) {
     fmt::print(stderr, "coop: {}\n", e.what());
     return kExitBadInput;
