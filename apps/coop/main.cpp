@@ -4,9 +4,11 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +25,21 @@ constexpr int kExitOk = 0;
 constexpr int kExitOther = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitSimulation = 3;
+constexpr int kExitInterrupted = 130;
+
+// Set by SIGINT/SIGTERM; simulate() polls it at every output step.
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 struct BadInput : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -83,14 +100,25 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   std::vector<coop::RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;
+  std::string interrupted;
+  install_signal_handlers();
   for (const coop::RunSpec* run : runs) {
     coop::SimulationStats stats;
+    if (g_stop.load()) {
+      interrupted = run->name;
+      break;
+    }
     try {
-      const coop::Recording rec = coop::simulate(setup, run->controller, &stats);
+      const coop::Recording rec = coop::simulate(setup, run->controller, &stats, &g_stop);
       coop::write_file_atomically(dir / (run->name + ".csv"), coop::to_csv(rec));
       summaries.push_back(
           coop::summarize(run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
       print_summary_line(summaries.back());
+    } catch (const coop::SimulationInterrupted& e) {
+      // The run in progress leaves no file.
+      fmt::print(stderr, "coop: run '{}' {}; stopping\n", run->name, e.what());
+      interrupted = run->name;
+      break;
     } catch (const coop::SimulationError& e) {
       // Keep what was recorded under a name that says it is partial.
       coop::write_file_atomically(dir / (run->name + ".partial.csv"), coop::to_csv(e.partial()));
@@ -103,7 +131,8 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   }
   coop::write_file_atomically(dir / "scenario.yaml", sc.text);
   coop::write_file_atomically(dir / "summary.json",
-                              coop::to_summary_json(sc.source, summaries, failures));
+                              coop::to_summary_json(sc.source, summaries, failures, interrupted));
+  if (!interrupted.empty() || g_stop.load()) return kExitInterrupted;
   fmt::print("wrote {} run(s) and summary.json to {}\n", summaries.size(), dir.string());
   return code;
 }

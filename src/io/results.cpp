@@ -24,6 +24,7 @@ RunSummary summarize(const std::string& name, const std::string& controller,
   s.controller = controller;
   s.stats = stats;
   s.rows = recording.rows();
+  s.min_task_singular_value = recording.min_task_singular_value;
   if (s.rows == 0) return s;
   const std::size_t fx = recording.column("h_r_fx");
   const std::size_t pax = recording.column("p_a_x");
@@ -98,7 +99,8 @@ nlohmann::ordered_json vec(const Vector3& v) { return nlohmann::ordered_json::ar
 }  // namespace
 
 std::string to_summary_json(const std::string& scenario, const std::vector<RunSummary>& runs,
-                            const std::vector<std::pair<std::string, std::string>>& failures) {
+                            const std::vector<std::pair<std::string, std::string>>& failures,
+                            const std::string& interrupted) {
   nlohmann::ordered_json j;
   j["coop_version"] = COOP_VERSION;
   j["scenario"] = scenario;
@@ -116,6 +118,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
         {"h_r_final_force_norm", s.h_r_final.head<2>().norm()},
         {"tracking_error_rms", s.tracking_rms},
         {"tracking_error_max", s.tracking_max},
+        {"min_task_singular_value", s.min_task_singular_value},
         {"steps", s.stats.steps},
         {"rejected_steps", s.stats.rejected_steps},
         {"rhs_evaluations", s.stats.rhs_evaluations},
@@ -127,6 +130,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
   nlohmann::ordered_json jf = nlohmann::ordered_json::object();
   for (const auto& [name, message] : failures) jf[name] = message;
   if (!failures.empty()) j["failed"] = jf;
+  if (!interrupted.empty()) j["interrupted"] = interrupted;
   return j.dump(2) + "\n";
 }
 

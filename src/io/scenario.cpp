@@ -590,7 +590,7 @@ void read_task(const Reader& r, const Field& field, Scenario& sc) {
 void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim) {
   const MapView m(r, field,
                   {"duration", "integrator", "step", "tolerance", "min_step", "output_step",
-                   "control_period", "max_joint_speed"});
+                   "control_period", "max_joint_speed", "max_force"});
   if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
   if (auto f = m.get("integrator")) {
     sim.integrator = r.choice<IntegratorType>(
@@ -613,6 +613,7 @@ void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim
   }
   if (auto f = m.get("control_period")) sim.control_period = r.number(*f, Sign::kNonNegative);
   if (auto f = m.get("max_joint_speed")) sim.max_joint_speed = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("max_force")) sim.max_force = r.number(*f, Sign::kPositive);
 }
 
 bool uses_object_space(ControllerType type) {

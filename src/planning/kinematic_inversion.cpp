@@ -35,20 +35,41 @@ Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow 
   return Status::kOk;
 }
 
+namespace {
+
+// Damped least squares with damping that switches on near singularities [Chiaverini 1997]:
+//   q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ,  λ² = (1 − (σ_min/ε)²) λ_max² if σ_min < ε, else 0.
+// Returns kOk (undamped, exact), kDamped, or kSingular (not finite).
+template <int Rows, typename Jacobian, typename Out>
+Status damped_inverse(const Jacobian& J, const Eigen::Matrix<double, Rows, 1>& dx,
+                      const VelocityInversionOptions& opt, Out&& dq, double* sigma_min) {
+  using Square = Eigen::Matrix<double, Rows, Rows>;
+  Square A = J * J.transpose();
+  const Eigen::SelfAdjointEigenSolver<Square> eig(A, Eigen::EigenvaluesOnly);
+  const double sigma = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
+  if (sigma_min != nullptr) *sigma_min = sigma;
+  Status status = Status::kOk;
+  if (sigma < opt.singular_threshold) {
+    const double r = sigma / opt.singular_threshold;
+    A.diagonal().array() += (1.0 - r * r) * opt.max_damping * opt.max_damping;
+    status = Status::kDamped;
+  }
+  const Eigen::LDLT<Square> ldlt(A);
+  dq.noalias() = J.transpose() * ldlt.solve(dx);
+  if (ldlt.info() != Eigen::Success || !dq.allFinite()) return Status::kSingular;
+  return status;
+}
+
+}  // namespace
+
 Status inverse_velocity(const ArmModel& model, ArmData& data,
                         const Eigen::Ref<const Eigen::VectorXd>& q, const Vector3& dx,
-                        JointVector& dq) {
+                        JointVector& dq, const VelocityInversionOptions& options,
+                        double* sigma_min) {
   forward_kinematics(model, data, q);
   const PlanarJacobian& J = compute_jacobian(model, data);
-  // q̇ = Jᵀ (J Jᵀ)⁻¹ ẋ  (= J⁻¹ ẋ for a square J)
-  const Matrix3 JJt = J * J.transpose();
-  const Eigen::LDLT<Matrix3> ldlt(JJt);
-  const double scale = JJt.diagonal().maxCoeff();
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * scale)) {
-    return Status::kSingular;
-  }
-  dq.noalias() = J.transpose() * ldlt.solve(dx);
-  return Status::kOk;
+  dq.resize(model.nq());
+  return damped_inverse<3>(J, dx, options, dq, sigma_min);
 }
 
 ClikData::ClikData(const CooperativeModel& model) {
@@ -130,18 +151,12 @@ ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskV
 
 Status clik_velocity(const CooperativeModel& model, ClikData& data,
                      const Eigen::Ref<const Eigen::VectorXd>& q, const TaskVector& dx_ref,
-                     Eigen::Ref<Eigen::VectorXd> dq) {
+                     Eigen::Ref<Eigen::VectorXd> dq, const VelocityInversionOptions& options,
+                     double* sigma_min) {
   if (model.n_arms() != 2) return Status::kSingular;
   task_kinematics(model, data, q);
-  // q̇ = Jᵀ (J Jᵀ)⁻¹ ẋ̄
-  const Matrix6 A = data.J * data.J.transpose();
-  const Eigen::LDLT<Matrix6> ldlt(A);
-  const double scale = A.diagonal().maxCoeff();
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * scale)) {
-    return Status::kSingular;
-  }
-  dq.noalias() = data.J.transpose() * ldlt.solve(dx_ref);
-  return Status::kOk;
+  // q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ̄, undamped away from singularities
+  return damped_inverse<6>(data.J, dx_ref, options, dq, sigma_min);
 }
 
 JointReferenceData::JointReferenceData(const CooperativeModel& model)
@@ -156,6 +171,7 @@ namespace {
 Status closed_form_reference(const CooperativeModel& model, const JointReferenceModel& ref,
                              JointReferenceData& data, const TaskVector& x, const TaskVector& dx,
                              const StackedJointVector* q_near) {
+  Status status = Status::kOk;
   Vector3 x_tip[2];
   Vector3 dx_tip[2];
   tip_poses_from_task(x, dx, x_tip[0], dx_tip[0], x_tip[1], dx_tip[1]);
@@ -170,13 +186,17 @@ Status closed_form_reference(const CooperativeModel& model, const JointReference
                                      q_near != nullptr ? &near_i : nullptr);
     if (!ok(s)) return s;
     JointVector dq_i(arm.nq());
-    s = inverse_velocity(arm, data.clik.arms[iu], q_i, dx_tip[i], dq_i);
-    if (!ok(s)) return s;
+    double sigma = 0.0;
+    const Status sv = inverse_velocity(arm, data.clik.arms[iu], q_i, dx_tip[i], dq_i,
+                                       ref.velocity, &sigma);
+    if (!ok(sv)) return sv;
+    if (sv == Status::kDamped) status = Status::kDamped;
+    data.min_singular_value = std::min(data.min_singular_value, sigma);
     data.q_bar.segment(offset, arm.nq()) = q_i;
     data.dq_bar.segment(offset, arm.nq()) = dq_i;
     offset += arm.nq();
   }
-  return Status::kOk;
+  return status;
 }
 
 }  // namespace
@@ -203,7 +223,11 @@ Status compute_joint_reference(const CooperativeModel& model, const JointReferen
   if (!ok(data.last.status)) return data.last.status;
   data.q_warm = data.q_bar;
   data.warm = true;
-  return clik_velocity(model, data.clik, data.q_bar, dx, data.dq_bar);
+  double sigma = 0.0;
+  const Status s = clik_velocity(model, data.clik, data.q_bar, dx, data.dq_bar, ref.velocity,
+                                 &sigma);
+  data.min_singular_value = std::min(data.min_singular_value, sigma);
+  return s;
 }
 
 }  // namespace coop

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+
+#include "coop/arm/kinematics.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "coop/object/elastic_object.hpp"
 
@@ -113,6 +116,13 @@ StepStatus Simulator::check_state() noexcept {
   if (!ok(impl_->controller_status)) {
     controller_status_ = impl_->controller_status;
     return StepStatus::kControllerFailed;
+  }
+  plant_kinematics(plant_, impl_->data, x_);
+  contact_force_ = std::max(impl_->data.wrenches.h_1.head<2>().norm(),
+                            impl_->data.wrenches.h_2.head<2>().norm());
+  if (!(contact_force_ <= options_.max_force)) {
+    failed_index_ = kForceIndex;
+    return StepStatus::kDiverged;
   }
   return StepStatus::kOk;
 }
@@ -260,6 +270,17 @@ class Recorder {
     const Vector3& x_1 = data_.x_tip[0];
     const Vector3& x_2 = data_.x_tip[plant.n_arms() > 1 ? 1 : 0];
     const TaskVector task = task_variables(x_1, x_2);
+    if (plant.n_arms() == 2) {
+      compute_jacobian(plant.arms[0], data_.arms[0]);
+      compute_jacobian(plant.arms[1], data_.arms[1]);
+      task_jacobian(x_1, x_2, data_.arms[0].J, data_.arms[1].J, J_task_);
+      const Eigen::Matrix<double, 6, 6> JJt = J_task_ * J_task_.transpose();
+      const double lambda_min =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(JJt, Eigen::EigenvaluesOnly)
+              .eigenvalues()[0];
+      rec_.min_task_singular_value =
+          std::min(rec_.min_task_singular_value, std::sqrt(std::max(0.0, lambda_min)));
+    }
     rec_.values.insert(rec_.values.end(), task.data(), task.data() + 6);
     TaskVector x_ref;
     TaskVector dx_ref;
@@ -282,6 +303,7 @@ class Recorder {
   const SimulationSetup& setup_;
   Recording& rec_;
   PlantData data_;
+  TaskJacobian J_task_;
 };
 
 std::string describe_failure(const Simulator& sim, const Recording& rec, StepStatus status,
@@ -289,6 +311,12 @@ std::string describe_failure(const Simulator& sim, const Recording& rec, StepSta
   switch (status) {
     case StepStatus::kDiverged: {
       const int i = sim.failed_index();
+      if (i == Simulator::kForceIndex) {
+        return fmt::format(
+            "simulation diverged at t = {:.6g} s: contact force |f| = {:.6g} N exceeds "
+            "max_force = {} N",
+            sim.time(), sim.contact_force(), options.max_force);
+      }
       // Columns 1 … 2nq of the recording are q then dq, as x.
       const std::string signal =
           i >= 0 && static_cast<std::size_t>(i + 1) < rec.columns.size()
@@ -317,7 +345,7 @@ std::string describe_failure(const Simulator& sim, const Recording& rec, StepSta
 }  // namespace
 
 Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
-                   SimulationStats* stats) {
+                   SimulationStats* stats, const std::atomic<bool>* stop) {
   const SimulationOptions& opt = setup.options;
   std::unique_ptr<Controller> controller = make_configured_controller(setup.controller, params);
   Simulator sim(setup.plant, *controller, opt);
@@ -331,6 +359,11 @@ Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
   for (long k = 1; k <= n_out; ++k) {
     // Output instants t_k = k Δt_out (no accumulated round-off); the last one is the horizon.
     const double t_k = k == n_out ? opt.duration : static_cast<double>(k) * opt.output_step;
+    if (stop != nullptr && stop->load()) {
+      if (stats != nullptr) *stats = sim.stats();
+      throw SimulationInterrupted(fmt::format("interrupted at t = {:.6g} s", sim.time()),
+                                  sim.time(), std::move(rec), sim.stats());
+    }
     const StepStatus status = sim.advance_to(t_k);
     if (status != StepStatus::kOk) {
       if (stats != nullptr) *stats = sim.stats();

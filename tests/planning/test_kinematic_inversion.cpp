@@ -177,12 +177,24 @@ TEST(KinematicInversion, InverseVelocitySolvesTipTwistAndDetectsSingularity) {
       }
     }
   }
-  // Stretched 3R arm (q = 0): J has rank 2, J Jᵀ is singular.
+  // Stretched 3R arm (q = 0): J has rank 2, J Jᵀ is singular. Damped least squares keeps q̇
+  // bounded: ‖Jᵀ(J Jᵀ + λ²I)⁻¹‖ ≤ 1/(2λ) with λ = λ_max at σ_min = 0.
   const ArmModel a1 = paper_arm(0);
   ArmData d(a1);
   JointVector dq;
-  EXPECT_EQ(inverse_velocity(a1, d, Eigen::VectorXd::Zero(3), Vector3(0.1, 0.0, 0.0), dq),
-            Status::kSingular);
+  double sigma = -1.0;
+  const VelocityInversionOptions opt;
+  const Vector3 dx(0.1, 0.0, 0.0);  // along the stretched arm: not achievable
+  EXPECT_EQ(inverse_velocity(a1, d, Eigen::VectorXd::Zero(3), dx, dq, opt, &sigma),
+            Status::kDamped);
+  EXPECT_NEAR(sigma, 0.0, 1e-7);
+  ASSERT_TRUE(dq.allFinite());
+  EXPECT_LE(dq.norm(), dx.norm() / (2.0 * opt.max_damping) + 1e-12);
+  // An achievable twist at the singularity (rotation about the base) is still realised.
+  const Vector3 dx_ok(0.0, 0.9, 1.0);  // q̇ = (1, 0, 0)
+  EXPECT_EQ(inverse_velocity(a1, d, Eigen::VectorXd::Zero(3), dx_ok, dq, opt), Status::kDamped);
+  forward_kinematics(a1, d, Eigen::VectorXd::Zero(3));
+  EXPECT_MATRIX_NEAR(Eigen::VectorXd(compute_jacobian(a1, d) * dq), dx_ok, 1e-3);
 }
 
 TEST(KinematicInversion, ClosedFormReproducesTipPosesAlongThePath) {

@@ -21,6 +21,7 @@ struct RunSummary {
   Vector3 h_r_peak = Vector3::Zero();     ///< max_t |h_r| per component
   double tracking_rms = 0.0;              ///< RMS over the output samples of |p̄_a − p_a| [m]
   double tracking_max = 0.0;              ///< max of |p̄_a − p_a| [m]
+  double min_task_singular_value = 0.0;   ///< Recording::min_task_singular_value
   SimulationStats stats;
   std::size_t rows = 0;
 };
@@ -37,8 +38,10 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 std::string to_csv(const Recording& recording);
 
 /// summary.json: {"coop_version", "scenario", "runs": {name: {...}}}.
-/// `failures` maps the names of runs that stopped early to their error message.
+/// `failures` maps the names of runs that stopped early to their error message; `interrupted`
+/// names the run stopped by a signal (empty if none).
 std::string to_summary_json(const std::string& scenario, const std::vector<RunSummary>& runs,
-                            const std::vector<std::pair<std::string, std::string>>& failures = {});
+                            const std::vector<std::pair<std::string, std::string>>& failures = {},
+                            const std::string& interrupted = "");
 
 }  // namespace coop

@@ -4,6 +4,8 @@
 /// inverse kinematics (CLIK) on the two-arm cooperative task variables of Eqs. (10)–(14) for any
 /// number of joints.
 
+#include <limits>
+
 #include "coop/core/status.hpp"
 #include "coop/cooperative/cooperative_model.hpp"
 #include "coop/cooperative/task_space.hpp"
@@ -21,12 +23,23 @@ namespace coop {
 Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow elbow,
                              JointVector& q, const JointVector* q_near = nullptr);
 
-/// Joint velocity for a tip twist, q̇ = J(q)⁻¹ ẋ (square J), or the minimum-norm
-/// q̇ = Jᵀ(J Jᵀ)⁻¹ ẋ (redundant arm). @return kSingular if J Jᵀ is singular.
+/// Damping of the velocity inversion near singularities.
+struct VelocityInversionOptions {
+  double singular_threshold = 1e-3;  ///< ε: damping acts when σ_min(J) < ε
+  double max_damping = 1e-2;         ///< λ_max, reached at σ_min = 0
+};
+
+/// Joint velocity for a tip twist by damped least squares with variable damping
+///   q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ,   λ² = (1 − (σ_min/ε)²) λ_max² if σ_min < ε, else 0,
+/// so that q̇ = J⁻¹ ẋ exactly (square J) or the minimum-norm solution (redundant arm) away from
+/// singularities, and stays bounded near them.
+/// @param[out] sigma_min if not null, σ_min(J)
+/// @return kOk, kDamped (near a singularity), kSingular (no finite solution).
 /// @note Real-time safe.
 Status inverse_velocity(const ArmModel& model, ArmData& data,
                         const Eigen::Ref<const Eigen::VectorXd>& q, const Vector3& dx,
-                        JointVector& dq);
+                        JointVector& dq, const VelocityInversionOptions& options = {},
+                        double* sigma_min = nullptr);
 
 struct ClikOptions {
   int max_iterations = 200;
@@ -59,16 +72,18 @@ struct ClikData {
 ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskVector& x_ref,
                       Eigen::Ref<Eigen::VectorXd> q, const ClikOptions& options = {});
 
-/// Task-space velocity inversion q̇ = J⁺ ẋ̄ at q (minimum norm, undamped).
+/// Task-space velocity inversion q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ̄ at q, damped as inverse_velocity().
 Status clik_velocity(const CooperativeModel& model, ClikData& data,
                      const Eigen::Ref<const Eigen::VectorXd>& q, const TaskVector& dx_ref,
-                     Eigen::Ref<Eigen::VectorXd> dq);
+                     Eigen::Ref<Eigen::VectorXd> dq, const VelocityInversionOptions& options = {},
+                     double* sigma_min = nullptr);
 
 /// Joint references q̄(t), q̄̇(t) for a task reference (the k⁻¹ block of Fig. 2).
 struct JointReferenceModel {
   TaskReference task;
   std::vector<Elbow> elbows;  ///< one per arm, used by the closed form and to seed CLIK
   ClikOptions clik;
+  VelocityInversionOptions velocity;
 };
 
 struct JointReferenceData {
@@ -78,6 +93,8 @@ struct JointReferenceData {
   StackedJointVector q_warm;         ///< CLIK warm start (last solution)
   bool warm = false;
   ClikResult last;                   ///< diagnostics of the last CLIK solve
+  /// Smallest σ_min of the inverted Jacobians so far (how close q̄ came to a singularity).
+  double min_singular_value = std::numeric_limits<double>::infinity();
 };
 
 /// Writes data.q_bar, data.dq_bar for time t.

@@ -18,6 +18,7 @@ struct SimulationOptions {
   double output_step = 1e-3;      ///< recording period [s]
   double control_period = 0.0;    ///< zero-order-hold period; 0 = continuous control [s]
   double max_joint_speed = 1e3;   ///< |q̇| beyond this is divergence [rad/s]
+  double max_force = 1e6;         ///< a contact force |f_i| beyond this is divergence [N]
 };
 
 }  // namespace coop

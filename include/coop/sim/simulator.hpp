@@ -4,8 +4,10 @@
 /// fixed-step RK4 or an error-controlled Dormand–Prince 5(4) stepper (Boost.Odeint), with
 /// continuous or sampled-data (zero-order hold) control, recorded at a fixed output step.
 
+#include <atomic>
 #include <memory>
 #include <stdexcept>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,7 +20,7 @@ namespace coop {
 /// Outcome of Simulator::advance_to(); negative values are failures.
 enum class StepStatus : int {
   kOk = 0,
-  kDiverged = -1,          ///< a state is NaN/Inf or a joint speed exceeds max_joint_speed
+  kDiverged = -1,          ///< a state is NaN/Inf, or |q̇| > max_joint_speed, or |f_i| > max_force
   kStepTooSmall = -2,      ///< the adaptive step fell below min_step
   kControllerFailed = -3,  ///< Controller::update() returned a failure status
 };
@@ -53,9 +55,13 @@ class Simulator {
   /// controller evaluated at (t, x).
   const Eigen::VectorXd& torque() noexcept;
   const SimulationStats& stats() const { return stats_; }
-  /// After a failure: index into x of the first offending entry (−1 if none) and the status of
-  /// the controller.
+  /// After a failure: index into x of the first offending entry, kForceIndex for a contact
+  /// force beyond max_force, −1 if none.
   int failed_index() const { return failed_index_; }
+  static constexpr int kForceIndex = -2;
+  /// After a failure: the largest contact force |f_i| at the current state [N].
+  double contact_force() const { return contact_force_; }
+  /// The status of the controller's last failed update.
   Status controller_status() const { return controller_status_; }
 
   struct Impl;
@@ -75,6 +81,7 @@ class Simulator {
   Eigen::VectorXd tau_;
   SimulationStats stats_;
   int failed_index_ = -1;
+  double contact_force_ = 0.0;
   Status controller_status_ = Status::kOk;
 };
 
@@ -82,6 +89,9 @@ class Simulator {
 struct Recording {
   std::vector<std::string> columns;
   std::vector<double> values;  ///< row-major, rows() × columns.size()
+  /// Smallest singular value of the task Jacobian of Eqs. (10)–(14) at the recorded states:
+  /// how close the arms came to a singular configuration.
+  double min_task_singular_value = std::numeric_limits<double>::infinity();
 
   std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
   double at(std::size_t row, std::size_t col) const { return values[row * columns.size() + col]; }
@@ -106,6 +116,12 @@ class SimulationError : public std::runtime_error {
   SimulationStats stats_;
 };
 
+/// A simulation stopped on request (SIGINT/SIGTERM in the CLI); partial() holds what was done.
+class SimulationInterrupted : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
+
 /// What simulate() needs beyond the plant and the controller.
 struct SimulationSetup {
   PlantModel plant;
@@ -122,8 +138,10 @@ Eigen::VectorXd initial_state(const SimulationSetup& setup);
 /// Runs one controller from t = 0 to options.duration and records every output step.
 /// Columns: t; q_<arm>_<k>, dq_<arm>_<k>, tau_<arm>_<k>; the task variables of Eqs. (10)–(14);
 /// p_a_ref_x, p_a_ref_y; h_r and h_a (spec §8); energy (kinetic + elastic).
+/// @param stop checked at every output step; when it reads true, the run ends with
+///        SimulationInterrupted (safe to set from a signal handler: std::atomic<bool> is lock-free)
 /// @throws SimulationError on divergence, step-size underflow or a failed controller.
 Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
-                   SimulationStats* stats = nullptr);
+                   SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace coop
