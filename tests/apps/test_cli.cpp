@@ -1,7 +1,16 @@
 // End-to-end tests of the `coop` executable: outputs, CSV header, exit codes, atomic files.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+#include <fcntl.h>
 
 #include <array>
 #include <cstdio>
@@ -148,6 +157,98 @@ TEST(Cli, SimulationFailureExitsWithThreeAndKeepsAPartialCsv) {
   std::ifstream in(out / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_TRUE(j["failed"].contains("joint_space"));
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Starts `coop run paper.yaml ...` as a child process (no shell) and returns its pid.
+pid_t spawn_run(const fs::path& out, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {COOP_CLI, "run", kPaper, "--out", out.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, COOP_CLI, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int wait_exit_code(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void expect_no_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST(Cli, SigintKeepsFinishedRunsDropsTheRunInProgressAndExits130) {
+  const fs::path out = fresh_dir("sigint");
+  // joint_space takes ~0.6 s of an 8 s horizon, object_space ~2 s: interrupt the second.
+  const pid_t pid = spawn_run(out, {"--run", "joint_space", "--run", "object_space", "--set",
+                                    "simulation.duration=8"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out / "joint_space.csv") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(fs::exists(out / "joint_space.csv"));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit_code(pid), 130);
+  EXPECT_TRUE(fs::exists(out / "joint_space.csv"));
+  EXPECT_FALSE(fs::exists(out / "object_space.csv"));
+  EXPECT_FALSE(fs::exists(out / "object_space.partial.csv"));
+  expect_no_temporaries(out);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_TRUE(j["runs"].contains("joint_space"));
+  EXPECT_FALSE(j["runs"].contains("object_space"));
+  EXPECT_EQ(j["interrupted"], "object_space");
+  EXPECT_EQ(j["runs"]["joint_space"]["rows"].get<long>(), 8001);
+}
+
+TEST(Cli, SigtermDuringTheFirstRunLeavesOnlyAnEmptySummary) {
+  const fs::path out = fresh_dir("sigterm");
+  const pid_t pid = spawn_run(out, {"--run", "object_space", "--set", "simulation.duration=8"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit_code(pid), 130);
+  EXPECT_FALSE(fs::exists(out / "object_space.csv"));
+  expect_no_temporaries(out);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_TRUE(j["runs"].empty());
+  EXPECT_EQ(j["interrupted"], "object_space");
+}
+
+TEST(Cli, SameScenarioGivesByteIdenticalResults) {
+  const fs::path a = fresh_dir("det_a");
+  const fs::path b = fresh_dir("det_b");
+  for (const fs::path& d : {a, b}) {
+    ASSERT_EQ(run("run " + kPaper + " --out " + d.string()).code, 0);
+  }
+  for (const char* name : {"object_space.csv", "joint_space.csv", "object_space_task_spec.csv",
+                           "scenario.yaml"}) {
+    const std::string x = slurp(a / name);
+    EXPECT_GT(x.size(), 100u) << name;
+    EXPECT_TRUE(x == slurp(b / name)) << name << " differs between two runs";
+  }
+  nlohmann::json ja = nlohmann::json::parse(slurp(a / "summary.json"));
+  nlohmann::json jb = nlohmann::json::parse(slurp(b / "summary.json"));
+  for (auto* j : {&ja, &jb}) {
+    for (auto& [name, run_summary] : (*j)["runs"].items()) run_summary.erase("wall_time");
+  }
+  EXPECT_EQ(ja, jb);
 }
 
 }  // namespace

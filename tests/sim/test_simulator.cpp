@@ -176,6 +176,29 @@ TEST(Simulator, DivergenceStopsWithTimeSignalAndPartialRecording) {
   }
 }
 
+TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {
+  SimulationSetup s = test::paper_setup();
+  s.options.max_force = 150.0;
+  s.plant.object.length = 0.2025;  // 2.5 mm of compression: 250 N at the start
+  try {
+    simulate(s, test::paper_params(ControllerType::kObjectSpace));
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact force |f| = "), std::string::npos) << e.what();
+    EXPECT_LT(e.time(), 1e-3);
+    EXPECT_EQ(e.partial().rows(), 1u);  // only t = 0 was recorded
+  }
+}
+
+TEST(Simulator, RecordsHowCloseTheArmsCameToASingularity) {
+  SimulationSetup s = test::paper_setup();
+  s.options.duration = 0.1;
+  const Recording rec = simulate(s, test::paper_params(ControllerType::kJointSpace));
+  // σ_min of the 6 × 6 task Jacobian along the paper's path: well away from singular.
+  EXPECT_GT(rec.min_task_singular_value, 0.01);
+  EXPECT_LT(rec.min_task_singular_value, 1.0);
+}
+
 TEST(Simulator, AdaptiveStepUnderflowIsReportedNotLooped) {
   SimulationSetup s = test::paper_setup();
   s.options.tolerance = 1e-14;
