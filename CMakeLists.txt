@@ -44,6 +44,7 @@ add_library(coop
   src/control/controller.cpp
   src/sim/plant.cpp
   src/sim/simulator.cpp
+  src/sim/radau5.cpp
   src/io/scenario.cpp
   src/io/results.cpp
 )
@@ -89,4 +90,14 @@ endif()
 if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+option(COOP_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(COOP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+option(COOP_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+if(COOP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
 endif()

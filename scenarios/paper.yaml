@@ -38,9 +38,9 @@ task:                               # spec §5
 
 simulation:                         # spec §6-§7
   duration: 4.0                     # s: 2 s of motion, 2 s of settling
-  integrator: adaptive
-  step: 1.0e-5                      # s
-  tolerance: 1.0e-8
+  integrator: radau                 # implicit Radau IIA: the closed loop is stiff (docs/performance.md)
+  step: 1.0e-5                      # s: initial step
+  tolerance: 1.0e-8                 # relative and absolute
   output_step: 0.001                # s
   control_period: 0.0               # 0 = continuous control
 

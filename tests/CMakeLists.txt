@@ -15,6 +15,8 @@ function(coop_add_test area name)
 endfunction()
 
 file(GLOB_RECURSE coop_test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test_*.cpp)
+# tests/external/ links third-party libraries and has its own CMakeLists.txt.
+list(FILTER coop_test_sources EXCLUDE REGEX "^external/")
 foreach(src IN LISTS coop_test_sources)
   get_filename_component(area ${src} DIRECTORY)
   get_filename_component(stem ${src} NAME_WE)
@@ -36,3 +38,6 @@ if(COOP_BUILD_PYTHON)
   set_tests_properties(Python.pytest PROPERTIES TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${COOP_PYTHON_DIR};COOP_BUILD_DIR=${PROJECT_BINARY_DIR};MPLBACKEND=Agg")
 endif()
+
+# Cross-checks against Orocos KDL and MuJoCo, when both are installed.
+add_subdirectory(external)

@@ -122,6 +122,8 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
         {"steps", s.stats.steps},
         {"rejected_steps", s.stats.rejected_steps},
         {"rhs_evaluations", s.stats.rhs_evaluations},
+        {"jacobians", s.stats.jacobians},
+        {"decompositions", s.stats.decompositions},
         {"wall_time", s.stats.wall_time_s},
         {"rows", s.rows},
     };

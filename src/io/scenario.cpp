@@ -1,6 +1,7 @@
 #include "coop/io/scenario.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,10 +13,10 @@
 #include <initializer_list>
 #include <limits>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string_view>
 #include <system_error>
+#include <unordered_map>
 #include <utility>
 
 namespace coop {
@@ -48,6 +49,22 @@ ScenarioError::ScenarioError(std::string file, int line, int column, std::string
 namespace {
 
 constexpr const char* kOverrideSource = "--set";
+
+// Hostile-input limits (tested in tests/io/test_scenario_fuzz_regressions.cpp). A scenario beyond
+// them is rejected with a ScenarioError before it can exhaust the stack, memory or time.
+/// Largest scenario text (file or string) accepted [bytes].
+constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;  // 1 MiB
+/// Deepest YAML nesting accepted (block and flow collections together), checked by a pre-scan
+/// before yaml-cpp sees the text; also the most segments of a `--set` key path. yaml-cpp 0.7
+/// stops at about 500 levels on its own (YAML::DeepRecursion, "bad file"), which is kept as a
+/// backstop; the scenario schema itself is at most 5 levels deep.
+constexpr int kMaxNestingDepth = 64;
+/// Largest task.clik.max_iterations. The scenario check inverts the task at ~200 instants and the
+/// controllers at every control update; an unreachable tolerance (e.g. 1e-300) made CLIK run
+/// all of max_iterations = 2e9 iterations (a hang; tests/fuzz/overrides/regress_clik_hang.txt).
+constexpr int kMaxClikIterations = 1000;
+/// Most output rows (simulation.duration / simulation.output_step) a run may record.
+constexpr double kMaxOutputRows = 1e7;
 
 /// A `--set` that was applied: the canonical key path it wrote and its text.
 struct AppliedOverride {
@@ -103,12 +120,10 @@ bool is_string_scalar(const YAML::Node& node) {
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null:
-      return "nothing (null)";
+    case YAML::NodeType::Null: return "nothing (null)";
     case YAML::NodeType::Sequence:
       return fmt::format("a sequence of {} item{}", node.size(), node.size() == 1 ? "" : "s");
-    case YAML::NodeType::Map:
-      return "a map";
+    case YAML::NodeType::Map: return "a map";
     case YAML::NodeType::Scalar:
       if (is_string_scalar(node)) return fmt::format("the string \"{}\"", node.Scalar());
       return node.Scalar();
@@ -116,31 +131,67 @@ std::string describe(const YAML::Node& node) {
   return "an unknown node";
 }
 
+// The scalar classifiers below are hand-written rather than std::regex: libstdc++'s regex executor
+// recurses once per character, so matching a long scalar (tens of kB of digits) overflows the
+// stack: a 30 000-digit number or name crashed the loader (SIGSEGV; fuzz regression).
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+/// Skips [0-9]* from i; returns the number of digits skipped.
+std::size_t skip_digits(const std::string& s, std::size_t& i) {
+  const std::size_t start = i;
+  while (i < s.size() && is_digit(s[i])) ++i;
+  return i - start;
+}
+
 /// YAML 1.2 core-schema float or int: [-+]? ( .d+ | d+ ( .d* )? ) ( [eE] [-+]? d+ )?
 bool looks_like_number(const std::string& s) {
-  static const std::regex pattern(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
-  return std::regex_match(s, pattern);
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    if (skip_digits(s, i) == 0) return false;
+  } else {
+    if (skip_digits(s, i) == 0) return false;
+    if (i < s.size() && s[i] == '.') {
+      ++i;
+      skip_digits(s, i);
+    }
+  }
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+    if (skip_digits(s, i) == 0) return false;
+  }
+  return i == s.size();
 }
 
 /// YAML's .inf, -.inf, .nan (all case variants of the core schema).
 bool is_yaml_special(const std::string& s) {
-  static const std::regex pattern(R"([-+]?\.(inf|Inf|INF)|\.(nan|NaN|NAN))");
-  return std::regex_match(s, pattern);
+  std::string_view v = s;
+  if (v == ".nan" || v == ".NaN" || v == ".NAN") return true;
+  if (!v.empty() && (v.front() == '-' || v.front() == '+')) v.remove_prefix(1);
+  return v == ".inf" || v == ".Inf" || v == ".INF";
 }
 
 bool looks_like_integer(const std::string& s) {
-  static const std::regex pattern(R"([-+]?[0-9]+)");
-  return std::regex_match(s, pattern);
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+  return skip_digits(s, i) > 0 && i == s.size();
+}
+
+/// [A-Za-z0-9_]+
+bool is_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || is_digit(c) || c == '_';
+  });
 }
 
 std::string_view sign_text(Sign sign) {
   switch (sign) {
-    case Sign::kAny:
-      return "";
-    case Sign::kPositive:
-      return " > 0";
-    case Sign::kNonNegative:
-      return " >= 0";
+    case Sign::kAny: return "";
+    case Sign::kPositive: return " > 0";
+    case Sign::kNonNegative: return " >= 0";
   }
   return "";
 }
@@ -172,6 +223,7 @@ class Reader {
   /// The entries of a map (a null node is an empty map); rejects non-scalar and duplicate keys.
   std::vector<Entry> entries(const Field& field, std::string_view expected) const {
     std::vector<Entry> out;
+    std::unordered_map<std::string, std::size_t> seen;  // key -> index in out
     if (field.node.IsNull()) return out;
     if (!field.node.IsMap()) {
       fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
@@ -184,11 +236,13 @@ class Reader {
       }
       const std::string& name = key.Scalar();
       const std::string path = child_path(field.path, name);
-      for (const Entry& e : out) {
-        if (e.key == name) {
-          fail(key.Mark(), path,
-               fmt::format("duplicate key '{}' (first at line {})", name, e.key_mark.line + 1));
-        }
+      // A hash map, not a scan of `out`: a map with 10^5 keys took O(n^2) time (a hang;
+      // tests/fuzz/scenario/regress_many_keys.yaml).
+      const auto [first, inserted] = seen.emplace(name, out.size());
+      if (!inserted) {
+        fail(key.Mark(), path,
+             fmt::format("duplicate key '{}' (first at line {})", name,
+                         out[first->second].key_mark.line + 1));
       }
       const YAML::Mark mark = value.IsNull() ? key.Mark() : value.Mark();
       out.push_back(Entry{name, key.Mark(), Field{value, path, mark}});
@@ -230,8 +284,11 @@ class Reader {
     return value;
   }
 
-  int integer(const Field& field, int min_value) const {
-    const std::string expected = fmt::format("an integer >= {}", min_value);
+  int integer(const Field& field, int min_value,
+              int max_value = std::numeric_limits<int>::max()) const {
+    const std::string expected = max_value == std::numeric_limits<int>::max()
+                                     ? fmt::format("an integer >= {}", min_value)
+                                     : fmt::format("an integer in [{}, {}]", min_value, max_value);
     if (!field.node.IsScalar() || is_string_scalar(field.node)) {
       fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
     }
@@ -241,7 +298,7 @@ class Reader {
     long long value = 0;
     const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size() || value < min_value ||
-        value > std::numeric_limits<int>::max()) {
+        value > max_value) {
       fail(field, fmt::format("expected {}, got {}", expected, text));
     }
     return static_cast<int>(value);
@@ -281,14 +338,13 @@ class Reader {
 
   /// A name usable in file and CSV column names: [A-Za-z0-9_]+.
   std::string name(const YAML::Mark& mark, const std::string& path, const YAML::Node& node) const {
-    static const std::regex pattern("[A-Za-z0-9_]+");
     constexpr std::string_view expected =
         "a name of letters, digits and underscores ([A-Za-z0-9_]+)";
     if (!node.IsScalar()) {
       fail(mark, path, fmt::format("expected {}, got {}", expected, describe(node)));
     }
     const std::string& text = node.Scalar();
-    if (!std::regex_match(text, pattern)) {
+    if (!is_name(text)) {
       fail(mark, path, fmt::format("expected {}, got '{}'", expected, text));
     }
     return text;
@@ -334,6 +390,114 @@ class MapView {
   Field field_;
   std::vector<Entry> entries_;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Nesting pre-scan
+
+/// 1-based line and column.
+struct TextPos {
+  int line = 0;
+  int column = 0;
+};
+
+/// A cheap, conservative estimate of the YAML nesting depth of `text`: block collections by
+/// indentation (and `- ` / `? ` indicators), flow collections by `[` `{` outside quoted scalars
+/// and comments, block scalars (`|`, `>`) skipped. Returns where the depth first exceeds
+/// kMaxNestingDepth, if it does. It may miscount exotic YAML; yaml-cpp's own limit backs it up.
+std::optional<TextPos> find_excess_nesting(std::string_view text) {
+  std::vector<std::size_t> indents;  // open block collections, by indentation
+  int flow = 0;                      // open flow collections
+  char quote = 0;                    // '"' or '\'' inside a quoted scalar (may span lines)
+  constexpr std::size_t kNone = std::string_view::npos;
+  std::size_t block_scalar_parent = kNone;  // inside a block scalar: its parent's indentation
+  const auto too_deep = [&] { return static_cast<int>(indents.size()) + flow > kMaxNestingDepth; };
+  int line_number = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == kNone) eol = text.size();
+    std::string_view line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    std::size_t indent = 0;
+    while (indent < line.size() && line[indent] == ' ') ++indent;
+    const bool blank = indent == line.size() || line[indent] == '#';
+    if (block_scalar_parent != kNone) {
+      if (blank || indent > block_scalar_parent) continue;
+      block_scalar_parent = kNone;
+    }
+    std::size_t i = 0;
+    if (quote == 0 && flow == 0) {
+      if (blank) continue;
+      while (!indents.empty() && indents.back() >= indent) indents.pop_back();
+      indents.push_back(indent);
+      i = indent;
+      // "- - - x" and "? x" open one more collection per indicator.
+      while (i < line.size() && (line[i] == '-' || line[i] == '?') &&
+             (i + 1 == line.size() || line[i + 1] == ' ')) {
+        ++i;
+        while (i < line.size() && line[i] == ' ') ++i;
+        indents.push_back(i);
+        if (too_deep()) return TextPos{line_number, static_cast<int>(i) + 1};
+      }
+      if (too_deep()) return TextPos{line_number, static_cast<int>(i) + 1};
+    }
+    std::size_t content_end = line.size();  // before a comment
+    for (; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote == '"') {
+        if (c == '\\') {
+          ++i;
+        } else if (c == '"') {
+          quote = 0;
+        }
+        continue;
+      }
+      if (quote == '\'') {
+        if (c == '\'') {
+          if (i + 1 < line.size() && line[i + 1] == '\'') {
+            ++i;
+          } else {
+            quote = 0;
+          }
+        }
+        continue;
+      }
+      const bool token_start = i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t' ||
+                               line[i - 1] == '[' || line[i - 1] == '{' || line[i - 1] == ',';
+      if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+        content_end = i;
+        break;
+      }
+      if ((c == '"' || c == '\'') && token_start) {
+        quote = c;
+      } else if ((c == '[' || c == '{') && (token_start || flow > 0)) {
+        ++flow;
+        if (too_deep()) return TextPos{line_number, static_cast<int>(i) + 1};
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      }
+    }
+    // A block scalar header ("key: |", "- >-", "|2") as the line's last token.
+    if (quote == 0 && flow == 0) {
+      std::string_view content = line.substr(0, content_end);
+      while (!content.empty() && (content.back() == ' ' || content.back() == '\t')) {
+        content.remove_suffix(1);
+      }
+      std::size_t h = content.size();
+      while (h > 0 &&
+             (is_digit(content[h - 1]) || content[h - 1] == '+' || content[h - 1] == '-')) {
+        --h;
+      }
+      if (h > 0 && (content[h - 1] == '|' || content[h - 1] == '>') &&
+          (h == 1 || content[h - 2] == ' ')) {
+        block_scalar_parent = indent;
+      }
+    }
+  }
+  return std::nullopt;
+}
 
 // ---------------------------------------------------------------------------------------------
 // --set overrides
@@ -407,6 +571,10 @@ AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
   const std::string path = trim(std::string_view(text).substr(0, eq));
   if (path.empty()) fail_override(path, fmt::format("empty key path in '{}'", text));
   const std::string value_text = text.substr(eq + 1);
+  if (find_excess_nesting(value_text)) {
+    fail_override(path, fmt::format("the value '{}' is nested deeper than {} levels", value_text,
+                                    kMaxNestingDepth));
+  }
   YAML::Node value;
   try {
     value = YAML::Load(value_text);
@@ -415,6 +583,10 @@ AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
   }
 
   const std::vector<PathSegment> segments = split_path(path);
+  if (segments.size() > static_cast<std::size_t>(kMaxNestingDepth)) {
+    fail_override(path, fmt::format("the key path has {} segments; at most {} are allowed",
+                                    segments.size(), kMaxNestingDepth));
+  }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   YAML::Node current;
   current.reset(root);
@@ -427,10 +599,13 @@ AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
     if (current.IsSequence()) {
       std::size_t index = 0;
       if (is_index(seg.text)) {
-        index = std::stoul(seg.text);
-        if (index >= current.size()) {
-          fail_override(path, fmt::format("index {} is out of range: {} has {} item{}", index, here,
-                                          current.size(), current.size() == 1 ? "" : "s"));
+        // Not std::stoul, which throws std::out_of_range on a huge index (fuzz regression).
+        const char* const digits = seg.text.data();
+        const char* const digits_end = digits + seg.text.size();
+        const auto [end, ec] = std::from_chars(digits, digits_end, index);
+        if (ec != std::errc() || end != digits_end || index >= current.size()) {
+          fail_override(path, fmt::format("index {} is out of range: {} has {} item{}", seg.text,
+                                          here, current.size(), current.size() == 1 ? "" : "s"));
         }
       } else if (canonical == "arms") {
         // arms.<name> addresses an arm by its name.
@@ -580,7 +755,9 @@ void read_task(const Reader& r, const Field& field, Scenario& sc) {
   if (auto f = m.get("clik")) {
     const MapView c(r, *f, {"max_iterations", "tolerance", "damping", "max_step"});
     ClikOptions& clik = sc.reference.clik;
-    if (auto g = c.get("max_iterations")) clik.max_iterations = r.integer(*g, 1);
+    if (auto g = c.get("max_iterations")) {
+      clik.max_iterations = r.integer(*g, 1, kMaxClikIterations);
+    }
     if (auto g = c.get("tolerance")) clik.tolerance = r.number(*g, Sign::kPositive);
     if (auto g = c.get("damping")) clik.damping = r.number(*g, Sign::kNonNegative);
     if (auto g = c.get("max_step")) clik.max_step = r.number(*g, Sign::kPositive);
@@ -590,11 +767,12 @@ void read_task(const Reader& r, const Field& field, Scenario& sc) {
 void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim) {
   const MapView m(r, field,
                   {"duration", "integrator", "step", "tolerance", "min_step", "output_step",
-                   "control_period", "max_joint_speed", "max_force"});
+                   "control_period", "max_joint_speed", "max_force", "max_step"});
   if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
   if (auto f = m.get("integrator")) {
-    sim.integrator = r.choice<IntegratorType>(
-        *f, {{"rk4", IntegratorType::kRk4}, {"adaptive", IntegratorType::kAdaptive}});
+    sim.integrator = r.choice<IntegratorType>(*f, {{"rk4", IntegratorType::kRk4},
+                                                   {"adaptive", IntegratorType::kAdaptive},
+                                                   {"radau", IntegratorType::kRadau}});
   }
   if (auto f = m.get("step")) sim.step = r.number(*f, Sign::kPositive);
   if (auto f = m.get("tolerance")) sim.tolerance = r.number(*f, Sign::kPositive);
@@ -611,9 +789,20 @@ void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim
                        "output_step <= duration",
                        sim.output_step, sim.duration));
   }
+  // Hostile-input limit: the output table has about duration / output_step rows.
+  const double rows = sim.duration / sim.output_step;
+  if (rows > kMaxOutputRows) {
+    const std::string message = fmt::format(
+        "simulation.duration / simulation.output_step = {:g} / {:g} = {:.0f} output rows; at most "
+        "{:.0f} rows are allowed (increase output_step)",
+        sim.duration, sim.output_step, rows, kMaxOutputRows);
+    if (auto f = m.get("output_step")) r.fail(*f, message);
+    r.fail(m.field().mark, child_path(m.field().path, "output_step"), message);
+  }
   if (auto f = m.get("control_period")) sim.control_period = r.number(*f, Sign::kNonNegative);
   if (auto f = m.get("max_joint_speed")) sim.max_joint_speed = r.number(*f, Sign::kPositive);
   if (auto f = m.get("max_force")) sim.max_force = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("max_step")) sim.max_step = r.number(*f, Sign::kPositive);
 }
 
 bool uses_object_space(ControllerType type) {
@@ -727,6 +916,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const Field arms = top.require("arms");
   if (!arms.node.IsSequence()) {
     r.fail(arms, fmt::format("expected a sequence of arms, got {}", describe(arms.node)));
+  }
+  if (arms.node.size() > static_cast<std::size_t>(kMaxArms)) {
+    r.fail(arms, fmt::format("expected at most {} arms, got {}", kMaxArms, arms.node.size()));
   }
   std::vector<ArmEntry> arm_entries;
   for (std::size_t i = 0; i < arms.node.size(); ++i) {
@@ -851,9 +1043,24 @@ ControllerSetup Scenario::controller_setup() const {
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<std::string>& overrides) {
+  if (yaml_text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(
+        source, 0, 0, "",
+        fmt::format("the scenario is {} bytes; at most {} bytes (1 MiB) are allowed",
+                    yaml_text.size(), kMaxScenarioBytes));
+  }
+  if (const std::optional<TextPos> at = find_excess_nesting(yaml_text)) {
+    throw ScenarioError(source, at->line, at->column, "",
+                        fmt::format("YAML nested deeper than {} levels", kMaxNestingDepth));
+  }
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioError(source, e.mark.line + 1, e.mark.column + 1, "",
+                        fmt::format("YAML nested too deeply (more than {} levels of yaml-cpp's "
+                                    "parser recursion)",
+                                    e.depth()));
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source, e.mark.line + 1, e.mark.column + 1, "",
                         fmt::format("YAML syntax error: {}", e.msg));
@@ -894,10 +1101,17 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         std::filesystem::exists(path, ec) ? "permission denied or unreadable" : "no such file";
     throw ScenarioError(path, 0, 0, "", fmt::format("cannot open the scenario file: {}", reason));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most one byte more than the limit: a FIFO or a device like /dev/zero has no size.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ScenarioError(path, 0, 0, "", "cannot read the scenario file");
-  return parse_scenario(text.str(), path, overrides);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(
+        path, 0, 0, "",
+        fmt::format("the scenario file is larger than {} bytes (1 MiB)", kMaxScenarioBytes));
+  }
+  return parse_scenario(text, path, overrides);
 }
 
 }  // namespace coop

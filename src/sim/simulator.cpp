@@ -10,13 +10,14 @@
 #include "coop/arm/kinematics.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "coop/object/elastic_object.hpp"
+#include "coop/sim/radau5.hpp"
 
 namespace coop {
 
 namespace odeint = boost::numeric::odeint;
 using OdeState = std::vector<double>;
 
-struct Simulator::Impl {
+struct Simulator::Impl final : OdeSystem {
   using Rk4 = odeint::runge_kutta4<OdeState>;
   using Dopri5 = odeint::runge_kutta_dopri5<OdeState>;
   using Controlled = odeint::controlled_runge_kutta<Dopri5>;
@@ -26,15 +27,16 @@ struct Simulator::Impl {
         controller(control),
         data(plant_model),
         controlled(Controlled::error_checker_type(options.tolerance, options.tolerance)),
+        radau(2 * plant_model.nq(), {options.tolerance, options.tolerance, options.step,
+                                     options.min_step, options.max_step}),
         x(static_cast<std::size_t>(2 * plant_model.nq()), 0.0),
         tau(plant_model.nq()),
         continuous(options.control_period <= 0.0) {}
 
   // ẋ = f(x, τ(t, x)) with τ from the controller (continuous) or the held sample.
-  void rhs(const OdeState& xs, OdeState& dxs, double t) noexcept {
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& xm,
+           Eigen::Ref<Eigen::VectorXd> dxm) noexcept override {
     ++evaluations;
-    const Eigen::Map<const Eigen::VectorXd> xm(xs.data(), static_cast<Eigen::Index>(xs.size()));
-    Eigen::Map<Eigen::VectorXd> dxm(dxs.data(), static_cast<Eigen::Index>(dxs.size()));
     const Eigen::Index nq = tau.size();
     if (continuous) {
       const Status s = controller.update(t, xm.head(nq), xm.tail(nq), tau);
@@ -43,11 +45,18 @@ struct Simulator::Impl {
     plant_derivative(plant, data, xm, tau, dxm);
   }
 
+  void rhs(const OdeState& xs, OdeState& dxs, double t) noexcept {
+    const Eigen::Map<const Eigen::VectorXd> xm(xs.data(), static_cast<Eigen::Index>(xs.size()));
+    Eigen::Map<Eigen::VectorXd> dxm(dxs.data(), static_cast<Eigen::Index>(dxs.size()));
+    rhs(t, xm, dxm);
+  }
+
   const PlantModel& plant;
   Controller& controller;
   PlantData data;
   Rk4 rk4;
   Controlled controlled;
+  Radau5 radau;
   OdeState x;
   Eigen::VectorXd tau;
   bool continuous;
@@ -78,6 +87,7 @@ void Simulator::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noex
   std::copy(x.data(), x.data() + x.size(), impl_->x.begin());
   impl_->dt_adaptive = options_.step;
   impl_->controlled.reset();
+  impl_->radau.reset(t, x);
   impl_->controller_status = Status::kOk;
   controller_status_ = Status::kOk;
   failed_index_ = -1;
@@ -132,6 +142,33 @@ StepStatus Simulator::integrate_segment(double t_end) noexcept {
   auto system = [&im](const OdeState& xs, OdeState& dxs, double t) { im.rhs(xs, dxs, t); };
   const double length = t_end - t_;
   if (length <= 0.0) return StepStatus::kOk;
+  if (options_.integrator == IntegratorType::kRadau) {
+    // Steps run ahead of t_end (up to the horizon, or to the next control sample, where the
+    // right-hand side jumps); x(t_end) comes from the collocation polynomial.
+    const double t_limit =
+        im.continuous ? std::max(t_end, options_.duration) : std::min(t_end, next_sample_);
+    while (im.radau.time() < t_end) {
+      const Radau5Status r = im.radau.step(im, t_limit);
+      stats_.steps = im.radau.stats().steps;
+      stats_.rejected_steps = im.radau.stats().rejected;
+      stats_.jacobians = im.radau.stats().jacobians;
+      stats_.decompositions = im.radau.stats().decompositions;
+      if (r == Radau5Status::kStepTooSmall) {
+        t_ = im.radau.time();
+        x_ = im.radau.state();
+        return StepStatus::kStepTooSmall;
+      }
+      if (r == Radau5Status::kNotFinite) {
+        t_ = im.radau.time();
+        x_ = im.radau.state();
+        const StepStatus s = check_state();
+        return s == StepStatus::kOk ? StepStatus::kDiverged : s;
+      }
+    }
+    im.radau.interpolate(t_end, x_);
+    t_ = t_end;
+    return check_state();
+  }
   if (options_.integrator == IntegratorType::kRk4) {
     // Whole number of equal steps no longer than options.step.
     const long n = std::max(1L, static_cast<long>(std::ceil(length / options_.step - 1e-9)));
@@ -184,9 +221,12 @@ StepStatus Simulator::advance_to(double t_end) noexcept {
       status = integrate_segment(t_end);
       break;
     }
-    const double t_next = std::min(t_end, next_sample_);
-    status = integrate_segment(t_next);
-    if (status == StepStatus::kOk && t_ >= next_sample_) {
+    // Output and sample instants are computed independently (k Δt_out, j T): treat instants
+    // within round-off of each other as one.
+    const double slack = 1e-12 * std::max(1.0, std::abs(t_end));
+    const bool sample_due = next_sample_ <= t_end + slack;
+    status = integrate_segment(sample_due ? std::min(t_end, next_sample_) : t_end);
+    if (status == StepStatus::kOk && sample_due && t_ >= next_sample_ - slack) {
       // Zero-order hold: sample the controller at t_k = t_0 + k T, hold until t_{k+1}.
       const Eigen::Index nq = tau_.size();
       const Status s = controller_.update(t_, x_.head(nq), x_.tail(nq), impl_->tau);
@@ -197,6 +237,7 @@ StepStatus Simulator::advance_to(double t_end) noexcept {
       ++sample_index_;
       next_sample_ = static_cast<double>(sample_index_) * options_.control_period;
       impl_->controlled.reset();  // the right-hand side jumps: no FSAL reuse across samples
+      impl_->radau.restart(t_, x_);
     }
   }
   stats_.rhs_evaluations = impl_->evaluations;

@@ -197,9 +197,11 @@ void expect_no_temporaries(const fs::path& dir) {
 
 TEST(Cli, SigintKeepsFinishedRunsDropsTheRunInProgressAndExits130) {
   const fs::path out = fresh_dir("sigint");
-  // joint_space takes ~0.6 s of an 8 s horizon, object_space ~2 s: interrupt the second.
+  // With the explicit integrator joint_space takes ~0.6 s of an 8 s horizon, object_space ~2 s:
+  // interrupt the second.
   const pid_t pid = spawn_run(out, {"--run", "joint_space", "--run", "object_space", "--set",
-                                    "simulation.duration=8"});
+                                    "simulation.duration=8", "--set",
+                                    "simulation.integrator=adaptive"});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(out / "joint_space.csv") && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -220,7 +222,8 @@ TEST(Cli, SigintKeepsFinishedRunsDropsTheRunInProgressAndExits130) {
 
 TEST(Cli, SigtermDuringTheFirstRunLeavesOnlyAnEmptySummary) {
   const fs::path out = fresh_dir("sigterm");
-  const pid_t pid = spawn_run(out, {"--run", "object_space", "--set", "simulation.duration=8"});
+  const pid_t pid = spawn_run(out, {"--run", "object_space", "--set", "simulation.duration=8",
+                                    "--set", "simulation.integrator=adaptive"});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit_code(pid), 130);

@@ -177,7 +177,7 @@ TEST(Scenario, PaperYamlHasTheSpecValues) {
 
   // Times.
   EXPECT_EQ(sc.simulation.duration, 4.0);
-  EXPECT_EQ(sc.simulation.integrator, IntegratorType::kAdaptive);
+  EXPECT_EQ(sc.simulation.integrator, IntegratorType::kRadau);
   EXPECT_EQ(sc.simulation.step, 1e-5);
   EXPECT_EQ(sc.simulation.tolerance, 1e-8);
   EXPECT_EQ(sc.simulation.output_step, 0.001);
@@ -343,7 +343,7 @@ TEST(ScenarioReject, UnknownKey) {
     const std::string text = replace(kBase, "simulation:\n", "simulation:\n  steps: 3\n");
     expect_error(error_of(text), locate(text, "steps: 3"), "simulation.steps",
                  "unknown key 'steps'; allowed keys: duration, integrator, step, tolerance, "
-                 "min_step, output_step, control_period, max_joint_speed");
+                 "min_step, output_step, control_period, max_joint_speed, max_force, max_step");
   }
   {
     const std::string text = kBase + "extra: 1\n";
@@ -500,7 +500,7 @@ TEST(ScenarioReject, BadEnumValue) {
   {
     const std::string text = replace(kBase, "integrator: adaptive", "integrator: euler");
     expect_error(error_of(text), locate(text, "euler"), "simulation.integrator",
-                 "expected one of rk4, adaptive; got euler");
+                 "expected one of rk4, adaptive, radau; got euler");
   }
   {
     const std::string text = replace(kBase, "controller: gravity", "controller: pid");

@@ -71,7 +71,8 @@ TEST(RealTime, PlantDerivativeDoesNotAllocate) {
 }
 
 TEST(RealTime, SimulatorStepDoesNotAllocate) {
-  for (IntegratorType integrator : {IntegratorType::kRk4, IntegratorType::kAdaptive}) {
+  for (IntegratorType integrator :
+       {IntegratorType::kRk4, IntegratorType::kAdaptive, IntegratorType::kRadau}) {
     // Zero-order hold needs T < 2/|λ_max| ≈ 3e-5 s with the paper's gains (docs/scenario.md).
     for (double period : {0.0, 1e-5}) {
       for (ControllerType type : kAll) {
@@ -83,20 +84,20 @@ TEST(RealTime, SimulatorStepDoesNotAllocate) {
         Simulator sim(setup.plant, *c, opt);
         const Eigen::VectorXd x0 = initial_state(setup);
         sim.reset(0.0, x0);
-        ASSERT_EQ(sim.advance_to(1e-3), StepStatus::kOk)
+        ASSERT_EQ(sim.advance_to(2e-2), StepStatus::kOk)
             << to_string(type) << " " << static_cast<int>(integrator) << " " << period << " "
             << sim.failed_index() << " t=" << sim.time();  // warm-up
         const long before = g_allocations;
         sim.reset(0.0, x0);
         for (int k = 1; k <= 20; ++k) {
-          ASSERT_EQ(sim.advance_to(1e-3 * k), StepStatus::kOk)
+          ASSERT_EQ(sim.advance_to(2e-3 * k), StepStatus::kOk)
               << to_string(type) << " " << period << " index " << sim.failed_index();
         }
         sim.torque();
         EXPECT_EQ(g_allocations - before, 0)
             << to_string(type) << (integrator == IntegratorType::kRk4 ? " rk4" : " adaptive")
             << " period " << period;
-        EXPECT_GT(sim.stats().steps, 20);
+        EXPECT_GT(sim.stats().steps, integrator == IntegratorType::kRadau ? 3 : 20);
       }
     }
   }

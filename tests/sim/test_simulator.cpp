@@ -185,7 +185,8 @@ TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {
     FAIL() << "expected a SimulationError";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("contact force |f| = "), std::string::npos) << e.what();
-    EXPECT_LT(e.time(), 1e-3);
+    // Checked at every accepted step (rk4, adaptive) or output instant (radau): by the first 1 ms.
+    EXPECT_LE(e.time(), 1e-3);
     EXPECT_EQ(e.partial().rows(), 1u);  // only t = 0 was recorded
   }
 }

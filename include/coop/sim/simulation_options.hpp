@@ -7,14 +7,16 @@ namespace coop {
 enum class IntegratorType {
   kRk4,       ///< classical fixed-step Runge–Kutta (Boost.Odeint runge_kutta4)
   kAdaptive,  ///< error-controlled Dormand–Prince 5(4) (Boost.Odeint runge_kutta_dopri5)
+  kRadau,     ///< implicit Radau IIA order 5, error-controlled, for stiff closed loops (radau5.hpp)
 };
 
 struct SimulationOptions {
   double duration = 4.0;          ///< horizon [s]
-  IntegratorType integrator = IntegratorType::kAdaptive;
+  IntegratorType integrator = IntegratorType::kRadau;
   double step = 1e-5;             ///< RK4 step; initial step of the adaptive integrator [s]
-  double tolerance = 1e-8;        ///< adaptive: relative and absolute error tolerance
-  double min_step = 1e-12;        ///< adaptive: smallest step before giving up [s]
+  double tolerance = 1e-8;        ///< adaptive, radau: relative and absolute error tolerance
+  double min_step = 1e-12;        ///< adaptive, radau: smallest step before giving up [s]
+  double max_step = 0.1;          ///< radau: largest step [s]
   double output_step = 1e-3;      ///< recording period [s]
   double control_period = 0.0;    ///< zero-order-hold period; 0 = continuous control [s]
   double max_joint_speed = 1e3;   ///< |q̇| beyond this is divergence [rad/s]

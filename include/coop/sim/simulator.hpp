@@ -29,7 +29,9 @@ enum class StepStatus : int {
 struct SimulationStats {
   long steps = 0;            ///< accepted integrator steps
   long rejected_steps = 0;   ///< adaptive steps rejected by the error control
-  long rhs_evaluations = 0;  ///< evaluations of the closed-loop right-hand side
+  long rhs_evaluations = 0;  ///< evaluations of the closed-loop right-hand side (all of them)
+  long jacobians = 0;        ///< radau: finite-difference Jacobians (n evaluations each)
+  long decompositions = 0;   ///< radau: LU factorizations of the stage matrix
   double wall_time_s = 0.0;  ///< wall-clock time of the integration (excludes recording I/O)
 };
 

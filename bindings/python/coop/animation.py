@@ -1,0 +1,244 @@
+"""Animation of the two arms carrying the object: one GIF (Pillow), and an MP4 if ffmpeg exists.
+
+The selected runs are drawn side by side (one panel per scheme, same motion, different internal
+forces), above a growing plot of the internal force h_r,x of every run, at real-time speed.
+"""
+
+import os
+import shutil
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+from matplotlib.animation import FFMpegWriter  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
+from matplotlib.colors import LinearSegmentedColormap, Normalize  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from PIL import Image  # noqa: E402
+
+from . import figures  # noqa: E402
+
+FPS = 25
+"""Frames per second of sim time (real-time playback); 25 fps = 4 cs per GIF frame."""
+
+FORCE_CMAP = LinearSegmentedColormap.from_list(
+    "coop_force", ["#2166ac", "#4d4d4d", "#b2182b"])
+"""Object colour by internal force f_x: blue = compression, grey = 0, red = tension."""
+
+
+def frame_times(duration, fps=FPS):
+    """Frame times [s]: 0, 1/fps, ... up to ``duration`` inclusive, ndarray (n,)."""
+    count = int(np.floor(duration * fps + 1e-9)) + 1
+    return np.arange(count) / float(fps)
+
+
+def frame_indices(t, times):
+    """Index of the sample of ``t`` (n,) [s] nearest to each of ``times`` (m,) [s]."""
+    idx = np.clip(np.searchsorted(t, times), 1, len(t) - 1)
+    left = t[idx - 1]
+    right = t[idx]
+    return np.where(times - left <= right - times, idx - 1, idx)
+
+
+class ArmsAnimation:
+    """Figure and artists of the animation; :meth:`update` moves them to frame k.
+
+    Args:
+        runs: dict run name -> :class:`coop.figures.RunData`, all on the same time grid.
+        arms: ``Scenario.arms`` (``coop.ArmModel``), in CSV order.
+        fps: frames per second of sim time.
+        size: figure size (width, height) [in].
+        dpi: pixels per inch.
+        kinematics: ``f(arm, q) -> ndarray (nq+1, 2)``; default ``coop.joint_positions``.
+    """
+
+    def __init__(self, runs, arms, fps=FPS, size=(9.6, 4.6), dpi=80, kinematics=None):
+        self.runs = list(runs.values())
+        self.arms = list(arms)
+        self.fps = fps
+        first = self.runs[0]
+        self.times = frame_times(float(first.t[-1]), fps)
+        self.indices = [frame_indices(d.t, self.times) for d in self.runs]
+        self.frames = [figures.arm_geometry(self.arms, d, idx, kinematics)
+                       for d, idx in zip(self.runs, self.indices)]
+        fx_all = np.concatenate([d["h_r_fx"] for d in self.runs])
+        span = max(1e-9, float(np.max(np.abs(fx_all))))
+        self.norm = Normalize(-span, span)
+
+        self.fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+        FigureCanvasAgg(self.fig)
+        n = len(self.runs)
+        spec = self.fig.add_gridspec(2, n, height_ratios=[1.0, 1.05])
+        self.arm_artists = []
+        self.obj_artists = []
+        self.text_artists = []
+        lo, hi = self._limits()
+        for j, (data, frames) in enumerate(zip(self.runs, self.frames)):
+            ax = self.fig.add_subplot(spec[0, j])
+            colour = figures.run_colour(data.name, data.controller, j)
+            for arm in self.arms:
+                figures.draw_base(ax, np.asarray(arm.base, dtype=float), size=0.035)
+            ax.plot(data["p_a_ref_x"], data["p_a_ref_y"], color="0.55", lw=0.8,
+                    ls=(0, (3, 2)), zorder=2)
+            self.arm_artists.append(figures.draw_arms(ax, frames[0], "0.2", lw=2.6,
+                                                      joint_size=3.5, zorder=4))
+            seg = figures.object_segment(frames[0])
+            (obj,) = ax.plot(seg[:, 0], seg[:, 1], lw=6, solid_capstyle="butt", zorder=5)
+            self.obj_artists.append(obj)
+            ax.set_xlim(lo[0], hi[0])
+            ax.set_ylim(lo[1], hi[1])
+            ax.set_aspect("equal")
+            ax.set_anchor("S")
+            ax.set_xticks([])
+            ax.set_yticks([])
+            for side in ax.spines.values():
+                side.set_color(colour)
+                side.set_linewidth(1.5)
+            ax.set_title(figures.short_name(data), fontsize=9, color=colour)
+            text = ax.text(0.5, 0.42, "", transform=ax.transAxes, ha="center", va="center",
+                           fontsize=7.5, family="monospace", color="0.1",
+                           multialignment="left")
+            self.text_artists.append(text)
+
+        self.ax_f = self.fig.add_subplot(spec[1, :])
+        self.force_lines = []
+        for j, data in enumerate(self.runs):
+            colour = figures.run_colour(data.name, data.controller, j)
+            (line,) = self.ax_f.plot([], [], color=colour, lw=1.4, label=figures.short_name(data))
+            self.force_lines.append(line)
+        pad = 0.08 * (float(fx_all.max()) - float(fx_all.min()) or 1.0)
+        self.ax_f.set_xlim(0.0, float(first.t[-1]))
+        self.ax_f.set_ylim(float(fx_all.min()) - pad, float(fx_all.max()) + pad)
+        self.ax_f.axhline(0.0, color="0.6", lw=0.6)
+        self.ax_f.grid(True, alpha=0.3)
+        self.ax_f.set_xlabel("time $t$ [s]")
+        self.ax_f.set_ylabel("internal force $f_x$ [N]")
+        self.ax_f.legend(loc="lower right", fontsize=7.5, frameon=False)
+        self.cursor = self.ax_f.axvline(0.0, color="0.3", lw=0.8, ls=":")
+        self.title = self.fig.suptitle("", fontsize=10, family="monospace")
+        self.fig.text(0.995, 0.005, "object colour: blue = compression, red = tension",
+                      ha="right", va="bottom", fontsize=7, color="0.35")
+        self.update(0)
+        self.fig.canvas.draw()
+        self.fig.set_layout_engine("none")
+
+    def _limits(self, pad=0.05):
+        pts = np.vstack([p for frames in self.frames for frame in frames for p in frame]
+                        + [np.asarray(a.base, dtype=float)[None, :2] for a in self.arms])
+        lo = pts.min(axis=0) - pad
+        hi = pts.max(axis=0) + pad
+        lo[1] = min(lo[1], pts[:, 1].min() - 0.06)
+        hi[1] += 0.02
+        return lo, hi
+
+    def __len__(self):
+        return len(self.times)
+
+    def update(self, k):
+        """Move every artist to frame ``k`` (0 <= k < len(self))."""
+        t = self.times[k]
+        self.title.set_text(f"t = {t:5.2f} s   two arms carrying the object, real time")
+        for j, data in enumerate(self.runs):
+            i = int(self.indices[j][k])
+            frame = self.frames[j][k]
+            for line, pts in zip(self.arm_artists[j], frame):
+                line.set_data(pts[:, 0], pts[:, 1])
+            seg = figures.object_segment(frame)
+            fx, fy, m = (float(data[c][i]) for c in figures.H_R_COLUMNS)
+            self.obj_artists[j].set_data(seg[:, 0], seg[:, 1])
+            self.obj_artists[j].set_color(FORCE_CMAP(self.norm(fx)))
+            self.text_artists[j].set_text(
+                f"h_r  fx {fx:+7.2f} N\n     fy {fy:+7.2f} N\n      m {m:+7.2f} N\u00b7m")
+            self.force_lines[j].set_data(data.t[: i + 1], data["h_r_fx"][: i + 1])
+        self.cursor.set_xdata([t, t])
+
+    def render(self, k):
+        """Draw frame ``k``; return it as an RGB :class:`PIL.Image.Image`."""
+        self.update(k)
+        self.fig.canvas.draw()
+        return self.image()
+
+    def image(self):
+        """The last drawn frame as an RGB :class:`PIL.Image.Image`."""
+        return Image.frombuffer("RGBA", self.fig.canvas.get_width_height(),
+                                self.fig.canvas.buffer_rgba(), "raw", "RGBA", 0, 1
+                                ).convert("RGB")
+
+
+def _palette(anim, colours):
+    samples = [anim.render(k) for k in np.linspace(0, len(anim) - 1, 4).astype(int)]
+    w, h = samples[0].size
+    montage = Image.new("RGB", (w, h * len(samples)))
+    for i, im in enumerate(samples):
+        montage.paste(im, (0, i * h))
+    palette = montage.quantize(colors=colours, method=Image.Quantize.MEDIANCUT,
+                               dither=Image.Dither.NONE)
+    entries = np.array(palette.getpalette()[: 3 * colours], dtype=np.uint8).reshape(-1, 3)
+    entries[np.all(entries >= 246, axis=1)] = 255
+    palette.putpalette(entries.ravel().tolist())
+    return palette
+
+
+def write_animation(results_dir, runs, arms, fps=FPS, mp4=None, colours=96, kinematics=None,
+                    stem="animation"):
+    """Write ``results_dir/figures/<stem>.gif`` (and ``<stem>.mp4`` when ffmpeg is available).
+
+    Args:
+        results_dir: results folder.
+        runs: dict run name -> :class:`coop.figures.RunData`, drawn side by side.
+        arms: ``Scenario.arms``.
+        fps: frames per second of sim time; the GIF frame duration is 1000/fps ms.
+        mp4: write an MP4 too; default: if ``shutil.which("ffmpeg")``.
+        colours: size of the GIF's global palette.
+        kinematics: ``f(arm, q) -> ndarray (nq+1, 2)``; default ``coop.joint_positions``.
+        stem: file name without extension.
+
+    Each frame is rendered once: with ffmpeg, the GIF frame is read back from the canvas that
+    ``FFMpegWriter.grab_frame`` has just drawn.
+
+    Returns:
+        dict with "gif" (Path), "mp4" (Path or None), "frames" (int), "duration_ms" (int).
+    """
+    out_dir = Path(results_dir) / "figures"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    anim = ArmsAnimation(runs, arms, fps=fps, kinematics=kinematics)
+    mp4 = shutil.which("ffmpeg") is not None if mp4 is None else mp4
+    palette = _palette(anim, colours)
+    duration = int(round(1000.0 / fps))
+
+    mp4_path = out_dir / f"{stem}.mp4" if mp4 else None
+    writer = None
+    mp4_tmp = out_dir / f".{stem}.tmp.mp4"
+    if mp4:
+        writer = FFMpegWriter(fps=fps, codec="h264", bitrate=-1,
+                              extra_args=["-pix_fmt", "yuv420p", "-crf", "26"])
+        writer.setup(anim.fig, str(mp4_tmp), dpi=anim.fig.dpi)
+    frames = []
+    try:
+        for k in range(len(anim)):
+            if writer is None:
+                image = anim.render(k)
+            else:
+                anim.update(k)
+                writer.grab_frame()
+                image = anim.image()
+            frames.append(image.quantize(palette=palette, dither=Image.Dither.NONE))
+    finally:
+        if writer is not None:
+            writer.finish()
+    if mp4:
+        os.replace(mp4_tmp, mp4_path)
+
+    gif_path = out_dir / f"{stem}.gif"
+    gif_tmp = out_dir / f".{stem}.tmp.gif"
+    frames[0].save(gif_tmp, format="GIF", save_all=True, append_images=frames[1:],
+                   duration=duration, loop=0, optimize=False, disposal=1)
+    os.replace(gif_tmp, gif_path)
+    return {"gif": gif_path, "mp4": mp4_path, "frames": len(frames), "duration_ms": duration}
+
+
+__all__ = ["FPS", "FORCE_CMAP", "frame_times", "frame_indices", "ArmsAnimation",
+           "write_animation"]

@@ -1,0 +1,157 @@
+"""Figures, animation and HTML report of a `coop run` results folder.
+
+Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b]``
+
+Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` when ffmpeg is
+installed) and ``DIR/report.html``. Exit code 0 on success, 2 if DIR or one of its files is
+missing or malformed, 1 on any other failure.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from . import figures
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_BAD_INPUT = 2
+
+
+class _Usage(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise _Usage(message)
+
+
+def _parser():
+    p = _Parser(prog="python3 -m coop.plot",
+                description="Make the figures, the animation and report.html of a results "
+                            "folder written by `coop run --out DIR`.")
+    p.add_argument("dir", metavar="DIR", help="results folder (summary.json, <run>.csv)")
+    p.add_argument("--no-animation", action="store_true",
+                   help="skip the GIF/MP4 animation")
+    p.add_argument("--runs", metavar="A,B", default=None,
+                   help="comma-separated run names (default: every run that completed)")
+    p.add_argument("--quiet", action="store_true", help="print only errors")
+    return p
+
+
+def _coop_api():
+    """``(load_scenario, ScenarioError)`` of the compiled extension, or None if unavailable."""
+    package = sys.modules[__package__]
+    if not all(hasattr(package, n) for n in ("load_scenario", "ScenarioError",
+                                              "joint_positions")):
+        return None
+    return package.load_scenario, package.ScenarioError
+
+
+def _scenario_path(results_dir, summary):
+    """The scenario file the results were made with: DIR/scenario.yaml, else summary "scenario".
+
+    Raises:
+        figures.ResultsError: no such file.
+    """
+    name = summary.get("scenario_file")
+    candidates = [results_dir / name] if name else []
+    candidates.append(results_dir / "scenario.yaml")
+    original = summary.get("scenario")
+    if original:
+        original = Path(original)
+        if original.is_absolute():
+            candidates.append(original)
+        else:
+            candidates += [Path.cwd() / original, results_dir / original]
+            candidates += [parent / original for parent in results_dir.resolve().parents]
+    for path in candidates:
+        if path.is_file():
+            return path
+    wanted = results_dir / (name or "scenario.yaml")
+    raise figures.ResultsError(f"{wanted}: file not found (needed for the arms' geometry)")
+
+
+def _select_runs(summary, option, results_dir):
+    if option is None:
+        failed = summary.get("failed") or {}
+        runs = [r for r in summary["runs"] if r not in failed]
+        if not runs:
+            raise figures.ResultsError(f"{results_dir / 'summary.json'}: no completed run")
+        return runs
+    runs = [r.strip() for r in option.split(",") if r.strip()]
+    if not runs:
+        raise _Usage("--runs: empty list")
+    return runs
+
+
+def _check_arms(arms, data, scenario_path):
+    names = [a.name for a in arms]
+    for run in data.values():
+        if run.arm_names != names:
+            raise figures.ResultsError(
+                f"{run.path}: arms {run.arm_names} do not match {scenario_path} ({names})")
+
+
+def main(argv=None):
+    """Run the command line; return the exit code (0 ok, 2 bad input, 1 other failure)."""
+    try:
+        args = _parser().parse_args(argv)
+    except _Usage as e:
+        print(f"coop.plot: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
+    results_dir = Path(args.dir)
+    start = time.perf_counter()
+    try:
+        summary = figures.load_summary(results_dir)
+        selected = _select_runs(summary, args.runs, results_dir)
+        runs = figures.load_runs(results_dir, selected, summary)
+        api = _coop_api()
+        arms = None
+        if api is not None:
+            load_scenario, scenario_error = api
+            scenario_path = _scenario_path(results_dir, summary)
+            try:
+                arms = list(load_scenario(str(scenario_path), []).arms)
+            except scenario_error as e:
+                raise figures.ResultsError(f"{scenario_path}: {e}") from None
+            _check_arms(arms, runs, scenario_path)
+    except (figures.ResultsError, _Usage) as e:
+        print(f"coop.plot: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+    try:
+        from . import animation, report
+
+        status = EXIT_OK
+        if arms is None:
+            print("coop.plot: the coop extension module is not importable (is PYTHONPATH "
+                  "<build>/python?): the motion sketch and the animation are skipped",
+                  file=sys.stderr)
+            status = EXIT_FAILURE
+        t0 = time.perf_counter()
+        images = figures.make_figures(results_dir, runs, arms)
+        say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
+            f"({time.perf_counter() - t0:.1f} s)")
+        gif = mp4 = None
+        if arms is not None and not args.no_animation:
+            t0 = time.perf_counter()
+            result = animation.write_animation(results_dir, runs, arms)
+            gif, mp4 = result["gif"], result["mp4"]
+            size = gif.stat().st_size / 1e6
+            say(f"animation: {gif} ({result['frames']} frames, {result['duration_ms']} ms "
+                f"each, {size:.2f} MB)" + (f" and {mp4}" if mp4 else "")
+                + f" ({time.perf_counter() - t0:.1f} s)")
+        path = report.write_report(results_dir, summary, images, gif, runs, mp4)
+        say(f"report: {path} (total {time.perf_counter() - start:.1f} s)")
+        return status
+    except Exception as e:  # noqa: BLE001
+        print(f"coop.plot: failed: {type(e).__name__}: {e}", file=sys.stderr)
+        return EXIT_FAILURE
+
+
+if __name__ == "__main__":
+    sys.exit(main())

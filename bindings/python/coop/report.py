@@ -1,0 +1,246 @@
+"""Self-contained HTML report of a results folder (``DIR/report.html``).
+
+Every image is embedded as a base64 data URI and the page has no external CSS, script or font,
+so it works offline when opened from disk. An inline script records, after the window's load
+event, how many images decoded in ``document.body.dataset.imagesLoaded`` ("ok/total").
+"""
+
+import base64
+import datetime
+import html
+import os
+from pathlib import Path
+
+from . import figures
+
+MIME = {".png": "image/png", ".gif": "image/gif", ".jpg": "image/jpeg", ".svg": "image/svg+xml"}
+
+CSS = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Helvetica, Arial, sans-serif;
+       margin: 1.5em auto; max-width: 1350px; padding: 0 1em; color: #222; }
+h1 { font-size: 1.5em; margin-bottom: 0.2em; }
+h2 { font-size: 1.2em; margin-top: 1.6em; border-bottom: 1px solid #ccc; }
+figure { margin: 1em 0; }
+figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+figcaption { font-size: 0.9em; color: #555; }
+table { border-collapse: collapse; font-size: 0.8em; }
+.scroll { overflow-x: auto; }
+th, td { border: 1px solid #ccc; padding: 0.3em 0.5em; text-align: right; white-space: nowrap; }
+th { background: #f3f3f3; }
+th:first-child { text-align: left; }
+td.name { text-align: left; font-weight: 600; }
+.ctrl { font-weight: normal; color: #555; font-size: 0.9em; }
+.swatch { display: inline-block; width: 0.9em; height: 0.9em; margin-right: 0.4em;
+          vertical-align: -0.1em; border-radius: 2px; }
+pre { background: #f7f7f7; border: 1px solid #ddd; padding: 0.8em; overflow-x: auto;
+      font-size: 0.8em; }
+#status { font-size: 0.9em; padding: 0.3em 0.6em; display: inline-block; border-radius: 3px;
+          background: #eee; }
+#status.ok { background: #e3f4e3; color: #185c18; }
+#status.bad { background: #fbe3e3; color: #8a1616; }
+.meta { color: #555; font-size: 0.9em; }
+.failed { color: #8a1616; }
+"""
+
+SCRIPT = """
+window.addEventListener("load", function () {
+  var images = document.images, ok = 0;
+  for (var i = 0; i < images.length; i++) {
+    if (images[i].complete && images[i].naturalWidth > 0) { ok++; }
+  }
+  var result = ok + "/" + images.length;
+  document.body.dataset.imagesLoaded = result;
+  var status = document.getElementById("status");
+  status.textContent = "images loaded: " + result;
+  status.className = ok === images.length ? "ok" : "bad";
+});
+"""
+
+CAPTIONS = {
+    "motion": "Motion sketch (cf. paper Fig. 4): the arms at instants evenly spaced along the "
+              "path, light to dark; the object between the tips; reference and actual path of "
+              "the absolute position.",
+    "comparison": "Internal forces of the schemes overlaid (tension positive); the value of "
+                  "each at the end of the horizon T is written on the right.",
+    "tracking": "Absolute position against its reference, and the tracking error norm.",
+}
+
+
+def data_uri(path):
+    """The file at ``path`` as a ``data:<mime>;base64,...`` string."""
+    path = Path(path)
+    mime = MIME.get(path.suffix.lower(), "application/octet-stream")
+    return f"data:{mime};base64," + base64.b64encode(path.read_bytes()).decode("ascii")
+
+
+def _num(value, unit="", digits=4):
+    if value is None:
+        return "\u2013"
+    v = float(value)
+    if v == 0 or 1e-3 <= abs(v) < 1e6:
+        text = f"{v:.{digits}g}"
+    else:
+        text = f"{v:.{max(1, digits - 3)}e}"
+    text = text.replace("-", "\u2212")
+    return f"{text}\u202f{unit}" if unit else text
+
+
+def _int(value):
+    return "\u2013" if value is None else f"{int(value)}"
+
+
+def _vector(values):
+    if not isinstance(values, (list, tuple)) or len(values) != 3:
+        return "\u2013"
+    return "(" + ", ".join(_num(v, digits=3) for v in values) + ")"
+
+
+def _mm(value):
+    return None if value is None else float(value) * 1e3
+
+
+def summary_table(summary, runs=None):
+    """HTML table of the per-run summary fields of summary.json.
+
+    Args:
+        summary: parsed summary.json.
+        runs: run names to list; default all of ``summary["runs"]``.
+    """
+    head = ("<tr><th>run<br>(controller)</th>"
+            "<th>h<sub>r</sub>(0)<br>(f<sub>x</sub> N, f<sub>y</sub> N, m N\u00b7m)</th>"
+            "<th>h<sub>r</sub>(T)<br>(N, N, N\u00b7m)</th>"
+            "<th>peak |h<sub>r</sub>|<br>(N, N, N\u00b7m)</th>"
+            "<th>|f<sub>r</sub>(T)|<br>[N]</th>"
+            "<th>tracking RMS<br>[mm]</th><th>tracking max<br>[mm]</th>"
+            "<th>steps<br>(rejected)</th><th>rhs<br>evaluations</th><th>wall time<br>[s]</th>"
+            "</tr>")
+    rows = []
+    names = list(summary["runs"]) if runs is None else [r for r in runs if r in summary["runs"]]
+    for i, name in enumerate(names):
+        info = summary["runs"][name]
+        colour = figures.run_colour(name, info.get("controller"), i)
+        steps = info.get("steps")
+        rejected = info.get("rejected_steps")
+        steps_text = _int(steps)
+        if rejected is not None:
+            steps_text += f" ({int(rejected)})"
+        rows.append(
+            "<tr>"
+            f"<td class=\"name\"><span class=\"swatch\" style=\"background:{colour}\"></span>"
+            f"{html.escape(name)}<br><span class=\"ctrl\">"
+            f"{html.escape(str(info.get('controller', '')))}</span></td>"
+            f"<td>{_vector(info.get('h_r_initial'))}</td>"
+            f"<td>{_vector(info.get('h_r_final'))}</td>"
+            f"<td>{_vector(info.get('h_r_peak_abs'))}</td>"
+            f"<td>{_num(info.get('h_r_final_force_norm'))}</td>"
+            f"<td>{_num(_mm(info.get('tracking_error_rms')))}</td>"
+            f"<td>{_num(_mm(info.get('tracking_error_max')))}</td>"
+            f"<td>{steps_text}</td>"
+            f"<td>{_int(info.get('rhs_evaluations'))}</td>"
+            f"<td>{_num(info.get('wall_time'))}</td>"
+            "</tr>")
+    return ("<div class=\"scroll\"><table>\n" + head + "\n" + "\n".join(rows)
+            + "\n</table></div>")
+
+
+def _figure(path, caption, alt):
+    return (f"<figure><img src=\"{data_uri(path)}\" alt=\"{html.escape(alt)}\">"
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def _scenario_text(results_dir, summary):
+    name = summary.get("scenario_file") or "scenario.yaml"
+    path = Path(results_dir) / name
+    if not path.is_file():
+        return None, name
+    return path.read_text(encoding="utf-8", errors="replace"), name
+
+
+def build_report(results_dir, summary, images, animation=None, runs=None, mp4=None):
+    """The report's HTML text.
+
+    Args:
+        results_dir: results folder.
+        summary: parsed summary.json.
+        images: dict figure stem -> PNG path, in display order.
+        animation: GIF path, or None.
+        runs: dict run name -> :class:`coop.figures.RunData` (for scheme titles), or None.
+        mp4: MP4 path, or None (mentioned, not embedded).
+    """
+    results_dir = Path(results_dir)
+    runs = runs or {}
+    parts = [
+        "<!DOCTYPE html>",
+        "<html lang=\"en\"><head><meta charset=\"utf-8\">",
+        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">",
+        "<title>coop report \u2013 " + html.escape(results_dir.name) + "</title>",
+        "<style>" + CSS + "</style>",
+        "<script>" + SCRIPT + "</script>",
+        "</head><body>",
+        "<h1>Cooperative two-arm control: results</h1>",
+        "<p class=\"meta\">Chiacchio, Chiaverini &amp; Siciliano (1992), \u201cCooperative Control "
+        "Schemes for Multiple Robot Manipulator Systems\u201d, case study \u2013 scenario "
+        f"<code>{html.escape(str(summary.get('scenario', '?')))}</code>, coop "
+        f"{html.escape(str(summary.get('coop_version', '?')))}, results folder "
+        f"<code>{html.escape(str(results_dir))}</code>, report written "
+        f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}.</p>",
+        "<p id=\"status\">images: checking\u2026</p>",
+        "<h2>Summary</h2>",
+        summary_table(summary, list(runs) or None),
+    ]
+    failed = summary.get("failed") or {}
+    if failed:
+        parts.append("<p class=\"failed\">Runs that stopped early: " + "; ".join(
+            f"<b>{html.escape(k)}</b>: {html.escape(str(v))}" for k, v in failed.items())
+            + "</p>")
+    parts.append("<p class=\"meta\">h<sub>r</sub>: internal wrench, tension positive; tracking: "
+                 "norm of p\u0304<sub>a</sub> \u2212 p<sub>a</sub>; steps, rhs evaluations and "
+                 "wall time are measured by the simulator.</p>")
+    if animation is not None:
+        parts.append("<h2>Animation</h2>")
+        caption = ("The arms carrying the object, real time (25 frames per second of simulated "
+                   "time), the schemes side by side; below, the internal force f_x as it "
+                   "evolves.")
+        if mp4 is not None:
+            caption += f" An MP4 of the same is {Path(mp4).name} next to the figures."
+        parts.append(_figure(animation, caption, "animation"))
+    parts.append("<h2>Figures</h2>")
+    for stem, path in images.items():
+        if stem.startswith("internal_"):
+            name = stem[len("internal_"):]
+            data = runs.get(name)
+            title = figures.scheme_title(data) if data is not None else name
+            caption = f"Internal forces of run {name} \u2013 {title}."
+        else:
+            caption = CAPTIONS.get(stem, stem)
+        parts.append(_figure(path, caption, stem))
+    text, name = _scenario_text(results_dir, summary)
+    parts.append("<h2>Scenario</h2>")
+    if text is None:
+        parts.append(f"<p class=\"meta\">{html.escape(name)} not found in the results "
+                     "folder.</p>")
+    else:
+        parts.append(f"<p class=\"meta\">Effective scenario ({html.escape(name)}, after "
+                     "overrides):</p>")
+        parts.append("<pre>" + html.escape(text) + "</pre>")
+    parts.append("</body></html>\n")
+    return "\n".join(parts)
+
+
+def write_report(results_dir, summary, images, animation=None, runs=None, mp4=None):
+    """Write ``results_dir/report.html`` atomically; arguments as :func:`build_report`.
+
+    Returns:
+        the report's Path.
+    """
+    results_dir = Path(results_dir)
+    text = build_report(results_dir, summary, images, animation, runs, mp4)
+    path = results_dir / "report.html"
+    tmp = results_dir / ".report.html.tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+    return path
+
+
+__all__ = ["data_uri", "summary_table", "build_report", "write_report"]

@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// Radau IIA of order 5 (three stages, stiffly accurate, L-stable) with error control, simplified
+/// Newton iterations, Jacobian reuse and continuous output, following the step-size, Newton and
+/// error-estimation strategy of [Hairer & Wanner 1996, §IV.8] (their RADAU5 code). The stage
+/// system (I − h A⊗J) ΔZ = −Z + h (A⊗I) F(Z) is solved with a dense LU of size 3n; J is a
+/// forward-difference Jacobian of the right-hand side. Built for the closed loop of coop, whose
+/// fastest modes are real and around −10⁴…−10⁵ s⁻¹: explicit methods are stability-bound there.
+///
+/// Construction allocates; reset(), step() and interpolate() do not, and never throw.
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+namespace coop {
+
+/// A right-hand side ẋ = f(t, x).
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                   Eigen::Ref<Eigen::VectorXd> dx) noexcept = 0;
+};
+
+struct Radau5Options {
+  double rtol = 1e-6;     ///< relative tolerance (user scale; transformed as in RADAU5)
+  double atol = 1e-6;     ///< absolute tolerance
+  double h_initial = 1e-4;
+  double h_min = 1e-12;   ///< a step below this is a failure
+  double h_max = 0.1;
+};
+
+enum class Radau5Status : int {
+  kOk = 0,
+  kStepTooSmall = -1,  ///< the step fell below h_min (error test or Newton failures)
+  kNotFinite = -2,     ///< the right-hand side returned NaN or Inf
+};
+
+struct Radau5Stats {
+  long steps = 0;           ///< accepted steps
+  long rejected = 0;        ///< rejected steps (error test or Newton failure)
+  long jacobians = 0;       ///< finite-difference Jacobians
+  long decompositions = 0;  ///< LU factorizations of the 3n × 3n stage matrix
+  long evaluations = 0;     ///< right-hand-side evaluations, Jacobians included
+};
+
+class Radau5 {
+ public:
+  Radau5(int n, const Radau5Options& options);
+
+  /// Starts at (t, x); forgets the Jacobian and the step history.
+  void reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
+
+  /// Continues from (t, x) after a jump of the right-hand side (a new zero-order-hold sample):
+  /// keeps the statistics, the step size and the Jacobian (as a Newton matrix), drops the step
+  /// history.
+  void restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
+
+  /// One accepted step from time() towards, but not beyond, t_limit (possibly after rejected
+  /// attempts). After it, the solution on [previous time(), time()] is available by
+  /// interpolate().
+  Radau5Status step(OdeSystem& system, double t_limit) noexcept;
+
+  /// The collocation polynomial of the last accepted step at t ∈ [t_previous(), time()].
+  void interpolate(double t, Eigen::Ref<Eigen::VectorXd> x) const noexcept;
+
+  double time() const { return t_; }
+  double t_previous() const { return t_old_; }
+  const Eigen::VectorXd& state() const { return x_; }
+  const Radau5Stats& stats() const { return stats_; }
+  void set_options(const Radau5Options& o) { options_ = o; }
+
+ private:
+  void evaluate(OdeSystem& system, double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) noexcept;
+  void compute_jacobian(OdeSystem& system) noexcept;
+  void decompose(double h) noexcept;
+  double scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept;
+
+  int n_;
+  Radau5Options options_;
+  double rtol_, atol_;  // transformed tolerances
+  double t_ = 0.0, t_old_ = 0.0, h_ = 0.0, h_old_ = 0.0, h_old_decomposed_ = 0.0;
+  Eigen::VectorXd x_, x_old_, f0_, scal_;
+  Eigen::VectorXd Z_, dZ_, F_, rhs3_, xs_, fs_, err_, x_pert_, f_pert_;
+  Eigen::VectorXd cont_;  // (Z_1, Z_2, Z_3) of the last accepted step, for interpolate()
+  Eigen::MatrixXd J_, M_, E_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_M_, lu_E_;
+  bool jacobian_fresh_ = false;  // J evaluated at the current x_
+  bool jacobian_valid_ = false;  // J may be used (fresh, or reused after a fast Newton)
+  bool have_decomposition_ = false;
+  bool first_ = true;
+  bool last_rejected_ = false;
+  double faccon_ = 1.0;
+  double theta_ = 1.0;
+  double h_acc_ = 0.0, err_acc_ = 1e-2;
+  long accepted_ = 0;
+  Radau5Stats stats_;
+};
+
+}  // namespace coop

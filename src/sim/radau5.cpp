@@ -1,0 +1,309 @@
+#include "coop/sim/radau5.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace coop {
+
+namespace {
+
+// Radau IIA, s = 3 [Hairer & Wanner 1996, Table IV.5.6]
+const double kSq6 = std::sqrt(6.0);
+const double kC1 = (4.0 - kSq6) / 10.0;
+const double kC2 = (4.0 + kSq6) / 10.0;
+const double kA[3][3] = {
+    {(88.0 - 7.0 * kSq6) / 360.0, (296.0 - 169.0 * kSq6) / 1800.0, (-2.0 + 3.0 * kSq6) / 225.0},
+    {(296.0 + 169.0 * kSq6) / 1800.0, (88.0 + 7.0 * kSq6) / 360.0, (-2.0 - 3.0 * kSq6) / 225.0},
+    {(16.0 - kSq6) / 36.0, (16.0 + kSq6) / 36.0, 1.0 / 9.0}};
+const double kC[3] = {kC1, kC2, 1.0};
+// Embedded error estimate of RADAU5: err = (γ₀/h I − J)⁻¹ (f(x₀) + Σ dᵢ Zᵢ / h)
+const double kD1 = -(13.0 + 7.0 * kSq6) / 3.0;
+const double kD2 = (-13.0 + 7.0 * kSq6) / 3.0;
+const double kD3 = -1.0 / 3.0;
+const double kGamma0 = 30.0 / (6.0 + std::cbrt(81.0) - std::cbrt(9.0));  // real eigenvalue of A⁻¹
+
+constexpr int kMaxNewton = 7;
+constexpr double kSafe = 0.9;
+constexpr double kFacMin = 1.0 / 8.0;  // quot ≥ 1/8: growth at most 8×
+constexpr double kFacMax = 5.0;        // quot ≤ 5: shrink at most 5×
+constexpr double kThetaReuse = 1e-3;   // reuse J when the Newton contraction was below this
+constexpr double kUround = std::numeric_limits<double>::epsilon();
+
+// Lagrange basis of the collocation polynomial through θ = 0, c₁, c₂, 1 (values 0, Z₁, Z₂, Z₃).
+void lagrange(double th, double w[3]) {
+  // u(θ) = Σ Zᵢ ℓᵢ(θ), ℓᵢ vanishing at 0 and at the two other nodes.
+  w[0] = th * (th - kC2) * (th - 1.0) / (kC1 * (kC1 - kC2) * (kC1 - 1.0));
+  w[1] = th * (th - kC1) * (th - 1.0) / (kC2 * (kC2 - kC1) * (kC2 - 1.0));
+  w[2] = th * (th - kC1) * (th - kC2) / (1.0 * (1.0 - kC1) * (1.0 - kC2));
+}
+
+}  // namespace
+
+Radau5::Radau5(int n, const Radau5Options& options)
+    : n_(n),
+      options_(options),
+      x_(Eigen::VectorXd::Zero(n)),
+      x_old_(Eigen::VectorXd::Zero(n)),
+      f0_(Eigen::VectorXd::Zero(n)),
+      scal_(Eigen::VectorXd::Ones(n)),
+      Z_(Eigen::VectorXd::Zero(3 * n)),
+      dZ_(Eigen::VectorXd::Zero(3 * n)),
+      F_(Eigen::VectorXd::Zero(3 * n)),
+      rhs3_(Eigen::VectorXd::Zero(3 * n)),
+      xs_(Eigen::VectorXd::Zero(n)),
+      fs_(Eigen::VectorXd::Zero(n)),
+      err_(Eigen::VectorXd::Zero(n)),
+      x_pert_(Eigen::VectorXd::Zero(n)),
+      f_pert_(Eigen::VectorXd::Zero(n)),
+      cont_(Eigen::VectorXd::Zero(3 * n)),
+      J_(Eigen::MatrixXd::Zero(n, n)),
+      M_(Eigen::MatrixXd::Identity(3 * n, 3 * n)),
+      E_(Eigen::MatrixXd::Identity(n, n)),
+      lu_M_(3 * n),
+      lu_E_(n) {
+  // RADAU5's tolerance transformation: rtol' = 0.1 rtol^(2/3), atol' = rtol' atol / rtol.
+  rtol_ = 0.1 * std::pow(options.rtol, 2.0 / 3.0);
+  atol_ = rtol_ * options.atol / options.rtol;
+  lu_M_.compute(M_);
+  lu_E_.compute(E_);
+}
+
+void Radau5::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
+  t_ = t_old_ = t;
+  x_ = x;
+  x_old_ = x;
+  h_ = options_.h_initial;
+  h_old_ = 0.0;
+  jacobian_fresh_ = false;
+  jacobian_valid_ = false;
+  have_decomposition_ = false;
+  first_ = true;
+  last_rejected_ = false;
+  faccon_ = 1.0;
+  theta_ = 1.0;
+  accepted_ = 0;
+  err_acc_ = 1e-2;
+  cont_.setZero();
+  stats_ = {};
+}
+
+void Radau5::restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
+  t_ = t_old_ = t;
+  x_ = x;
+  x_old_ = x;
+  h_old_ = 0.0;
+  jacobian_fresh_ = false;
+  first_ = true;
+  last_rejected_ = false;
+  cont_.setZero();
+}
+
+void Radau5::evaluate(OdeSystem& system, double t, const Eigen::VectorXd& x,
+                      Eigen::VectorXd& dx) noexcept {
+  ++stats_.evaluations;
+  system.rhs(t, x, dx);
+}
+
+void Radau5::compute_jacobian(OdeSystem& system) noexcept {
+  // Forward differences, δ_j = √(ε max(10⁻⁵, |x_j|)) as in RADAU5; f0_ = f(t, x) is current.
+  x_pert_ = x_;
+  for (int j = 0; j < n_; ++j) {
+    const double delta = std::sqrt(kUround * std::max(1e-5, std::abs(x_[j])));
+    x_pert_[j] = x_[j] + delta;
+    evaluate(system, t_, x_pert_, f_pert_);
+    J_.col(j) = (f_pert_ - f0_) / delta;
+    x_pert_[j] = x_[j];
+  }
+  ++stats_.jacobians;
+  jacobian_fresh_ = true;
+  jacobian_valid_ = true;
+  have_decomposition_ = false;
+}
+
+void Radau5::decompose(double h) noexcept {
+  // M = I − h A ⊗ J ;  E = (γ₀/h) I − J
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      auto block = M_.block(i * n_, j * n_, n_, n_);
+      block = (-h * kA[i][j]) * J_;
+      if (i == j) block.diagonal().array() += 1.0;
+    }
+  }
+  E_ = -J_;
+  E_.diagonal().array() += kGamma0 / h;
+  lu_M_.compute(M_);
+  lu_E_.compute(E_);
+  ++stats_.decompositions;
+  have_decomposition_ = true;
+}
+
+double Radau5::scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept {
+  double s = 0.0;
+  for (int b = 0; b < blocks; ++b) {
+    s += (v.segment(b * n_, n_).array() / scal_.array()).square().sum();
+  }
+  return std::sqrt(s / static_cast<double>(blocks * n_));
+}
+
+Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
+  const double fnewt = std::max(10.0 * kUround / rtol_, std::min(0.03, std::sqrt(rtol_)));
+  if (first_) {
+    evaluate(system, t_, x_, f0_);
+    if (!f0_.allFinite()) return Radau5Status::kNotFinite;
+  }
+  while (true) {
+    const double remaining = t_limit - t_;
+    double h = std::min({h_, options_.h_max, remaining});
+    // Avoid a sliver of a step just before t_limit.
+    if (h < remaining && remaining < 1.05 * h) h = remaining;
+    if (h < options_.h_min && h < remaining) return Radau5Status::kStepTooSmall;
+    if (!jacobian_valid_) compute_jacobian(system);
+    if (!have_decomposition_ || h != h_old_decomposed_) {
+      decompose(h);
+      h_old_decomposed_ = h;
+    }
+    scal_ = (atol_ + rtol_ * x_.array().abs()).matrix();
+
+    // Starting values: the previous collocation polynomial extrapolated, or zero.
+    if (first_ || h_old_ <= 0.0) {
+      Z_.setZero();
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        double w[3];
+        lagrange(1.0 + kC[i] * h / h_old_, w);
+        Z_.segment(i * n_, n_) = w[0] * cont_.segment(0, n_) + w[1] * cont_.segment(n_, n_) +
+                                 w[2] * cont_.segment(2 * n_, n_) - cont_.segment(2 * n_, n_);
+      }
+    }
+
+    // Simplified Newton on (I − h A⊗J) ΔZ = −Z + h (A⊗I) F(Z).
+    faccon_ = std::pow(std::max(faccon_, kUround), 0.8);
+    theta_ = kThetaReuse;  // a first-iteration convergence counts as fast contraction
+    double dyno_old = 0.0, thq_old = 0.0;
+    bool converged = false;
+    int newt = 0;
+    while (true) {
+      ++newt;
+      if (newt > kMaxNewton) {
+        break;
+      }
+      for (int i = 0; i < 3; ++i) {
+        xs_ = x_ + Z_.segment(i * n_, n_);
+        evaluate(system, t_ + kC[i] * h, xs_, fs_);
+        F_.segment(i * n_, n_) = fs_;
+      }
+      if (!F_.allFinite()) {
+        break;
+      }
+      for (int i = 0; i < 3; ++i) {
+        auto r = rhs3_.segment(i * n_, n_);
+        r = -Z_.segment(i * n_, n_);
+        for (int j = 0; j < 3; ++j) r += (h * kA[i][j]) * F_.segment(j * n_, n_);
+      }
+      dZ_.noalias() = lu_M_.solve(rhs3_);
+      const double dyno = scaled_norm(dZ_, 3);
+      if (newt > 1) {
+        const double thq = dyno / dyno_old;
+        theta_ = newt == 2 ? thq : std::sqrt(thq * thq_old);
+        thq_old = thq;
+        if (theta_ < 0.99) {
+          faccon_ = theta_ / (1.0 - theta_);
+          const double dyth = faccon_ * dyno * std::pow(theta_, kMaxNewton - 1 - newt) / fnewt;
+          if (dyth >= 1.0) {
+            // Too slow to converge within the iteration budget: a smaller step.
+            const double qnewt = std::max(1e-4, std::min(20.0, dyth));
+            h_ = 0.8 * std::pow(qnewt, -1.0 / (4.0 + kMaxNewton - 1 - newt)) * h;
+            break;
+          }
+        } else {
+          break;
+        }
+      }
+      dyno_old = std::max(dyno, kUround);
+      Z_ += dZ_;
+      if (faccon_ * dyno <= fnewt) {
+        converged = true;
+        break;
+      }
+    }
+    if (!converged) {
+      ++stats_.rejected;
+      last_rejected_ = true;
+      if (h_ >= h) h_ = 0.5 * h;
+      // Retry with a Jacobian evaluated at the step's start.
+      if (!jacobian_fresh_) compute_jacobian(system);
+      if (h_ < options_.h_min) return Radau5Status::kStepTooSmall;
+      continue;
+    }
+
+    // Error estimate.
+    for (int k = 0; k < n_; ++k) {
+      fs_[k] = (kD1 * Z_[k] + kD2 * Z_[n_ + k] + kD3 * Z_[2 * n_ + k]) / h;
+    }
+    xs_ = f0_ + fs_;
+    err_.noalias() = lu_E_.solve(xs_);
+    double err = std::max(scaled_norm(err_, 1), 1e-10);
+    if (err >= 1.0 && (first_ || last_rejected_)) {
+      xs_ = x_ + err_;
+      evaluate(system, t_, xs_, f_pert_);
+      xs_ = f_pert_ + fs_;
+      err_.noalias() = lu_E_.solve(xs_);
+      err = std::max(scaled_norm(err_, 1), 1e-10);
+    }
+    // h_new = h / quot, with a safety factor that accounts for the Newton effort.
+    const double fac = std::min(kSafe, kSafe * (1.0 + 2.0 * kMaxNewton) / (newt + 2.0 * kMaxNewton));
+    double quot = std::max(kFacMin, std::min(kFacMax, std::pow(err, 0.25) / fac));
+    double h_new = h / quot;
+    if (err < 1.0) {
+      // Accepted. Predictive step-size control of Gustafsson.
+      first_ = false;
+      ++accepted_;
+      ++stats_.steps;
+      if (accepted_ > 1) {
+        double facgus = (h_acc_ / h) * std::pow(err * err / err_acc_, 0.25) / kSafe;
+        facgus = std::max(kFacMin, std::min(kFacMax, facgus));
+        quot = std::max(quot, facgus);
+        h_new = h / quot;
+      }
+      h_acc_ = h;
+      err_acc_ = std::max(1e-2, err);
+      x_old_ = x_;
+      t_old_ = t_;
+      x_ += Z_.segment(2 * n_, n_);
+      t_ += h;
+      if (t_limit - t_ <= 1e-14 * std::max(1.0, std::abs(t_limit))) t_ = t_limit;
+      cont_ = Z_;
+      h_old_ = h;
+      evaluate(system, t_, x_, f0_);
+      if (!f0_.allFinite() || !x_.allFinite()) return Radau5Status::kNotFinite;
+      if (last_rejected_) h_new = std::min(h_new, h);
+      last_rejected_ = false;
+      // Keep h (and the factorization) when the change would be small.
+      const double qt = h_new / h;
+      jacobian_fresh_ = false;
+      jacobian_valid_ = theta_ <= kThetaReuse;  // fast contraction: reuse J at the new point
+      h_ = jacobian_valid_ && qt >= 1.0 && qt <= 1.2 ? h : h_new;
+      return Radau5Status::kOk;
+    }
+    // Rejected by the error test.
+    ++stats_.rejected;
+    last_rejected_ = true;
+    h_ = first_ ? 0.1 * h : h_new;
+    if (h_ < options_.h_min) return Radau5Status::kStepTooSmall;
+  }
+}
+
+void Radau5::interpolate(double t, Eigen::Ref<Eigen::VectorXd> x) const noexcept {
+  if (h_old_ <= 0.0 || t >= t_) {
+    x = x_;
+    return;
+  }
+  // θ on the last step [t_old, t]; u(θ) = x_old + Σ Zᵢ ℓᵢ(θ)
+  double w[3];
+  lagrange((t - t_old_) / h_old_, w);
+  x = x_old_ + w[0] * cont_.segment(0, n_) + w[1] * cont_.segment(n_, n_) +
+      w[2] * cont_.segment(2 * n_, n_);
+}
+
+}  // namespace coop

@@ -1,0 +1,22 @@
+# Cross-checks of coop's arm kinematics and dynamics against Orocos KDL and MuJoCo.
+# Built only when both libraries are installed (Debian: liborocos-kdl-dev, libmujoco-dev);
+# otherwise the checks are skipped with a message. GTest and GoogleTest come from tests/.
+
+find_package(orocos_kdl QUIET)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIB mujoco)
+
+if(orocos_kdl_FOUND AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIB)
+  add_executable(test_external_dynamics test_external_dynamics.cpp)
+  target_include_directories(test_external_dynamics PRIVATE
+    ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(test_external_dynamics SYSTEM PRIVATE
+    ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(test_external_dynamics PRIVATE coop GTest::gtest_main
+                        ${orocos_kdl_LIBRARIES} ${MUJOCO_LIB} coop_warnings)
+  gtest_discover_tests(test_external_dynamics DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  message(STATUS "External cross-checks: KDL ${orocos_kdl_VERSION}, MuJoCo ${MUJOCO_LIB}")
+else()
+  message(STATUS "External cross-checks against Orocos KDL and MuJoCo skipped "
+                 "(orocos_kdl found: ${orocos_kdl_FOUND}, MuJoCo: ${MUJOCO_LIB})")
+endif()

@@ -1,0 +1,130 @@
+// Radau IIA (order 5) on problems with exact solutions, and against the explicit integrator on
+// the paper's stiff closed loop.
+
+#include "coop/sim/radau5.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "coop/sim/simulator.hpp"
+#include "support/paper_fixture.hpp"
+
+namespace coop {
+namespace {
+
+// ẋ = A x with A = R diag(−1, −λ) Rᵀ: one slow and one very fast mode.
+class StiffLinear final : public OdeSystem {
+ public:
+  explicit StiffLinear(double lambda) : lambda_(lambda) {}
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+    dx = A() * x;
+  }
+  Eigen::Matrix2d R() const { return Eigen::Rotation2Dd(0.5).toRotationMatrix(); }
+  Eigen::Matrix2d A() const {
+    return R() * Eigen::Vector2d(-1.0, -lambda_).asDiagonal() * R().transpose();
+  }
+  Eigen::Vector2d exact(double t, const Eigen::Vector2d& x0) const {
+    return R() * Eigen::Vector2d(std::exp(-t), std::exp(-lambda_ * t)).asDiagonal() *
+           R().transpose() * x0;
+  }
+
+ private:
+  double lambda_;
+};
+
+TEST(Radau5, StiffLinearProblemIsAccurateWithFewSteps) {
+  StiffLinear sys(1e5);
+  const Eigen::Vector2d x0(1.0, 2.0);
+  Radau5 radau(2, {1e-8, 1e-8, 1e-6, 1e-14, 1.0});
+  radau.reset(0.0, x0);
+  double worst = 0.0;
+  while (radau.time() < 3.0) {
+    ASSERT_EQ(radau.step(sys, 3.0), Radau5Status::kOk);
+    worst = std::max(worst, (radau.state() - sys.exact(radau.time(), x0)).norm());
+    // Continuous output in the middle of the step.
+    const double tm = 0.5 * (radau.t_previous() + radau.time());
+    Eigen::VectorXd xm(2);
+    radau.interpolate(tm, xm);
+    if (radau.t_previous() > 1e-3) {  // past the fast transient
+      EXPECT_LT((xm - sys.exact(tm, x0)).norm(), 1e-6) << tm;
+    }
+  }
+  EXPECT_DOUBLE_EQ(radau.time(), 3.0);
+  EXPECT_LT(worst, 1e-6);
+  // An explicit method needs h < 2.8/λ ≈ 3e-5 s: ~10⁵ steps. Radau needs a few dozen.
+  EXPECT_LT(radau.stats().steps, 200);
+  EXPECT_GT(radau.stats().steps, 5);
+}
+
+// Harmonic oscillator: the error falls with the tolerance (order 5 method).
+class Oscillator final : public OdeSystem {
+ public:
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+    dx[0] = x[1];
+    dx[1] = -x[0];
+  }
+};
+
+double oscillator_error(double tol, long* steps) {
+  Oscillator sys;
+  Radau5 radau(2, {tol, tol, 1e-3, 1e-14, 1.0});
+  radau.reset(0.0, Eigen::Vector2d(1.0, 0.0));
+  while (radau.time() < 10.0) EXPECT_EQ(radau.step(sys, 10.0), Radau5Status::kOk);
+  *steps = radau.stats().steps;
+  return (radau.state() - Eigen::Vector2d(std::cos(10.0), -std::sin(10.0))).norm();
+}
+
+TEST(Radau5, ErrorFollowsTheTolerance) {
+  long s1 = 0, s2 = 0;
+  const double e1 = oscillator_error(1e-5, &s1);
+  const double e2 = oscillator_error(1e-9, &s2);
+  EXPECT_LT(e2, e1 / 100.0);
+  EXPECT_LT(e1, 1e-3);
+  EXPECT_GT(s2, s1);
+}
+
+TEST(Radau5, NotFiniteRightHandSideIsReported) {
+  class Blowup final : public OdeSystem {
+   public:
+    void rhs(double, const Eigen::Ref<const Eigen::VectorXd>&,
+             Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+      dx.setConstant(std::nan(""));
+    }
+  } sys;
+  Radau5 radau(1, {});
+  radau.reset(0.0, Eigen::VectorXd::Zero(1));
+  EXPECT_EQ(radau.step(sys, 1.0), Radau5Status::kNotFinite);
+}
+
+// The paper's closed loop: radau at its default tolerance against Dormand–Prince 1000× tighter,
+// on every recorded sample of h_r (issue #5's accuracy criterion, 1e-3 N).
+TEST(Radau5, PaperCaseStudyMatchesATightExplicitReference) {
+  for (ControllerType type : {ControllerType::kObjectSpace, ControllerType::kJointSpace,
+                              ControllerType::kObjectSpaceTaskSpec}) {
+    SimulationSetup s = test::paper_setup();
+    s.options.integrator = IntegratorType::kRadau;
+    s.options.tolerance = 1e-8;
+    SimulationStats stats;
+    const Recording fast = simulate(s, test::paper_params(type), &stats);
+    s.options.integrator = IntegratorType::kAdaptive;
+    s.options.tolerance = 1e-11;
+    const Recording ref = simulate(s, test::paper_params(type));
+    const std::size_t c = fast.column("h_r_fx");
+    double worst = 0.0;
+    for (std::size_t r = 0; r < fast.rows(); ++r) {
+      for (std::size_t j = 0; j < 3; ++j) {
+        worst = std::max(worst, std::abs(fast.at(r, c + j) - ref.at(r, c + j)));
+      }
+    }
+    EXPECT_LT(worst, 1e-3) << to_string(type);
+    // Thousands of evaluations, not hundreds of thousands (Jacobians included).
+    EXPECT_LT(stats.rhs_evaluations, 5000) << to_string(type);
+  }
+}
+
+}  // namespace
+}  // namespace coop
