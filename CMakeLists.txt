@@ -13,6 +13,7 @@ endif()
 option(BUILD_TESTING "Build the tests" ON)
 option(COOP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(COOP_BUILD_PYTHON "Build the Python bindings (pybind11, numpy)" ON)
+option(COOP_BUILD_EXAMPLES "Build the example programs in examples/" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -76,6 +77,13 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/coopConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/coopConfig.cmake ${PROJECT_BINARY_DIR}/coopConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coop)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coop/scenarios)
+
+if(COOP_BUILD_EXAMPLES)
+  add_executable(realtime_loop examples/realtime_loop.cpp)
+  target_link_libraries(realtime_loop PRIVATE coop coop_warnings)
+  target_compile_definitions(realtime_loop PRIVATE
+    COOP_EXAMPLE_PAPER="${PROJECT_SOURCE_DIR}/scenarios/paper.yaml")
+endif()
 
 if(COOP_BUILD_PYTHON)
   add_subdirectory(bindings/python)
