@@ -28,8 +28,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_library(coop_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation at -O3
+# (GCC bug 105651).
 target_compile_options(coop_warnings INTERFACE -Wall -Wextra -Wshadow -Wconversion
-                       -Wno-sign-conversion $<$<BOOL:${COOP_WARNINGS_AS_ERRORS}>:-Werror>)
+                       -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+                       $<$<BOOL:${COOP_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_library(coop
   src/arm/arm_model.cpp

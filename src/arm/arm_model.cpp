@@ -33,6 +33,7 @@ void ArmModel::validate() const {
 ArmData::ArmData(const ArmModel& model)
     : joint_positions(2, model.nq() + 1),
       link_angles(model.nq()),
+      link_axes(2, model.nq()),
       J(3, model.nq()),
       M(model.nq(), model.nq()),
       tau(model.nq()),
@@ -47,6 +48,7 @@ ArmData::ArmData(const ArmModel& model)
   model.validate();
   joint_positions.setZero();
   link_angles.setZero();
+  link_axes.setZero();
   x_tip.setZero();
   J.setZero();
   M.setIdentity();

@@ -6,8 +6,6 @@ namespace coop {
 
 namespace {
 
-Vector2 unit(double theta) { return {std::cos(theta), std::sin(theta)}; }
-
 // Planar inertia of a body about the world origin, (v_x, v_y, ω) order:
 //   I = [m 0 −m c_y; 0 m m c_x; −m c_y m c_x I_c + m|c|²]
 Matrix3 planar_inertia_about_origin(double m, double I_c, const Vector2& c) {
@@ -25,8 +23,15 @@ const JointVector& rnea(const ArmModel& model, ArmData& data,
                         const Eigen::Ref<const Eigen::VectorXd>& dq,
                         const Eigen::Ref<const Eigen::VectorXd>& ddq, const Vector2& gravity,
                         const Vector3& h_tip) {
-  const int n = model.nq();
   forward_kinematics(model, data, q);
+  return rnea_from_kinematics(model, data, dq, ddq, gravity, h_tip);
+}
+
+const JointVector& rnea_from_kinematics(const ArmModel& model, ArmData& data,
+                                        const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                        const Eigen::Ref<const Eigen::VectorXd>& ddq,
+                                        const Vector2& gravity, const Vector3& h_tip) {
+  const int n = model.nq();
   // Forward pass. The base accelerates at −g, which adds gravity to every link.
   data.a_joint.col(0) = -gravity;
   double omega = 0.0;
@@ -37,7 +42,7 @@ const JointVector& rnea(const ArmModel& model, ArmData& data,
     alpha += ddq[k];
     data.omega[k] = omega;
     data.alpha[k] = alpha;
-    const Vector2 u = unit(data.link_angles[k]);
+    const Vector2 u = data.link_axes.col(k);
     const Vector2 u_perp(-u.y(), u.x());
     // a(o_k + ℓ u) = a(o_k) + α ℓ ẑ×u − ω² ℓ u
     const Vector2 a_rel = alpha * u_perp - omega * omega * u;
@@ -50,7 +55,7 @@ const JointVector& rnea(const ArmModel& model, ArmData& data,
   for (int k = n - 1; k >= 0; --k) {
     const Link& link = model.links[static_cast<std::size_t>(k)];
     const Vector2 r_link = data.joint_positions.col(k + 1) - data.joint_positions.col(k);
-    const Vector2 r_com = link.com * unit(data.link_angles[k]);
+    const Vector2 r_com = link.com * data.link_axes.col(k);
     const Vector2 f_com = link.mass * data.a_com.col(k);
     // n_k = n_{k+1} + I α + r_c × m a_c + r_ℓ × f_{k+1};   f_k = m a_c + f_{k+1}
     m = m + link.inertia * data.alpha[k] + cross2(r_com, f_com) + cross2(r_link, f);
@@ -63,14 +68,19 @@ const JointVector& rnea(const ArmModel& model, ArmData& data,
 const JointVector& compute_gravity(const ArmModel& model, ArmData& data,
                                    const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Vector2& gravity) {
-  const int n = model.nq();
   forward_kinematics(model, data, q);
+  return compute_gravity_from_kinematics(model, data, gravity);
+}
+
+const JointVector& compute_gravity_from_kinematics(const ArmModel& model, ArmData& data,
+                                                   const Vector2& gravity) {
+  const int n = model.nq();
   // g_k = −Σ_{j≥k} m_j gᵀ ∂c_j/∂q_k = −(Σ_{j≥k} (c_j − o_k) × m_j g)
   Vector2 first_moment = Vector2::Zero();  // Σ_{j≥k} m_j c_j
   double mass = 0.0;                       // Σ_{j≥k} m_j
   for (int k = n - 1; k >= 0; --k) {
     const Link& link = model.links[static_cast<std::size_t>(k)];
-    const Vector2 c = data.joint_positions.col(k) + link.com * unit(data.link_angles[k]);
+    const Vector2 c = data.joint_positions.col(k) + link.com * data.link_axes.col(k);
     first_moment += link.mass * c;
     mass += link.mass;
     const Vector2 r = first_moment - mass * data.joint_positions.col(k);
@@ -93,7 +103,7 @@ const JointMatrix& compute_mass_matrix(const ArmModel& model, ArmData& data) {
   Matrix3 I_c = Matrix3::Zero();
   for (int k = n - 1; k >= 0; --k) {
     const Link& link = model.links[static_cast<std::size_t>(k)];
-    const Vector2 c = data.joint_positions.col(k) + link.com * unit(data.link_angles[k]);
+    const Vector2 c = data.joint_positions.col(k) + link.com * data.link_axes.col(k);
     // I^c_k = I^c_{k+1} + I_k
     I_c += planar_inertia_about_origin(link.mass, link.inertia, c);
     const Vector2 o = data.joint_positions.col(k);
@@ -115,11 +125,19 @@ const JointVector& forward_dynamics(const ArmModel& model, ArmData& data,
                                     const Eigen::Ref<const Eigen::VectorXd>& dq,
                                     const Eigen::Ref<const Eigen::VectorXd>& tau,
                                     const Vector2& gravity, const Vector3& h_tip) {
+  forward_kinematics(model, data, q);
+  return forward_dynamics_from_kinematics(model, data, dq, tau, gravity, h_tip);
+}
+
+const JointVector& forward_dynamics_from_kinematics(const ArmModel& model, ArmData& data,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                                    const Vector2& gravity,
+                                                    const Vector3& h_tip) {
   const int n = model.nq();
   // c + g + Jᵀh in one Newton–Euler pass with q̈ = 0, into data.tau.
   const JointVector zero = JointVector::Zero(n);
-  rnea(model, data, q, dq, zero, gravity, h_tip);
-  compute_jacobian(model, data);
+  rnea_from_kinematics(model, data, dq, zero, gravity, h_tip);
   compute_mass_matrix(model, data);
   // M q̈ = τ − c − g − Jᵀh − D q̇
   for (int k = 0; k < n; ++k) {
@@ -138,7 +156,7 @@ double potential_energy(const ArmModel& model, const ArmData& data, const Vector
   double V = 0.0;
   for (int k = 0; k < model.nq(); ++k) {
     const Link& link = model.links[static_cast<std::size_t>(k)];
-    const Vector2 c = data.joint_positions.col(k) + link.com * unit(data.link_angles[k]);
+    const Vector2 c = data.joint_positions.col(k) + link.com * data.link_axes.col(k);
     V -= link.mass * gravity.dot(c);
   }
   return V;

@@ -13,8 +13,8 @@ const Vector3& forward_kinematics(const ArmModel& model, ArmData& data,
     data.link_angles[k] = theta;
     // o_{k+1} = o_k + ℓ_k (cos θ_k, sin θ_k)
     const double l = model.links[static_cast<std::size_t>(k)].length;
-    data.joint_positions.col(k + 1) =
-        data.joint_positions.col(k) + l * Vector2(std::cos(theta), std::sin(theta));
+    data.link_axes.col(k) = Vector2(std::cos(theta), std::sin(theta));
+    data.joint_positions.col(k + 1) = data.joint_positions.col(k) + l * data.link_axes.col(k);
   }
   data.x_tip.head<2>() = data.joint_positions.col(n);
   data.x_tip.z() = theta;

@@ -51,13 +51,15 @@ class ControllerBase : public Controller {
                 const Eigen::Ref<const Eigen::VectorXd>& dq,
                 Eigen::Ref<Eigen::VectorXd> tau) noexcept final {
     const CooperativeModel& model = setup_.model;
+    // Kinematics, stick tips and their Jacobians at q, shared by g(q) and the schemes.
+    compute_stick_kinematics(model, *data_, q);
     // g(q), exact arm model (spec §6)
     int offset = 0;
     for (int i = 0; i < model.n_arms(); ++i) {
       const auto iu = static_cast<std::size_t>(i);
       const int n = model.arms[iu].nq();
-      tau.segment(offset, n) = compute_gravity(model.arms[iu], data_->arms[iu],
-                                               q.segment(offset, n), model.gravity);
+      tau.segment(offset, n) =
+          compute_gravity_from_kinematics(model.arms[iu], data_->arms[iu], model.gravity);
       offset += n;
     }
     return add_control(t, q, dq, tau);
@@ -67,7 +69,7 @@ class ControllerBase : public Controller {
 
  protected:
   virtual void configure_gains(const ControllerParams& params) = 0;
-  /// Adds the control action to tau, which holds g(q).
+  /// Adds the control action to tau, which holds g(q); data_ holds the stick kinematics at q.
   virtual Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                              const Eigen::Ref<const Eigen::VectorXd>& dq,
                              Eigen::Ref<Eigen::VectorXd> tau) noexcept = 0;
@@ -129,7 +131,7 @@ class ObjectSpaceController final : public ControllerBase {
     kd_ = p.kd;
   }
 
-  Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+  Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& /*q*/,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
     const CooperativeModel& model = setup_.model;
@@ -154,7 +156,6 @@ class ObjectSpaceController final : public ControllerBase {
     const StackedTaskVector x_o_ref = object_variables(d.h_s);
     const StackedTaskVector dx_o_ref = model.U.transpose() * d.v_s;
     // x_o (Eqs. (6), (7)) and ẋ_o = Uᵀ J_s q̇ (Eq. (4))
-    compute_stick_kinematics(model, d, q);
     const StackedTaskVector& x_o = compute_object_variables(model, d);
     stick_velocities(model, d, dq, d.v_s);
     const StackedTaskVector dx_o = model.U.transpose() * d.v_s;
@@ -250,7 +251,6 @@ class ObjectSpaceTaskSpecController final : public JointReferenceController {
     JointReferenceData& r = *reference_;
     const Status s = compute_joint_reference(model, setup_.reference, r, t);
     if (!ok(s)) return s;
-    compute_stick_kinematics(model, d, q);
     // Uᵀ J_s (q̄ − q) and Uᵀ J_s (q̄̇ − q̇)
     const StackedJointVector e = r.q_bar - q;
     const StackedJointVector de = r.dq_bar - dq;

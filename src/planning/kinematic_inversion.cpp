@@ -45,16 +45,25 @@ Status damped_inverse(const Jacobian& J, const Eigen::Matrix<double, Rows, 1>& d
                       const VelocityInversionOptions& opt, Out&& dq, double* sigma_min) {
   using Square = Eigen::Matrix<double, Rows, Rows>;
   Square A = J * J.transpose();
-  const Eigen::SelfAdjointEigenSolver<Square> eig(A, Eigen::EigenvaluesOnly);
-  const double sigma = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
-  if (sigma_min != nullptr) *sigma_min = sigma;
+  Eigen::LDLT<Square> ldlt(A);
+  // σ_min² = λ_min(J Jᵀ) ≥ det / trace^(m−1): when that bound clears ε², no eigenvalue solve.
+  const double det = ldlt.vectorD().prod();
+  const double trace = A.trace();
+  const double eps2 = opt.singular_threshold * opt.singular_threshold;
+  const bool clearly_regular = det >= eps2 * std::pow(trace, Rows - 1);
+  double sigma = opt.singular_threshold;
+  if (!clearly_regular || sigma_min != nullptr) {
+    const Eigen::SelfAdjointEigenSolver<Square> eig(A, Eigen::EigenvaluesOnly);
+    sigma = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
+    if (sigma_min != nullptr) *sigma_min = sigma;
+  }
   Status status = Status::kOk;
-  if (sigma < opt.singular_threshold) {
+  if (!clearly_regular && sigma < opt.singular_threshold) {
     const double r = sigma / opt.singular_threshold;
     A.diagonal().array() += (1.0 - r * r) * opt.max_damping * opt.max_damping;
+    ldlt.compute(A);
     status = Status::kDamped;
   }
-  const Eigen::LDLT<Square> ldlt(A);
   dq.noalias() = J.transpose() * ldlt.solve(dx);
   if (ldlt.info() != Eigen::Success || !dq.allFinite()) return Status::kSingular;
   return status;
@@ -186,12 +195,10 @@ Status closed_form_reference(const CooperativeModel& model, const JointReference
                                      q_near != nullptr ? &near_i : nullptr);
     if (!ok(s)) return s;
     JointVector dq_i(arm.nq());
-    double sigma = 0.0;
-    const Status sv = inverse_velocity(arm, data.clik.arms[iu], q_i, dx_tip[i], dq_i,
-                                       ref.velocity, &sigma);
+    const Status sv =
+        inverse_velocity(arm, data.clik.arms[iu], q_i, dx_tip[i], dq_i, ref.velocity);
     if (!ok(sv)) return sv;
     if (sv == Status::kDamped) status = Status::kDamped;
-    data.min_singular_value = std::min(data.min_singular_value, sigma);
     data.q_bar.segment(offset, arm.nq()) = q_i;
     data.dq_bar.segment(offset, arm.nq()) = dq_i;
     offset += arm.nq();
@@ -223,11 +230,7 @@ Status compute_joint_reference(const CooperativeModel& model, const JointReferen
   if (!ok(data.last.status)) return data.last.status;
   data.q_warm = data.q_bar;
   data.warm = true;
-  double sigma = 0.0;
-  const Status s = clik_velocity(model, data.clik, data.q_bar, dx, data.dq_bar, ref.velocity,
-                                 &sigma);
-  data.min_singular_value = std::min(data.min_singular_value, sigma);
-  return s;
+  return clik_velocity(model, data.clik, data.q_bar, dx, data.dq_bar, ref.velocity);
 }
 
 }  // namespace coop

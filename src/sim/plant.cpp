@@ -61,9 +61,9 @@ void plant_derivative(const PlantModel& model, PlantData& data,
     }
     // Spec §2: M q̈ + c + g + D q̇ = τ − Jᵀ h
     dx.segment(offset, n) = x.segment(nq + offset, n);
-    dx.segment(nq + offset, n) =
-        forward_dynamics(model.arms[iu], data.arms[iu], x.segment(offset, n),
-                         x.segment(nq + offset, n), tau.segment(offset, n), model.gravity, h);
+    dx.segment(nq + offset, n) = forward_dynamics_from_kinematics(
+        model.arms[iu], data.arms[iu], x.segment(nq + offset, n), tau.segment(offset, n),
+        model.gravity, h);
     offset += n;
   }
 }

@@ -132,7 +132,7 @@ TEST(Dynamics, ForwardDynamicsInvertsRneaWithFrictionAndTipWrench) {
       EXPECT_MATRIX_NEAR(ddq_fd, ddq, 1e-9) << arm.name << " trial " << trial;
       // Documented side results.
       EXPECT_MATRIX_NEAR(d2.M, mass_matrix(arm, q), 1e-12);
-      EXPECT_MATRIX_NEAR(d2.J, jacobian(arm, q), 1e-14);
+      EXPECT_MATRIX_NEAR(d2.x_tip, forward_kinematics(arm, d, q), 1e-15);
       EXPECT_MATRIX_NEAR(d2.tau, b + jacobian(arm, q).transpose() * h, 1e-10);
     }
   }

@@ -18,5 +18,5 @@ if(orocos_kdl_FOUND AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIB)
   message(STATUS "External cross-checks: KDL ${orocos_kdl_VERSION}, MuJoCo ${MUJOCO_LIB}")
 else()
   message(STATUS "External cross-checks against Orocos KDL and MuJoCo skipped "
-                 "(orocos_kdl found: ${orocos_kdl_FOUND}, MuJoCo: ${MUJOCO_LIB})")
+                 "(orocos_kdl_DIR=${orocos_kdl_DIR}, MUJOCO_INCLUDE_DIR=${MUJOCO_INCLUDE_DIR}, MUJOCO_LIB=${MUJOCO_LIB})")
 endif()

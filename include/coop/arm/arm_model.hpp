@@ -44,6 +44,7 @@ struct ArmData {
   // --- forward_kinematics() ---
   Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints + 1> joint_positions;  ///< o_k, world
   JointVector link_angles;  ///< θ_k = base angle + Σ_{j≤k} q_j [rad]
+  Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints> link_axes;  ///< (cos θ_k, sin θ_k)
   Vector3 x_tip;            ///< (p, φ) of the tip, world frame
 
   // --- compute_jacobian() ---

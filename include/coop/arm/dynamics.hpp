@@ -23,10 +23,25 @@ const JointVector& rnea(const ArmModel& model, ArmData& data,
                         const Eigen::Ref<const Eigen::VectorXd>& ddq, const Vector2& gravity,
                         const Vector3& h_tip = Vector3::Zero());
 
-/// g(q): joint torques balancing gravity. @return data.g
+/// rnea() at the configuration of the last forward_kinematics() call (no kinematics recomputed).
+/// @pre forward_kinematics(model, data, q) was called.
+const JointVector& rnea_from_kinematics(const ArmModel& model, ArmData& data,
+                                        const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                        const Eigen::Ref<const Eigen::VectorXd>& ddq,
+                                        const Vector2& gravity,
+                                        const Vector3& h_tip = Vector3::Zero());
+
+/// g(q): joint torques balancing gravity,
+///   g_k = −(Σ_{j≥k} m_j (c_j − o_k)) × g.
+/// @return data.g
 const JointVector& compute_gravity(const ArmModel& model, ArmData& data,
                                    const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Vector2& gravity);
+
+/// compute_gravity() at the configuration of the last forward_kinematics() call.
+/// @pre forward_kinematics(model, data, q) was called.
+const JointVector& compute_gravity_from_kinematics(const ArmModel& model, ArmData& data,
+                                                   const Vector2& gravity);
 
 /// b = c(q, q̇) + g(q). @return data.b
 const JointVector& compute_bias(const ArmModel& model, ArmData& data,
@@ -45,14 +60,21 @@ const JointMatrix& compute_mass_matrix(const ArmModel& model, ArmData& data);
 
 /// Forward dynamics q̈ = M⁻¹(τ − c − g − D q̇ − Jᵀ h).
 /// @return data.ddq
-/// @note Real-time safe. Fills data.x_tip, data.J, data.M and data.tau = c + g + Jᵀh as side
-///       results.
+/// @note Real-time safe. Fills data.x_tip, data.M and data.tau = c + g + Jᵀh as side results.
 const JointVector& forward_dynamics(const ArmModel& model, ArmData& data,
                                     const Eigen::Ref<const Eigen::VectorXd>& q,
                                     const Eigen::Ref<const Eigen::VectorXd>& dq,
                                     const Eigen::Ref<const Eigen::VectorXd>& tau,
                                     const Vector2& gravity,
                                     const Vector3& h_tip = Vector3::Zero());
+
+/// forward_dynamics() at the configuration of the last forward_kinematics() call.
+/// @pre forward_kinematics(model, data, q) was called.
+const JointVector& forward_dynamics_from_kinematics(const ArmModel& model, ArmData& data,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                                    const Vector2& gravity,
+                                                    const Vector3& h_tip = Vector3::Zero());
 
 /// Kinetic energy ½ q̇ᵀ M q̇. @pre compute_mass_matrix() was called at q.
 double kinetic_energy(const ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& dq);

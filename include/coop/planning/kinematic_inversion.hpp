@@ -93,8 +93,6 @@ struct JointReferenceData {
   StackedJointVector q_warm;         ///< CLIK warm start (last solution)
   bool warm = false;
   ClikResult last;                   ///< diagnostics of the last CLIK solve
-  /// Smallest σ_min of the inverted Jacobians so far (how close q̄ came to a singularity).
-  double min_singular_value = std::numeric_limits<double>::infinity();
 };
 
 /// Writes data.q_bar, data.dq_bar for time t.

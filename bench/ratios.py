@@ -1,0 +1,173 @@
+#!/usr/bin/python3
+"""Markdown tables from coop_bench's JSON output (stdlib only).
+
+    bin/coop_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+        --benchmark_out=bench.json --benchmark_out_format=json
+    python3 bench/ratios.py bench.json
+
+Times are CPU time per call by default (--time real for wall-clock time): on a shared machine
+the wall-clock time includes preemption by other processes.
+
+Benchmarks named BM_<Quantity>/<library> (library coop, kdl, kdl_rne, mujoco) are paired by
+quantity; ratios are other/coop (> 1: coop is faster). Uses the median aggregate when present
+(else the single run). Also prints the scaling benchmarks (BM_Scaling*/<library>/<n>) with a
+log-log slope and benchmark's own BigO fit, and the case-study runs with their counters.
+"""
+
+import argparse
+import json
+import math
+import sys
+from collections import OrderedDict
+
+TO_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+LIBS = ["coop", "kdl", "kdl_rne", "mujoco"]
+LIB_TITLE = {"coop": "coop", "kdl": "KDL", "kdl_rne": "KDL (RNE)", "mujoco": "MuJoCo"}
+
+
+def load(path):
+    with open(path) if path != "-" else sys.stdin as f:
+        data = json.load(f)
+    runs = OrderedDict()  # run_name -> entry (median preferred)
+    bigo = OrderedDict()
+    for b in data.get("benchmarks", []):
+        name = b.get("run_name", b["name"])
+        agg = b.get("aggregate_name")
+        if agg in ("BigO", "RMS"):
+            bigo.setdefault(b["name"].rsplit("_", 1)[0], {})[agg] = b
+            continue
+        if b.get("run_type") == "aggregate" and agg != "median":
+            continue
+        if agg == "median" or name not in runs:
+            runs[name] = b
+    return data.get("context", {}), runs, bigo
+
+
+TIME_KEY = "cpu_time"  # --time: cpu (default, robust on a loaded machine) or real
+
+
+def ns(b, key=None):
+    return b[key or TIME_KEY] * TO_NS[b.get("time_unit", "ns")]
+
+
+def fmt_ns(x):
+    return f"{x:,.1f}" if x < 1e4 else f"{x:,.0f}"
+
+
+def ratio_table(runs):
+    groups = OrderedDict()
+    for name, b in runs.items():
+        parts = name.split("/")
+        if len(parts) != 2 or parts[1] not in LIBS:
+            continue
+        groups.setdefault(parts[0], {})[parts[1]] = ns(b)
+    if not groups:
+        return
+    print(f"### coop vs KDL vs MuJoCo: median ns per call ({TIME_KEY}) and ratios\n")
+    print("| quantity | coop ns | KDL ns | MuJoCo ns | KDL / coop | MuJoCo / coop |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for q, libs in groups.items():
+        c = libs.get("coop")
+        for kdl_key in [k for k in ("kdl", "kdl_rne") if k in libs] or [None]:
+            k = libs.get(kdl_key) if kdl_key else None
+            m = libs.get("mujoco") if kdl_key != "kdl_rne" else None
+            label = q.removeprefix("BM_") + (" (KDL: one RNE pass)" if kdl_key == "kdl_rne" else "")
+            cells = [fmt_ns(c) if c else "–", fmt_ns(k) if k else "–", fmt_ns(m) if m else "–",
+                     f"{k / c:.2f}" if (k and c) else "–", f"{m / c:.2f}" if (m and c) else "–"]
+            print(f"| {label} | " + " | ".join(cells) + " |")
+    print()
+
+
+def other_table(runs):
+    rows = [(n, b) for n, b in runs.items()
+            if not n.startswith(("BM_Scaling", "BM_CaseStudy"))
+            and not (len(n.split("/")) == 2 and n.split("/")[1] in LIBS)]
+    if not rows:
+        return
+    print(f"### Control (median ns per call, {TIME_KEY})\n")
+    print("| benchmark | scheme | ns |")
+    print("|---|---|---:|")
+    for n, b in rows:
+        print(f"| {n} | {b.get('label', '')} | {fmt_ns(ns(b))} |")
+    print()
+
+
+def slope(points):
+    xs = [math.log(n) for n, _ in points]
+    ys = [math.log(t) for _, t in points]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else float("nan")
+
+
+def scaling_table(runs, bigo):
+    series = OrderedDict()
+    for name, b in runs.items():
+        parts = name.split("/")
+        if not parts[0].startswith("BM_Scaling") or len(parts) != 3:
+            continue
+        series.setdefault(parts[0], OrderedDict()).setdefault(int(parts[2]), {})[parts[1]] = ns(b)
+    for group, by_n in series.items():
+        libs = [l for l in LIBS if any(l in v for v in by_n.values())]
+        print(f"### {group.removeprefix('BM_')}: median ns per call ({TIME_KEY}) vs number of links\n")
+        both = "coop" in libs and "kdl" in libs
+        print("| n | " + " | ".join(f"{LIB_TITLE[l]} ns" for l in libs)
+              + (" | KDL / coop |" if both else " |"))
+        print("|---:|" + "---:|" * len(libs) + ("---:|" if both else ""))
+        for n, v in sorted(by_n.items()):
+            cells = [fmt_ns(v[l]) if l in v else "–" for l in libs]
+            r = f" {v['kdl'] / v['coop']:.2f} |" if "coop" in v and "kdl" in v else ""
+            print(f"| {n} | " + " | ".join(cells) + " |" + r)
+        print()
+        for l in libs:
+            pts = [(n, v[l]) for n, v in sorted(by_n.items()) if l in v]
+            line = f"- {LIB_TITLE[l]}: log-log slope {slope(pts):.2f} (time ∝ n^slope)"
+            fit = bigo.get(f"{group}/{l}")
+            if fit and "BigO" in fit:
+                bo = fit["BigO"]
+                unit = bo.get("time_unit", "ns")
+                coef = bo.get(TIME_KEY.replace("_time", "_coefficient"), float("nan"))
+                line += f"; benchmark fit {coef:.1f} {unit} · {bo.get('big_o', '?')}"
+                if "RMS" in fit and "rms" in fit["RMS"]:
+                    line += f", RMS {100 * fit['RMS']['rms']:.0f} %"
+            print(line)
+        print()
+
+
+def case_study_table(runs):
+    rows = [(n, b) for n, b in runs.items() if n.startswith("BM_CaseStudy")]
+    if not rows:
+        return
+    print("### Paper case study: one 4 s run per scheme\n")
+    print("| scheme | wall ms per run | CPU ms per run | integration ms (wall) | steps | rejected "
+          "| rhs evaluations | wall ns per rhs |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    for n, b in rows:
+        print(f"| {b.get('label', n)} | {ns(b, 'real_time') / 1e6:,.1f} "
+              f"| {ns(b, 'cpu_time') / 1e6:,.1f} | {1e3 * b.get('integration_s', 0):,.1f} "
+              f"| {b.get('steps', 0):,.0f} | {b.get('rejected_steps', 0):,.0f} "
+              f"| {b.get('rhs_evaluations', 0):,.0f} | {b.get('ns_per_rhs', 0):,.0f} |")
+    print()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("json", help="coop_bench --benchmark_out file (or - for stdin)")
+    ap.add_argument("--time", choices=["cpu", "real"], default="cpu",
+                    help="which time to tabulate (default: cpu)")
+    args = ap.parse_args()
+    global TIME_KEY
+    TIME_KEY = f"{args.time}_time"
+    context, runs, bigo = load(args.json)
+    if context:
+        print(f"_{context.get('host_name', '?')}, {context.get('num_cpus', '?')} CPUs at "
+              f"{context.get('mhz_per_cpu', '?')} MHz, library build "
+              f"{context.get('library_build_type', '?')}, {context.get('date', '')}_\n")
+    ratio_table(runs)
+    other_table(runs)
+    scaling_table(runs, bigo)
+    case_study_table(runs)
+
+
+if __name__ == "__main__":
+    main()
