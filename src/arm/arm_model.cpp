@@ -40,7 +40,7 @@ ArmData::ArmData(const ArmModel& model)
       g(model.nq()),
       b(model.nq()),
       ddq(model.nq()),
-      M_llt(model.nq()),
+      L(model.nq(), model.nq()),
       a_joint(2, model.nq() + 1),
       a_com(2, model.nq()),
       omega(model.nq()),
@@ -56,6 +56,7 @@ ArmData::ArmData(const ArmModel& model)
   g.setZero();
   b.setZero();
   ddq.setZero();
+  L.setIdentity();
   a_joint.setZero();
   a_com.setZero();
   omega.setZero();

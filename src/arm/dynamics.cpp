@@ -6,14 +6,32 @@ namespace coop {
 
 namespace {
 
-// Planar inertia of a body about the world origin, (v_x, v_y, ω) order:
-//   I = [m 0 −m c_y; 0 m m c_x; −m c_y m c_x I_c + m|c|²]
-Matrix3 planar_inertia_about_origin(double m, double I_c, const Vector2& c) {
-  Matrix3 I;
-  I << m, 0.0, -m * c.y(),  //
-      0.0, m, m * c.x(),    //
-      -m * c.y(), m * c.x(), I_c + m * c.squaredNorm();
-  return I;
+// M = L Lᵀ, then L Lᵀ x = b in place. Plain loops: for the few joints of an arm this beats a
+// general blocked factorization by a wide margin. M is SPD (mass matrix of a serial chain).
+void cholesky_solve_in_place(const JointMatrix& M, JointMatrix& L, JointVector& b) {
+  const Eigen::Index n = M.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double d = M(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    const double l_jj = std::sqrt(d);
+    L(j, j) = l_jj;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double s = M(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
+      L(i, j) = s / l_jj;
+    }
+  }
+  // L y = b ; Lᵀ x = y
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = b[i];
+    for (Eigen::Index k = 0; k < i; ++k) s -= L(i, k) * b[k];
+    b[i] = s / L(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    double s = b[i];
+    for (Eigen::Index k = i + 1; k < n; ++k) s -= L(k, i) * b[k];
+    b[i] = s / L(i, i);
+  }
 }
 
 }  // namespace
@@ -100,19 +118,27 @@ const JointVector& compute_bias(const ArmModel& model, ArmData& data,
 
 const JointMatrix& compute_mass_matrix(const ArmModel& model, ArmData& data) {
   const int n = model.nq();
-  Matrix3 I_c = Matrix3::Zero();
+  // Composite body k…n about the world origin, I^c = [m 0 −h_y; 0 m h_x; −h_y h_x J], from its
+  // mass m = Σ m_j, first moment h = Σ m_j c_j and polar inertia J = Σ (I_j + m_j |c_j|²).
+  double m_c = 0.0;
+  Vector2 h_c = Vector2::Zero();
+  double J_c = 0.0;
   for (int k = n - 1; k >= 0; --k) {
     const Link& link = model.links[static_cast<std::size_t>(k)];
     const Vector2 c = data.joint_positions.col(k) + link.com * data.link_axes.col(k);
     // I^c_k = I^c_{k+1} + I_k
-    I_c += planar_inertia_about_origin(link.mass, link.inertia, c);
+    m_c += link.mass;
+    h_c += link.mass * c;
+    J_c += link.inertia + link.mass * c.squaredNorm();
+    // F = I^c_k S_k with S_k = (o_ky, −o_kx, 1)
     const Vector2 o = data.joint_positions.col(k);
-    const Vector3 S_k(o.y(), -o.x(), 1.0);
-    const Vector3 F = I_c * S_k;
-    // M_kj = S_jᵀ I^c_k S_k for j ≤ k
+    const double F_x = m_c * o.y() - h_c.y();
+    const double F_y = h_c.x() - m_c * o.x();
+    const double F_z = J_c - h_c.dot(o);
+    // M_kj = S_jᵀ F for j ≤ k
     for (int j = k; j >= 0; --j) {
       const Vector2 oj = data.joint_positions.col(j);
-      const double M_kj = oj.y() * F.x() - oj.x() * F.y() + F.z();
+      const double M_kj = oj.y() * F_x - oj.x() * F_y + F_z;
       data.M(k, j) = M_kj;
       data.M(j, k) = M_kj;
     }
@@ -143,8 +169,7 @@ const JointVector& forward_dynamics_from_kinematics(const ArmModel& model, ArmDa
   for (int k = 0; k < n; ++k) {
     data.ddq[k] = tau[k] - data.tau[k] - model.links[static_cast<std::size_t>(k)].damping * dq[k];
   }
-  data.M_llt.compute(data.M);
-  data.M_llt.solveInPlace(data.ddq);
+  cholesky_solve_in_place(data.M, data.L, data.ddq);
   return data.ddq;
 }
 

@@ -172,7 +172,12 @@ JointReferenceData::JointReferenceData(const CooperativeModel& model)
     : clik(model),
       q_bar(StackedJointVector::Zero(model.nq())),
       dq_bar(StackedJointVector::Zero(model.nq())),
-      q_warm(StackedJointVector::Zero(model.nq())) {}
+      q_warm(StackedJointVector::Zero(model.nq())) {
+  for (CacheEntry& e : cache) {
+    e.q_bar = q_bar;
+    e.dq_bar = dq_bar;
+  }
+}
 
 namespace {
 
@@ -210,6 +215,27 @@ Status closed_form_reference(const CooperativeModel& model, const JointReference
 
 Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t) {
+  for (const JointReferenceData::CacheEntry& e : data.cache) {
+    if (e.t == t) {
+      data.q_bar = e.q_bar;
+      data.dq_bar = e.dq_bar;
+      ++data.cache_hits;
+      return e.status;
+    }
+  }
+  const Status status = compute_joint_reference_uncached(model, ref, data, t);
+  JointReferenceData::CacheEntry& e = data.cache[data.cache_next];
+  data.cache_next = (data.cache_next + 1) % JointReferenceData::kCacheSize;
+  e.t = t;
+  e.q_bar = data.q_bar;
+  e.dq_bar = data.dq_bar;
+  e.status = status;
+  return status;
+}
+
+Status compute_joint_reference_uncached(const CooperativeModel& model,
+                                        const JointReferenceModel& ref, JointReferenceData& data,
+                                        double t) {
   if (model.n_arms() != 2) return Status::kSingular;
   TaskVector x;
   TaskVector dx;

@@ -5,8 +5,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
-
 #include "coop/core/types.hpp"
 
 namespace coop {
@@ -60,7 +58,7 @@ struct ArmData {
 
   // --- forward_dynamics() ---
   JointVector ddq;  ///< q̈
-  Eigen::LLT<JointMatrix> M_llt;  ///< Cholesky factor of M
+  JointMatrix L;  ///< Cholesky factor of M (lower triangle), M = L Lᵀ
 
   // --- internal scratch of rnea() / crba ---
   Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints + 1> a_joint;  ///< joint-origin accel

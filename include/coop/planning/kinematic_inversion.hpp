@@ -93,6 +93,17 @@ struct JointReferenceData {
   StackedJointVector q_warm;         ///< CLIK warm start (last solution)
   bool warm = false;
   ClikResult last;                   ///< diagnostics of the last CLIK solve
+  /// The last few (t, q̄, q̄̇, status): integrators evaluate the right-hand side several times at
+  /// the same t (stages, finite-difference Jacobians); the reference depends on t only.
+  struct CacheEntry {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    StackedJointVector q_bar, dq_bar;
+    Status status = Status::kOk;
+  };
+  static constexpr int kCacheSize = 4;
+  CacheEntry cache[kCacheSize];
+  int cache_next = 0;
+  long cache_hits = 0;
 };
 
 /// Writes data.q_bar, data.dq_bar for time t.
@@ -101,8 +112,14 @@ struct JointReferenceData {
 /// solution (seeded by the closed form where the arms are 3R, else by q = 0), q̄̇ = J⁺ ẋ̄.
 /// CLIK measures angle errors wrapped to (−π, π], so for non-3R arms q̄ may differ from the
 /// unwrapped angle convention of spec §1 by a multiple of 2π in the hand angles (the same pose).
+/// Results are cached for the last JointReferenceData::kCacheSize distinct times.
 /// @note Real-time safe.
 Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t);
+
+/// compute_joint_reference() without the cache.
+Status compute_joint_reference_uncached(const CooperativeModel& model,
+                                        const JointReferenceModel& ref, JointReferenceData& data,
+                                        double t);
 
 }  // namespace coop
