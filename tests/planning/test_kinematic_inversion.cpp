@@ -363,3 +363,23 @@ TEST(KinematicInversion, JointReferenceForRedundantPairTracksTaskAndRates) {
 
 }  // namespace
 }  // namespace coop
+
+namespace coop {
+namespace {
+
+TEST(KinematicInversion, CachedJointReferenceEqualsTheUncachedOne) {
+  const CooperativeModel m = test::paper_cooperative_model();
+  const ControllerSetup setup = test::paper_controller_setup();
+  JointReferenceData cached(m), fresh(m);
+  // Revisits, more distinct times than cache entries, and a time seen long ago.
+  for (double t : {0.5, 0.7, 0.5, 1.1, 1.3, 1.7, 0.5, 0.7, 2.5, 2.5, 0.1}) {
+    ASSERT_EQ(compute_joint_reference(m, setup.reference, cached, t), Status::kOk);
+    ASSERT_EQ(compute_joint_reference_uncached(m, setup.reference, fresh, t), Status::kOk);
+    EXPECT_EQ(cached.q_bar, fresh.q_bar) << t;
+    EXPECT_EQ(cached.dq_bar, fresh.dq_bar) << t;
+  }
+  EXPECT_EQ(cached.cache_hits, 2);  // the second 0.5 and the second 2.5
+}
+
+}  // namespace
+}  // namespace coop
