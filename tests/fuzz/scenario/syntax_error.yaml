@@ -1,0 +1,2 @@
+arms: [1, 2
+object: {type: elastic
