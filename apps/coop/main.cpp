@@ -83,6 +83,12 @@ void print_summary_line(const coop::RunSummary& s) {
              s.name, s.h_r_initial.x(), s.h_r_initial.y(), s.h_r_initial.z(), s.h_r_final.x(),
              s.h_r_final.y(), s.h_r_final.z(), s.tracking_rms, s.stats.steps,
              s.stats.rhs_evaluations, s.stats.wall_time_s);
+  if (s.min_task_singular_value < 1e-3) {
+    fmt::print(stderr,
+               "coop: warning: run '{}' came within σ_min = {:.3g} of a singular configuration; "
+               "the velocity inversion was damped there\n",
+               s.name, s.min_task_singular_value);
+  }
 }
 
 int run_command(const std::string& file, const std::vector<std::string>& run_names,

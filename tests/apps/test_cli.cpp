@@ -129,6 +129,11 @@ TEST(Cli, BadInputExitsWithTwoAndNamesFileLineAndKey) {
   EXPECT_EQ(unknown_run.code, 2) << unknown_run.out;
   EXPECT_NE(unknown_run.out.find("nope"), std::string::npos);
 
+  const Result unwritable = run("run " + kPaper + " --out /proc/coop_cannot_write_here");
+  EXPECT_EQ(unwritable.code, 2) << unwritable.out;
+  EXPECT_NE(unwritable.out.find("--out: cannot create output folder"), std::string::npos)
+      << unwritable.out;
+
   const Result bad_set = run("validate " + kPaper + " --set arms.0.links.1.mass=-3");
   EXPECT_EQ(bad_set.code, 2) << bad_set.out;
   EXPECT_NE(bad_set.out.find("mass"), std::string::npos) << bad_set.out;

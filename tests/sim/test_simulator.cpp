@@ -200,6 +200,22 @@ TEST(Simulator, RecordsHowCloseTheArmsCameToASingularity) {
   EXPECT_LT(rec.min_task_singular_value, 1.0);
 }
 
+TEST(Simulator, SingularStartIsDampedAndReported) {
+  // p_a(0) = (0.3, 0.7): both wrists at |w| = ℓ₁ + ℓ₂, both arms stretched (σ_min = 0).
+  SimulationSetup s = test::paper_setup();
+  s.controller.reference.task.absolute_position.start = Vector2(0.3, 0.7);
+  s.controller.reference.task.absolute_position.goal = Vector2(0.3, 0.6);
+  s.options.duration = 1.0;
+  const Recording rec = simulate(s, test::paper_params(ControllerType::kJointSpace));
+  EXPECT_LT(rec.min_task_singular_value, 1e-6);
+  for (double v : rec.values) ASSERT_TRUE(std::isfinite(v));
+  // Damped least squares keeps q̄̇ bounded: joint speeds stay physical.
+  for (const char* c : {"dq_arm1_1", "dq_arm1_2", "dq_arm2_2"}) {
+    const std::vector<double> dq = rec.column_values(c);
+    EXPECT_LT(*std::max_element(dq.begin(), dq.end()), 10.0) << c;
+  }
+}
+
 TEST(Simulator, AdaptiveStepUnderflowIsReportedNotLooped) {
   SimulationSetup s = test::paper_setup();
   s.options.tolerance = 1e-14;
