@@ -161,6 +161,7 @@ int plot_command(const std::string& dir, bool animation) {
   const std::string path = old != nullptr && *old != '\0' ? package_dir + ":" + old : package_dir;
   ::setenv("PYTHONPATH", path.c_str(), 1);
   ::setenv("MPLBACKEND", "Agg", 0);
+  std::fflush(stdout);
   std::vector<std::string> args = {COOP_PYTHON_EXECUTABLE, "-m", "coop.plot", dir};
   if (!animation) args.emplace_back("--no-animation");
   std::vector<char*> argv;
