@@ -50,16 +50,7 @@ ArmModel two_link_arm() {
   return arm;
 }
 
-ArmModel four_link_arm(const Vector3& base) {
-  ArmModel arm;
-  arm.name = "four";
-  arm.base = base;
-  arm.links = {{0.3, 0.15, 3.0, 0.05, 0.1},
-               {0.25, 0.1, 2.0, 0.03, 0.1},
-               {0.2, 0.1, 1.5, 0.02, 0.1},
-               {0.15, 0.05, 1.0, 0.01, 0.1}};
-  return arm;
-}
+using test::four_link_arm;
 
 TEST(Kinematics, PaperInitialConfigurationGivesSpecTipPoses) {
   // Spec §5: arm 1 tip (0.2, 0.5), φ = 0; arm 2 tip (0.4, 0.5), φ = π.

@@ -45,16 +45,7 @@ void tips_at(const TaskReference& task, double t, Vector3& x1, Vector3& dx1, Vec
   tip_poses_from_task(x, dx, x1, dx1, x2, dx2);
 }
 
-ArmModel four_link_arm(const Vector3& base) {
-  ArmModel arm;
-  arm.name = "four";
-  arm.base = base;
-  arm.links = {{0.3, 0.15, 3.0, 0.05, 0.1},
-               {0.25, 0.1, 2.0, 0.03, 0.1},
-               {0.2, 0.1, 1.5, 0.02, 0.1},
-               {0.15, 0.05, 1.0, 0.01, 0.1}};
-  return arm;
-}
+using test::four_link_arm;
 
 CooperativeModel four_link_pair() {
   CooperativeModel m;

@@ -23,6 +23,18 @@ inline ArmModel paper_arm(int i) {
   return arm;
 }
 
+// A redundant 4R arm (not in the paper) for tests of general chains.
+inline ArmModel four_link_arm(const Vector3& base) {
+  ArmModel arm;
+  arm.name = "four";
+  arm.base = base;
+  arm.links = {{0.3, 0.15, 3.0, 0.05, 0.1},
+               {0.25, 0.1, 2.0, 0.03, 0.1},
+               {0.2, 0.1, 1.5, 0.02, 0.1},
+               {0.15, 0.05, 1.0, 0.01, 0.1}};
+  return arm;
+}
+
 inline PlantModel paper_plant() {
   PlantModel p;
   p.arms = {paper_arm(0), paper_arm(1)};
