@@ -30,9 +30,10 @@ foreach(src IN LISTS coop_python_sources)
 endforeach()
 add_custom_target(coop_python ALL DEPENDS ${coop_python_outputs} _coop)
 
-# Installed next to Debian's site packages for this interpreter.
+# Installed where Debian's interpreter looks for packages under a prefix:
+# <prefix>/lib/python3.X/dist-packages (/usr/local/lib/python3.11/dist-packages by default).
 execute_process(COMMAND ${Python_EXECUTABLE} -c
-                "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+                "import sys; print(f'lib/python{sys.version_info[0]}.{sys.version_info[1]}/dist-packages')"
                 OUTPUT_VARIABLE COOP_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(COOP_PYTHON_INSTALL_DIR ${COOP_PYTHON_INSTALL_DIR} CACHE STRING
     "Install folder of the Python package, relative to the prefix")

@@ -13,3 +13,15 @@ cmake --build "$work/build" > /dev/null
 out=$("$work/build/run_paper" "$work/prefix/share/coop/scenarios/paper.yaml")
 echo "$out"
 grep -q "^joint_space .*h_r(T) = (-57\." <<< "$out"
+# The installed Python package, when the bindings were built: importable from the prefix.
+pkg=$(find "$work/prefix" -name '_coop*.so' -print -quit)
+if [ -n "$pkg" ]; then
+  site=$(dirname "$(dirname "$pkg")")
+  PYTHONPATH="$site" /usr/bin/python3 -c "
+import coop
+sc = coop.load_scenario('$work/prefix/share/coop/scenarios/paper.yaml')
+assert sc.run_names == ['object_space', 'joint_space', 'object_space_task_spec'], sc.run_names
+import coop.plot
+print('python package', coop.__version__, 'from', coop.__file__)
+"
+fi
