@@ -40,6 +40,7 @@ StackedTaskMatrix internal_basis(int n_arms) {
 }
 
 StackedTaskMatrix decomposition_matrix(int n_arms) {
+  check_arms(n_arms);  // before sizing U: its storage holds at most kMaxArms arms
   StackedTaskMatrix U(m * n_arms, m * n_arms);
   U << grasp_pseudoinverse(n_arms), internal_basis(n_arms);
   return U;
