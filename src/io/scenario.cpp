@@ -65,6 +65,8 @@ constexpr int kMaxNestingDepth = 64;
 constexpr int kMaxClikIterations = 1000;
 /// Most output rows (simulation.duration / simulation.output_step) a run may record.
 constexpr double kMaxOutputRows = 1e7;
+// Each run is a whole simulation: a file may not ask for more than this many.
+constexpr std::size_t kMaxRuns = 64;
 
 /// A `--set` that was applied: the canonical key path it wrote and its text.
 struct AppliedOverride {
@@ -968,6 +970,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const std::vector<Entry> run_entries =
       r.entries(runs, "a map from run name to {controller, kp, kd}");
   if (run_entries.empty()) r.fail(runs, "expected at least one run");
+  if (run_entries.size() > kMaxRuns) {
+    r.fail(runs, fmt::format("expected at most {} runs, got {}", kMaxRuns, run_entries.size()));
+  }
   for (const Entry& e : run_entries) {
     sc.runs.push_back(read_run(r, e, n_arms, nq));
     const ControllerType type = sc.runs.back().controller.type;

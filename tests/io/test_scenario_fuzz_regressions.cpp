@@ -320,3 +320,31 @@ TEST(ScenarioFuzzCorpus, EveryOverrideListLoadsOrIsAScenarioError) {
 
 }  // namespace
 }  // namespace coop
+
+namespace coop {
+namespace {
+
+TEST(ScenarioLimits, MoreThanSixtyFourRunsAreRejected) {
+  std::ifstream in(std::string(COOP_SOURCE_DIR) + "/scenarios/paper.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  for (int i = 0; i < 62; ++i) {
+    yaml += "  extra_" + std::to_string(i) + ": {controller: gravity}\n";
+  }
+  // 3 + 62 = 65 runs.
+  try {
+    parse_scenario(yaml, "many_runs.yaml");
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "runs");
+    EXPECT_NE(e.message().find("expected at most 64 runs, got 65"), std::string::npos)
+        << e.what();
+  }
+  // 64 runs are fine.
+  const std::string last = "  extra_61: {controller: gravity}\n";
+  EXPECT_NO_THROW(parse_scenario(yaml.substr(0, yaml.size() - last.size()), "ok.yaml"));
+}
+
+}  // namespace
+}  // namespace coop
