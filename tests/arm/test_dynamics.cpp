@@ -9,6 +9,7 @@
 #include "coop/arm/dynamics.hpp"
 #include "coop/arm/kinematics.hpp"
 #include "support/compare.hpp"
+#include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -182,17 +183,13 @@ TEST(Dynamics, GravityEqualsRneaAtRestAndGradientOfPotentialEnergy) {
       const Eigen::VectorXd g = compute_gravity(arm, d, q, kGravity);
       const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
       EXPECT_MATRIX_NEAR(g, Eigen::VectorXd(rnea(arm, d, q, zero, zero, kGravity)), 1e-11);
-      Eigen::VectorXd grad(n);
-      for (int k = 0; k < n; ++k) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp[k] += kFdStep;
-        qm[k] -= kFdStep;
-        ArmData dp(arm), dm(arm);
-        forward_kinematics(arm, dp, qp);
-        forward_kinematics(arm, dm, qm);
-        grad[k] = (potential_energy(arm, dp, kGravity) - potential_energy(arm, dm, kGravity)) /
-                  (2.0 * kFdStep);
-      }
+      const Eigen::VectorXd grad = test::central_gradient(
+          [&](const Eigen::VectorXd& x) {
+            ArmData dx(arm);
+            forward_kinematics(arm, dx, x);
+            return potential_energy(arm, dx, kGravity);
+          },
+          q, kFdStep);
       // |V| ≲ 2e2 J: round-off eps·|V|/h ~ 4e-8, truncation h²|V'''| ~ 1e-10 → 1e-6.
       EXPECT_MATRIX_NEAR(g, grad, 1e-6) << arm.name;
       EXPECT_GT((g - grad).cwiseAbs().maxCoeff(), 0.0);
@@ -224,15 +221,8 @@ TEST(Dynamics, CoriolisMatchesLagrangianFormulationFromMassMatrixDifferences) {
       const Eigen::MatrixXd M_dot =
           (mass_matrix(arm, q + kFdStep * dq) - mass_matrix(arm, q - kFdStep * dq)) /
           (2.0 * kFdStep);
-      Eigen::VectorXd grad_T(n);
-      for (int k = 0; k < n; ++k) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp[k] += kFdStep;
-        qm[k] -= kFdStep;
-        grad_T[k] =
-            (dq.dot(mass_matrix(arm, qp) * dq) - dq.dot(mass_matrix(arm, qm) * dq)) /
-            (2.0 * kFdStep);
-      }
+      const Eigen::VectorXd grad_T = test::central_gradient(
+          [&](const Eigen::VectorXd& x) { return dq.dot(mass_matrix(arm, x) * dq); }, q, kFdStep);
       const Eigen::VectorXd c_lagrange = M_dot * dq - 0.5 * grad_T;
       ArmData d(arm);
       const Eigen::VectorXd c = compute_bias(arm, d, q, dq, kNoGravity);

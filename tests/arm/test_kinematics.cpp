@@ -6,6 +6,7 @@
 
 #include "coop/arm/kinematics.hpp"
 #include "support/compare.hpp"
+#include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -33,14 +34,8 @@ Vector3 fk(const ArmModel& model, const Eigen::VectorXd& q) {
 }
 
 Eigen::MatrixXd fd_jacobian_tip(const ArmModel& model, const Eigen::VectorXd& q) {
-  Eigen::MatrixXd J(3, model.nq());
-  for (int k = 0; k < model.nq(); ++k) {
-    Eigen::VectorXd qp = q, qm = q;
-    qp[k] += kFdStep;
-    qm[k] -= kFdStep;
-    J.col(k) = (fk(model, qp) - fk(model, qm)) / (2.0 * kFdStep);
-  }
-  return J;
+  return test::central_difference([&](const Eigen::VectorXd& x) { return fk(model, x); }, q,
+                                  kFdStep);
 }
 
 ArmModel two_link_arm() {
@@ -163,16 +158,13 @@ TEST(Kinematics, HandPointJacobianMatchesCentralDifferencesOfHandPointPose) {
       PlanarJacobian J_s;
       hand_point_jacobian(data, s, J_s);
       ASSERT_EQ(J_s.cols(), arm.nq());
-      Eigen::MatrixXd J_fd(3, arm.nq());
-      for (int k = 0; k < arm.nq(); ++k) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp[k] += kFdStep;
-        qm[k] -= kFdStep;
-        ArmData dp(arm), dm(arm);
-        forward_kinematics(arm, dp, qp);
-        forward_kinematics(arm, dm, qm);
-        J_fd.col(k) = (hand_point_pose(dp, s) - hand_point_pose(dm, s)) / (2.0 * kFdStep);
-      }
+      const Eigen::MatrixXd J_fd = test::central_difference(
+          [&](const Eigen::VectorXd& x) {
+            ArmData dx(arm);
+            forward_kinematics(arm, dx, x);
+            return hand_point_pose(dx, s);
+          },
+          q, kFdStep);
       EXPECT_MATRIX_NEAR(J_s, J_fd, kFdTol) << arm.name << " trial " << trial;
       EXPECT_GT((J_s - J_fd).cwiseAbs().maxCoeff(), 0.0);
     }

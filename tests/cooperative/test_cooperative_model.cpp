@@ -8,6 +8,7 @@
 #include "coop/cooperative/cooperative_model.hpp"
 #include "coop/cooperative/grasp.hpp"
 #include "support/compare.hpp"
+#include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -109,13 +110,8 @@ TEST(CooperativeModel, StickJacobiansMatchFiniteDifferences) {
       CooperativeData d(m);
       compute_stick_kinematics(m, d, q);
       const Eigen::MatrixXd J = block_diagonal_stick_jacobian(m, d);
-      Eigen::MatrixXd J_fd(3 * m.n_arms(), m.nq());
-      for (int k = 0; k < m.nq(); ++k) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp[k] += kFdStep;
-        qm[k] -= kFdStep;
-        J_fd.col(k) = (stick_poses(m, qp) - stick_poses(m, qm)) / (2.0 * kFdStep);
-      }
+      const Eigen::MatrixXd J_fd = test::central_difference(
+          [&](const Eigen::VectorXd& x) { return stick_poses(m, x); }, q, kFdStep);
       EXPECT_MATRIX_NEAR(J, J_fd, kFdTol) << "N=" << m.n_arms() << " trial " << trial;
       EXPECT_GT((J - J_fd).cwiseAbs().maxCoeff(), 0.0);
     }

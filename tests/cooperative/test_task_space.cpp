@@ -7,6 +7,7 @@
 #include "coop/arm/kinematics.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "support/compare.hpp"
+#include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -74,13 +75,8 @@ TEST(TaskSpace, TaskJacobianMatchesFiniteDifferencesOfTaskVariables) {
     task_jacobian(x1, x2, arms.d1.J, arms.d2.J, J);
     ASSERT_EQ(J.rows(), 6);
     ASSERT_EQ(J.cols(), 6);
-    Eigen::MatrixXd J_fd(6, 6);
-    for (int k = 0; k < 6; ++k) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[k] += kFdStep;
-      qm[k] -= kFdStep;
-      J_fd.col(k) = (arms.task(qp) - arms.task(qm)) / (2.0 * kFdStep);
-    }
+    const Eigen::MatrixXd J_fd = test::central_difference(
+        [&](const Eigen::VectorXd& x) { return arms.task(x); }, q, kFdStep);
     // |w| ≥ 0.08 m bounds the φ_a curvature (~1/|w|²): truncation h²/6·|x'''| ≲ 1e-9,
     // round-off eps/h ~ 1e-10 → 1e-7.
     EXPECT_MATRIX_NEAR(J, J_fd, 1e-7) << "trial " << trial;

@@ -11,6 +11,7 @@
 #include "coop/planning/kinematic_inversion.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/compare.hpp"
+#include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -106,14 +107,7 @@ Eigen::VectorXd joint_space_equilibrium(const PlantModel& plant, const Eigen::Ve
   for (int it = 0; it < 50; ++it) {
     const Eigen::VectorXd r = residual(q);
     if (r.norm() < 1e-10) break;
-    Eigen::MatrixXd Jr(6, 6);
-    const double h = 1e-7;
-    for (int j = 0; j < 6; ++j) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[j] += h;
-      qm[j] -= h;
-      Jr.col(j) = (residual(qp) - residual(qm)) / (2 * h);
-    }
+    const Eigen::MatrixXd Jr = test::central_difference(residual, q, 1e-7);
     q -= Jr.partialPivLu().solve(r);
   }
   EXPECT_LT(residual(q).norm(), 1e-8);
