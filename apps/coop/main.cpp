@@ -76,16 +76,6 @@ std::vector<const coop::RunSpec*> select_runs(const coop::Scenario& sc,
   return out;
 }
 
-coop::SimulationSetup make_setup(const coop::Scenario& sc) {
-  coop::SimulationSetup setup;
-  setup.plant = sc.plant;
-  setup.controller = sc.controller_setup();
-  setup.options = sc.simulation;
-  setup.q0 = sc.initial.q;
-  setup.dq0 = sc.initial.dq;
-  return setup;
-}
-
 void print_summary_line(const coop::RunSummary& s) {
   fmt::print("{:<24} h_r(0) = ({:9.3f}, {:8.3f}, {:8.4f})  h_r(T) = ({:9.4f}, {:8.4f}, {:8.5f})"
              "  track rms {:.2e} m  {} steps, {} rhs, {:.3f} s\n",
@@ -165,7 +155,7 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
                                ec ? ec.message() : "not a directory"));
   }
   const std::filesystem::path dir(out_dir);
-  const coop::SimulationSetup setup = make_setup(sc);
+  const coop::SimulationSetup setup = sc.simulation_setup();
   print_start_warnings(sc, setup);
   std::vector<coop::RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;

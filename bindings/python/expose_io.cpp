@@ -59,13 +59,8 @@ void expose_io(py::module_& m) {
                                return n;
                              })
       .def("controller_setup", &Scenario::controller_setup)
-      .def(
-          "simulation_setup",
-          [](const Scenario& s) {
-            return SimulationSetup{s.plant, s.controller_setup(), s.simulation, s.initial.q,
-                                   s.initial.dq};
-          },
-          "The SimulationSetup of this scenario's plant, controllers' model and options.");
+      .def("simulation_setup", &Scenario::simulation_setup,
+           "The SimulationSetup of this scenario's plant, controllers' model and options.");
 
   m.def("load_scenario", &load_scenario, py::arg("path"),
         py::arg("overrides") = std::vector<std::string>(),
@@ -77,8 +72,7 @@ void expose_io(py::module_& m) {
   m.def(
       "_run_scenario",
       [](const Scenario& s, const std::vector<std::string>& names, bool keep_failures) {
-        const SimulationSetup setup{s.plant, s.controller_setup(), s.simulation, s.initial.q,
-                                    s.initial.dq};
+        const SimulationSetup setup = s.simulation_setup();
         std::string known;
         for (const RunSpec& r : s.runs) known += (known.empty() ? "" : ", ") + r.name;
         for (const std::string& n : names) {

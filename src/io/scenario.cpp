@@ -475,6 +475,16 @@ ControllerSetup Scenario::controller_setup() const {
   return setup;
 }
 
+SimulationSetup Scenario::simulation_setup() const {
+  SimulationSetup setup;
+  setup.plant = plant;
+  setup.controller = controller_setup();
+  setup.options = simulation;
+  setup.q0 = initial.q;
+  setup.dq0 = initial.dq;
+  return setup;
+}
+
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<std::string>& overrides) {
   if (yaml_text.size() > kMaxScenarioBytes) {

@@ -11,6 +11,7 @@
 #include "coop/planning/reference_check.hpp"
 #include "coop/planning/task_reference.hpp"
 #include "coop/sim/plant.hpp"
+#include "coop/sim/simulator.hpp"
 #include "coop/sim/simulation_options.hpp"
 
 namespace coop {
@@ -62,6 +63,9 @@ struct Scenario {
   /// The controllers' view: the plant's arms, sticks (model_length/2, 0) in each hand, gravity.
   CooperativeModel controller_model() const;
   ControllerSetup controller_setup() const;
+  /// Everything simulate() needs for one run of this scenario: plant, controllers' setup,
+  /// options and initial state.
+  SimulationSetup simulation_setup() const;
 };
 
 /// Reads, overrides and validates a scenario file.
