@@ -42,11 +42,10 @@ add_library(coop
   src/arm/chain_model.cpp
   src/arm/chain_algorithms.cpp
   src/arm/urdf.cpp
-  src/arm/kinematics.cpp
-  src/arm/dynamics.cpp
+  src/arm/planar_chain.cpp
   src/object/elastic_object.cpp
   src/cooperative/grasp.cpp
-  src/cooperative/cooperative_model.cpp
+  src/cooperative/system_model.cpp
   src/cooperative/task_space.cpp
   src/planning/trajectory.cpp
   src/planning/task_reference.cpp
@@ -108,6 +107,16 @@ if(COOP_BUILD_PYTHON)
   add_dependencies(coop_cli coop_python)
 endif()
 
+option(COOP_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+if(BUILD_TESTING OR COOP_BUILD_BENCHMARKS)
+  # coop 0.1's hand-written planar arm algorithms: an independent reference for the chain
+  # algorithms (tests, external cross-checks, benchmarks).
+  add_library(coop_planar_reference STATIC tests/support/planar_arm/kinematics.cpp
+                                           tests/support/planar_arm/dynamics.cpp)
+  target_include_directories(coop_planar_reference PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
+  target_link_libraries(coop_planar_reference PUBLIC coop PRIVATE coop_warnings)
+endif()
+
 if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)
@@ -118,7 +127,6 @@ if(COOP_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-option(COOP_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 if(COOP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -21,7 +21,7 @@ target_include_directories(coop_bench PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(coop_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR}
                            ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(coop_bench PRIVATE coop benchmark::benchmark benchmark::benchmark_main
+target_link_libraries(coop_bench PRIVATE coop coop_planar_reference benchmark::benchmark benchmark::benchmark_main
                       ${orocos_kdl_LIBRARIES} ${MUJOCO_LIB} urdfdom::urdfdom_model coop_warnings)
 target_compile_definitions(coop_bench PRIVATE COOP_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
 

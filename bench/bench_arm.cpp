@@ -8,8 +8,8 @@
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
-#include "coop/arm/dynamics.hpp"
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/dynamics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "fixture.hpp"
 
 namespace coop::bench {

@@ -21,7 +21,7 @@
 #include <sstream>
 
 #include "coop/arm/chain_algorithms.hpp"
-#include "coop/arm/dynamics.hpp"
+#include "planar_arm/dynamics.hpp"
 #include "coop/arm/urdf.hpp"
 #include "external/urdf_to_kdl.hpp"
 #include "fixture.hpp"

@@ -73,8 +73,8 @@ void closed_loop_rhs(benchmark::State& st) {
   const ControllerSetup setup = test::paper_controller_setup();
   const std::unique_ptr<Controller> c =
       make_configured_controller(setup, test::paper_params(type_of(st)));
-  const PlantModel plant = test::paper_plant();
-  PlantData pdata(plant);
+  const SystemModel plant = test::paper_plant();
+  SystemData pdata(plant);
   const ClosedLoopStates& s = closed_loop_states();
   const int nq = plant.nq();
   Eigen::VectorXd tau(nq), dx(2 * nq);
@@ -92,8 +92,8 @@ void closed_loop_rhs(benchmark::State& st) {
 
 // The plant alone (τ from the pre-generated states' controller-free value 0).
 void plant_only(benchmark::State& st) {
-  const PlantModel plant = test::paper_plant();
-  PlantData pdata(plant);
+  const SystemModel plant = test::paper_plant();
+  SystemData pdata(plant);
   const ClosedLoopStates& s = closed_loop_states();
   const int nq = plant.nq();
   const Eigen::VectorXd tau = Eigen::VectorXd::Zero(nq);

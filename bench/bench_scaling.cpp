@@ -8,7 +8,7 @@
 #include <map>
 #include <memory>
 
-#include "coop/arm/dynamics.hpp"
+#include "planar_arm/dynamics.hpp"
 #include "fixture.hpp"
 
 namespace coop::bench {

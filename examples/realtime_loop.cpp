@@ -51,8 +51,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no run named '%s'\n", run_name.c_str());
     return 2;
   }
-  const coop::SimulationSetup setup{sc.plant, sc.controller_setup(), sc.simulation, sc.initial.q,
-                                    sc.initial.dq};
+  const coop::SimulationSetup setup = sc.simulation_setup();
 
   // Setup (may allocate and throw): the controller, and the "robot".
   std::unique_ptr<coop::Controller> controller =

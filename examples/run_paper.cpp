@@ -13,8 +13,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const coop::Scenario sc = coop::load_scenario(argv[1], {"simulation.duration=4.0"});
-  const coop::SimulationSetup setup{sc.plant, sc.controller_setup(), sc.simulation, sc.initial.q,
-                                    sc.initial.dq};
+  const coop::SimulationSetup setup = sc.simulation_setup();
   for (const coop::RunSpec& run : sc.runs) {
     const coop::Recording rec = coop::simulate(setup, run.controller);
     const std::size_t last = rec.rows() - 1;

@@ -5,7 +5,7 @@ include(GoogleTest)
 function(coop_add_test area name)
   set(target test_${area}_${name})
   add_executable(${target} ${area}/test_${name}.cpp)
-  target_link_libraries(${target} PRIVATE coop GTest::gtest_main nlohmann_json::nlohmann_json
+  target_link_libraries(${target} PRIVATE coop coop_planar_reference GTest::gtest_main nlohmann_json::nlohmann_json
                         coop_warnings)
   add_dependencies(${target} coop_cli)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -128,7 +128,7 @@ void print_start_warnings(const coop::Scenario& sc, const coop::SimulationSetup&
                  b.changes_at);
     }
   }
-  const coop::StartForces f = coop::start_forces(setup, sc.model_length);
+  const coop::StartForces f = coop::start_forces(setup);
   // "Far from the rest shape": more than kStartForceFactor times what the modelling error
   // implies (at least 1 N of it).
   constexpr double kStartForceFactor = 10.0;

@@ -41,7 +41,7 @@ void expose_control(py::module_& m) {
       .def_readwrite("kd", &ControllerParams::kd);
 
   py::class_<ControllerSetup>(m, "ControllerSetup", "The controllers' model and task reference.")
-      .def(py::init([](const CooperativeModel& model, const JointReferenceModel& reference) {
+      .def(py::init([](const SystemModel& model, const JointReferenceModel& reference) {
              return ControllerSetup{model, reference};
            }),
            py::arg("model"), py::arg("reference"))

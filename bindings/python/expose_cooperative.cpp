@@ -3,8 +3,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
-#include "coop/arm/kinematics.hpp"
-#include "coop/cooperative/cooperative_model.hpp"
+#include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/grasp.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "expose.hpp"
@@ -16,7 +15,7 @@ namespace coop::python {
 namespace {
 Eigen::MatrixXd dyn(const StackedTaskMatrix& A) { return A; }
 
-void check_size(const CooperativeModel& model, const Eigen::VectorXd& q) {
+void check_size(const SystemModel& model, const Eigen::VectorXd& q) {
   if (q.size() != model.nq()) {
     throw std::invalid_argument("q must have size nq = " + std::to_string(model.nq()));
   }
@@ -33,32 +32,39 @@ void expose_cooperative(py::module_& m) {
   m.def("decomposition_matrix", [](int n) { return dyn(decomposition_matrix(n)); },
         py::arg("n_arms"), "U = (W† V), shape (3N, 3N), Eq. (3).");
 
-  py::class_<CooperativeModel>(m, "CooperativeModel",
-                               "Arms holding one object through virtual sticks (controllers' "
-                               "model).")
-      .def(py::init([](std::vector<ArmModel> arms, std::vector<Vector2> sticks,
-                       const Vector2& gravity) {
-             CooperativeModel c;
-             c.arms = std::move(arms);
-             c.sticks = std::move(sticks);
-             c.gravity = gravity;
-             c.finalize();
-             return c;
+  py::class_<SystemModel>(m, "SystemModel",
+                          "N arms holding one object through virtual sticks: the plant (the "
+                          "system as it is) and the controllers' model (as they believe it) are "
+                          "two SystemModels (docs/design.md).")
+      .def(py::init([](std::vector<ChainModel<Planar>> arms, const ElasticObjectModel& object,
+                       const Vector2& gravity, std::vector<Vector2> sticks) {
+             SystemModel s;
+             s.arms = std::move(arms);
+             s.object = object;
+             s.gravity = gravity;
+             s.sticks = std::move(sticks);
+             s.finalize();
+             return s;
            }),
-           py::arg("arms"), py::arg("sticks"), py::arg("gravity") = Vector2(0.0, -9.81),
-           "sticks: one (2,) offset per arm, hand frame [m]")
-      .def_readonly("arms", &CooperativeModel::arms)
-      .def_readonly("sticks", &CooperativeModel::sticks)
-      .def_readonly("gravity", &CooperativeModel::gravity)
-      .def_property_readonly("U", [](const CooperativeModel& c) { return dyn(c.U); })
-      .def_property_readonly("n_arms", &CooperativeModel::n_arms)
-      .def_property_readonly("nq", &CooperativeModel::nq);
+           py::arg("arms"), py::arg("object"), py::arg("gravity") = Vector2(0.0, -9.81),
+           py::arg("sticks") = std::vector<Vector2>(),
+           "arms: PlanarArm or ArmModel; sticks: one (2,) offset per arm in the hand frame [m], "
+           "default (L/2, 0) with L the object's length (docs/model.md §4)")
+      .def_readonly("arms", &SystemModel::arms)
+      .def_readonly("object", &SystemModel::object)
+      .def_readonly("sticks", &SystemModel::sticks)
+      .def_readonly("gravity", &SystemModel::gravity)
+      .def_property_readonly("U", [](const SystemModel& c) { return dyn(c.U); })
+      .def_property_readonly("n_arms", &SystemModel::n_arms)
+      .def_property_readonly("nq", &SystemModel::nq)
+      .def("joint_offset", &SystemModel::joint_offset, py::arg("arm"),
+           "index of arm i's first joint in stacked joint vectors");
 
   m.def(
       "stick_kinematics",
-      [](const CooperativeModel& model, const Eigen::VectorXd& q) {
+      [](const SystemModel& model, const Eigen::VectorXd& q) {
         check_size(model, q);
-        CooperativeData d(model);
+        SystemData d(model);
         compute_stick_kinematics(model, d, q);
         std::vector<Eigen::MatrixXd> J;
         for (const PlanarJacobian& J_i : d.J_s) J.emplace_back(J_i);
@@ -69,9 +75,9 @@ void expose_cooperative(py::module_& m) {
       "shape (3, nq_i) (docs/model.md §4).");
   m.def(
       "object_variables",
-      [](const CooperativeModel& model, const Eigen::VectorXd& q) {
+      [](const SystemModel& model, const Eigen::VectorXd& q) {
         check_size(model, q);
-        CooperativeData d(model);
+        SystemData d(model);
         compute_stick_kinematics(model, d, q);
         return Eigen::VectorXd(compute_object_variables(model, d));
       },
@@ -80,18 +86,16 @@ void expose_cooperative(py::module_& m) {
         "(p_a,x, p_a,y, φ_a, p_r, φ_r1, φ_r2), shape (6,), from the tip poses, Eqs. (10)–(14).");
   m.def(
       "task_jacobian",
-      [](const ArmModel& a1, const ArmModel& a2, const Eigen::VectorXd& q) {
-        if (q.size() != a1.nq() + a2.nq()) throw std::invalid_argument("q has the wrong size");
-        ArmData d1(a1), d2(a2);
-        forward_kinematics(a1, d1, q.head(a1.nq()));
-        forward_kinematics(a2, d2, q.tail(a2.nq()));
-        compute_jacobian(a1, d1);
-        compute_jacobian(a2, d2);
+      [](const SystemModel& model, const Eigen::VectorXd& q) {
+        check_size(model, q);
+        if (model.n_arms() != 2) throw std::invalid_argument("the task variables are two-arm");
+        SystemData d(model);
+        compute_stick_kinematics(model, d, q);
         TaskJacobian J;
-        task_jacobian(d1.x_tip, d2.x_tip, d1.J, d2.J, J);
+        task_jacobian(d.x_tip[0], d.x_tip[1], d.arms[0].J, d.arms[1].J, J);
         return Eigen::MatrixXd(J);
       },
-      py::arg("arm_1"), py::arg("arm_2"), py::arg("q"),
+      py::arg("model"), py::arg("q"),
       "∂(task variables)/∂q, shape (6, nq_1 + nq_2), at stacked joints q.");
 }
 

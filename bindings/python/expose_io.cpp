@@ -45,10 +45,16 @@ void expose_io(py::module_& m) {
   py::class_<Scenario>(m, "Scenario", "A validated scenario file (docs/scenario.md).")
       .def_readonly("source", &Scenario::source)
       .def_readonly("text", &Scenario::text, "the effective scenario as YAML")
-      .def_readonly("plant", &Scenario::plant)
-      .def_property_readonly("arms", [](const Scenario& s) { return s.plant.arms; })
-      .def_property_readonly("object", [](const Scenario& s) { return s.plant.object; })
-      .def_readonly("model_length", &Scenario::model_length, "L the controllers assume [m]")
+      .def_readonly("plant", &Scenario::plant, "the system as it is (SystemModel)")
+      .def_readonly("model", &Scenario::model,
+                    "the system as the controllers believe it is (SystemModel)")
+      .def_property_readonly("arms", [](const Scenario& s) { return s.plant.arms; },
+                             "the arms (PlanarArm), in file order")
+      .def_property_readonly("object", [](const Scenario& s) { return s.plant.object; },
+                             "the actual object")
+      .def_property_readonly(
+          "model_length", [](const Scenario& s) { return s.model.object.length; },
+          "L the controllers assume [m]")
       .def_readonly("reference", &Scenario::reference)
       .def_readonly("simulation", &Scenario::simulation)
       .def_readonly("runs", &Scenario::runs)

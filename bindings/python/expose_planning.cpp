@@ -65,7 +65,7 @@ void expose_planning(py::module_& m) {
 
   m.def(
       "inverse_kinematics_3r",
-      [](const ArmModel& arm, const Vector3& x_tip, Elbow elbow) {
+      [](const ChainModel<Planar>& arm, const Vector3& x_tip, Elbow elbow) {
         JointVector q(arm.nq());
         const Status s = inverse_kinematics_3r(arm, x_tip, elbow, q);
         if (!ok(s)) throw std::invalid_argument("inverse_kinematics_3r: " + std::string(to_string(s)));
@@ -76,7 +76,7 @@ void expose_planning(py::module_& m) {
       "ValueError if unreachable.");
   m.def(
       "joint_reference",
-      [](const CooperativeModel& model, const JointReferenceModel& ref, double t) {
+      [](const SystemModel& model, const JointReferenceModel& ref, double t) {
         JointReferenceData d(model);
         const Status s = compute_joint_reference(model, ref, d, t);
         if (!ok(s)) {

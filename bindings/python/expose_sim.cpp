@@ -104,7 +104,7 @@ void require(bool ok, std::string_view field, std::string_view expected, double 
 
 }  // namespace
 
-void check_options(const SimulationOptions& o, const PlantModel& plant) {
+void check_options(const SimulationOptions& o, const SystemModel& plant) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   require(positive(o.duration), "duration", "a finite number > 0", o.duration);
   require(positive(o.step), "step", "a finite number > 0", o.step);
@@ -184,26 +184,13 @@ std::string_view integrator_name(IntegratorType type) {
 }  // namespace
 
 void expose_sim(py::module_& m) {
-  py::class_<PlantModel>(m, "PlantModel", "Arms and the actual object (docs/model.md §2–§3).")
-      .def(py::init([](std::vector<ArmModel> arms, const ElasticObjectModel& object,
-                       const Vector2& gravity) {
-             PlantModel p{std::move(arms), object, gravity};
-             p.validate();
-             return p;
-           }),
-           py::arg("arms"), py::arg("object"), py::arg("gravity") = Vector2(0.0, -9.81))
-      .def_readwrite("arms", &PlantModel::arms)
-      .def_readwrite("object", &PlantModel::object)
-      .def_readwrite("gravity", &PlantModel::gravity)
-      .def_property_readonly("nq", &PlantModel::nq);
-
   m.def(
       "plant_derivative",
-      [](const PlantModel& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
+      [](const SystemModel& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
         if (x.size() != 2 * plant.nq() || tau.size() != plant.nq()) {
           throw std::invalid_argument("x must have size 2 nq and tau size nq");
         }
-        PlantData d(plant);
+        SystemData d(plant);
         Eigen::VectorXd dx(x.size());
         plant_derivative(plant, d, x, tau, dx);
         return dx;
@@ -271,7 +258,7 @@ void expose_sim(py::module_& m) {
                      "a contact force |f_i| beyond this is divergence [N]")
       .def_readwrite("max_recorded_values", &SimulationOptions::max_recorded_values,
                      "largest recording, rows × columns")
-      .def("validate", [](const SimulationOptions& o, const PlantModel& plant) {
+      .def("validate", [](const SimulationOptions& o, const SystemModel& plant) {
              check_options(o, plant);
            }, py::arg("plant"),
            "Raises ValueError naming the first field `coop run` would reject for this plant.")
@@ -286,7 +273,7 @@ void expose_sim(py::module_& m) {
       });
 
   py::class_<SimulationSetup>(m, "SimulationSetup")
-      .def(py::init([](const PlantModel& plant, const ControllerSetup& controller,
+      .def(py::init([](const SystemModel& plant, const ControllerSetup& controller,
                        const SimulationOptions& options, const Eigen::VectorXd& q0,
                        const Eigen::VectorXd& dq0) {
              return SimulationSetup{plant, controller, options, q0, dq0};

@@ -1,6 +1,10 @@
 #include "coop/arm/arm_model.hpp"
 
+#include "coop/arm/planar_chain.hpp"
+
 #include <fmt/format.h>
+
+#include <optional>
 
 #include <cmath>
 #include <stdexcept>
@@ -32,39 +36,6 @@ void ArmModel::validate() const {
   }
 }
 
-ArmData::ArmData(const ArmModel& model)
-    : joint_positions(2, model.nq() + 1),
-      link_angles(model.nq()),
-      link_axes(2, model.nq()),
-      J(3, model.nq()),
-      M(model.nq(), model.nq()),
-      tau(model.nq()),
-      g(model.nq()),
-      b(model.nq()),
-      ddq(model.nq()),
-      L(model.nq(), model.nq()),
-      a_joint(2, model.nq() + 1),
-      a_com(2, model.nq()),
-      omega(model.nq()),
-      alpha(model.nq()) {
-  model.validate();
-  joint_positions.setZero();
-  link_angles.setZero();
-  link_axes.setZero();
-  x_tip.setZero();
-  J.setZero();
-  M.setIdentity();
-  tau.setZero();
-  g.setZero();
-  b.setZero();
-  ddq.setZero();
-  L.setIdentity();
-  a_joint.setZero();
-  a_com.setZero();
-  omega.setZero();
-  alpha.setZero();
-}
-
 ChainModel<Planar> to_chain(const ArmModel& arm) {
   ChainModel<Planar> chain;
   chain.name = arm.name;
@@ -85,5 +56,25 @@ ChainModel<Planar> to_chain(const ArmModel& arm) {
   chain.tip = Pose<Planar>::translation(Planar::Vector(previous_length, 0.0));
   return chain;
 }
+
+ArmModel to_arm_model(const ChainModel<Planar>& chain) {
+  const std::optional<StraightLinks> links = straight_links(chain);
+  if (!links) throw std::invalid_argument("to_arm_model: the chain's links are not straight");
+  ArmModel arm;
+  arm.name = chain.name;
+  arm.base = links->base;
+  for (int k = 0; k < chain.nq(); ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const Inertia<Planar>& b = chain.bodies[ku];
+    if (std::abs(b.com.y()) > 1e-12) {
+      throw std::invalid_argument("to_arm_model: a centre of mass off the link axis");
+    }
+    arm.links.push_back({links->lengths[k], b.com.x(), b.mass, b.I_c(0, 0),
+                         chain.joints[ku].damping});
+  }
+  return arm;
+}
+
+ArmModel::operator ChainModel<Planar>() const { return to_chain(*this); }
 
 }  // namespace coop

@@ -4,8 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "coop/arm/dynamics.hpp"
-#include "coop/arm/kinematics.hpp"
+#include "coop/arm/chain_algorithms.hpp"
 
 namespace coop {
 
@@ -50,17 +49,14 @@ class ControllerBase : public Controller {
   Status update(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& dq,
                 Eigen::Ref<Eigen::VectorXd> tau) noexcept final {
-    const CooperativeModel& model = setup_.model;
+    const SystemModel& model = setup_.model;
     // Kinematics, stick tips and their Jacobians at q, shared by g(q) and the schemes.
     compute_stick_kinematics(model, *data_, q);
     // g(q), exact arm model (docs/model.md §6)
-    int offset = 0;
     for (int i = 0; i < model.n_arms(); ++i) {
       const auto iu = static_cast<std::size_t>(i);
-      const int n = model.arms[iu].nq();
-      tau.segment(offset, n) =
-          compute_gravity_from_kinematics(model.arms[iu], data_->arms[iu], model.gravity);
-      offset += n;
+      tau.segment(model.q_offsets[iu], model.arms[iu].nq()) =
+          compute_gravity(model.arms[iu], data_->arms[iu], model.gravity);
     }
     return add_control(t, q, dq, tau);
   }
@@ -76,7 +72,7 @@ class ControllerBase : public Controller {
 
   ControllerType type_;
   ControllerSetup setup_;
-  std::optional<CooperativeData> data_;
+  std::optional<SystemData> data_;
 };
 
 class NoneController final : public ControllerBase {
@@ -137,8 +133,8 @@ class ObjectSpaceController final : public ControllerBase {
   Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& /*q*/,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
-    const CooperativeModel& model = setup_.model;
-    CooperativeData& d = *data_;
+    const SystemModel& model = setup_.model;
+    SystemData& d = *data_;
     // x̄_o, ẋ̄_o: the reference tip poses of the task (Eqs. (10)–(14) inverted), carried to the
     // stick tips; on the paper's task x̄_a = (p̄_a, π/2), x̄_r = (0, 0, π) (docs/model.md §6).
     TaskVector x_task;
@@ -215,7 +211,7 @@ class JointSpaceController final : public JointReferenceController {
     const Status s = compute_joint_reference(setup_.model, setup_.reference, r, t);
     if (!ok(s)) return s;
     // Eq. (15), with q̄ − q wrapped per joint (q and q + 2π are one pose)
-    joint_error(r.q_bar, q, e_);
+    joint_error(setup_.model, r.q_bar, q, e_);
     tau += kp_.cwiseProduct(e_) + kd_.cwiseProduct(r.dq_bar - dq);
     return s;
   }
@@ -244,14 +240,14 @@ class ObjectSpaceTaskSpecController final : public JointReferenceController {
   Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
-    const CooperativeModel& model = setup_.model;
-    CooperativeData& d = *data_;
+    const SystemModel& model = setup_.model;
+    SystemData& d = *data_;
     JointReferenceData& r = *reference_;
     const Status s = compute_joint_reference(model, setup_.reference, r, t);
     if (!ok(s)) return s;
     // Uᵀ J_s (q̄ − q) and Uᵀ J_s (q̄̇ − q̇), q̄ − q wrapped per joint
     StackedJointVector e;
-    joint_error(r.q_bar, q, e);
+    joint_error(setup_.model, r.q_bar, q, e);
     const StackedJointVector de = r.dq_bar - dq;
     stick_velocities(model, d, e, d.v_s);
     const StackedTaskVector e_o = model.U.transpose() * d.v_s;

@@ -14,6 +14,9 @@
 #include <system_error>
 #include <utility>
 
+#include "coop/arm/arm_model.hpp"
+#include "coop/arm/planar_chain.hpp"
+#include "coop/arm/urdf.hpp"
 #include "coop/planning/reference_check.hpp"
 #include "coop/sim/simulator.hpp"
 #include "limits.hpp"
@@ -75,27 +78,32 @@ Link read_link(const Reader& r, const Field& field) {
 }
 
 struct ArmEntry {
-  ArmModel arm;
+  ChainModel<Planar> arm;
   Elbow elbow = Elbow::kPositive;
   JointVector seed;  ///< empty if not given
-  Field name, links;
+  Field name;
+  Field joints;  ///< `links` or `urdf`: where an error about the arm's joints points
   std::optional<Field> seed_field;
 };
 
-ArmEntry read_arm(const Reader& r, const Field& field) {
-  const MapView m(r, field, {"name", "base", "elbow", "seed", "links"});
-  ArmEntry out;
-  ArmModel& arm = out.arm;
-  Elbow& elbow = out.elbow;
-  out.name = m.require("name");
-  arm.name = r.name(out.name.mark, out.name.path, out.name.node);
-  if (auto f = m.get("base")) arm.base = r.vector(*f, 3, Sign::kAny, kBaseWhat);
-  elbow = Elbow::kPositive;
-  if (auto f = m.get("elbow")) {
-    elbow = r.choice<Elbow>(*f, {{"positive", Elbow::kPositive}, {"negative", Elbow::kNegative}});
+/// A pose {xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF convention), both keys optional.
+Pose<Spatial> read_xyz_rpy(const Reader& r, const Field& field) {
+  const MapView m(r, field, {"xyz", "rpy"});
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  if (auto f = m.get("xyz")) xyz = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");
+  if (auto f = m.get("rpy")) {
+    rpy = r.vector(*f, 3, Sign::kAny, "3 values (roll, pitch, yaw) [rad]");
   }
-  out.links = m.require("links");
-  const Field& links = out.links;
+  return pose_from_xyz_rpy(xyz, rpy);
+}
+
+/// `links:` — the paper's planar arm description (docs/model.md §2).
+ChainModel<Planar> read_links(const Reader& r, const MapView& m, const Field& links,
+                              const std::string& name) {
+  ArmModel arm;
+  arm.name = name;
+  if (auto f = m.get("base")) arm.base = r.vector(*f, 3, Sign::kAny, kBaseWhat);
   const std::string links_what = fmt::format("a sequence of 1 to {} links", kMaxJoints);
   if (!links.node.IsSequence()) {
     r.fail(links, fmt::format("expected {}, got {}", links_what, describe(links.node)));
@@ -108,17 +116,86 @@ ArmEntry read_arm(const Reader& r, const Field& field) {
     const YAML::Mark mark = link.IsNull() ? links.mark : link.Mark();
     arm.links.push_back(read_link(r, Field{link, index_path(links.path, k), mark}));
   }
+  try {
+    arm.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(links, e.what());
+  }
+  return to_chain(arm);
+}
+
+/// `urdf:` (path relative to the scenario's folder), `tip:`, `tool:`, `base: {xyz, rpy}`
+/// (docs/scenario.md): a URDF chain that moves in the x–y plane.
+ChainModel<Planar> read_urdf_arm(const Reader& r, const MapView& m, const Field& urdf,
+                                 const std::string& name, const std::filesystem::path& folder) {
+  const std::string file = r.scalar(urdf, "a URDF file path");
+  if (file.empty()) r.fail(urdf, "expected a URDF file path, got an empty string");
+  UrdfOptions options;
+  if (auto f = m.get("tip")) options.tip = r.scalar(*f, "a link name");
+  if (auto f = m.get("tool")) options.tool = read_xyz_rpy(r, *f);
+  if (auto f = m.get("base")) {
+    if (!f->node.IsMap()) {
+      r.fail(*f, fmt::format("expected {{xyz: [x, y, z], rpy: [roll, pitch, yaw]}} for a URDF "
+                             "arm, got {}",
+                             describe(f->node)));
+    }
+    options.placement = read_xyz_rpy(r, *f);
+  }
+  const std::filesystem::path path = folder / file;
+  ChainModel<Spatial> spatial;
+  try {
+    spatial = load_urdf(path.string(), options);
+  } catch (const UrdfError& e) {
+    r.fail(urdf, e.what());
+  }
+  spatial.name = name;
+  try {
+    return to_planar(spatial);
+  } catch (const std::invalid_argument& e) {
+    r.fail(urdf, fmt::format("{}: {}; scenarios run planar arms for now (spatial arms load with "
+                             "coop inspect and coop.load_arm)",
+                             path.string(), e.what()));
+  }
+}
+
+ArmEntry read_arm(const Reader& r, const Field& field, const std::filesystem::path& folder) {
+  const MapView m(r, field, {"name", "base", "elbow", "seed", "links", "urdf", "tip", "tool"});
+  ArmEntry out;
+  out.name = m.require("name");
+  const std::string name = r.name(out.name.mark, out.name.path, out.name.node);
+  if (auto f = m.get("elbow")) {
+    out.elbow =
+        r.choice<Elbow>(*f, {{"positive", Elbow::kPositive}, {"negative", Elbow::kNegative}});
+  }
+  const std::optional<Field> links = m.get("links");
+  const std::optional<Field> urdf = m.get("urdf");
+  if (links && urdf) r.fail(*urdf, "expected either links or urdf, not both");
+  if (!links && !urdf) {
+    r.fail(field, "expected links (a planar arm) or urdf (a robot description file)");
+  }
+  if (links) {
+    for (const char* key : {"tip", "tool"}) {
+      if (auto f = m.get(key)) {
+        r.fail(*f, fmt::format("'{}' belongs to a urdf arm; this arm is given by links", key));
+      }
+    }
+    out.joints = *links;
+    out.arm = read_links(r, m, *links, name);
+  } else {
+    out.joints = *urdf;
+    out.arm = read_urdf_arm(r, m, *urdf, name, folder);
+  }
   out.seed_field = m.get("seed");
   if (out.seed_field) {
-    out.seed =
-        r.vector(*out.seed_field, links.node.size(), Sign::kAny,
-                 fmt::format("{} values (one per joint of {})", links.node.size(), arm.name));
+    const auto n = static_cast<std::size_t>(out.arm.nq());
+    out.seed = r.vector(*out.seed_field, n, Sign::kAny,
+                        fmt::format("{} values (one per joint of {})", n, name));
   }
   return out;
 }
 
-/// Reads `object` into sc.plant.object and sc.model_length; returns the model_length field if
-/// given.
+/// Reads `object` into sc.plant.object and sc.model.object (the same, with `model_length` as the
+/// length when given); returns the model_length field if given.
 std::optional<Field> read_object(const Reader& r, const Field& field, Scenario& sc) {
   const MapView m(r, field, {"type", "stiffness", "length", "model_length"});
   ElasticObjectModel& object = sc.plant.object;
@@ -134,9 +211,9 @@ std::optional<Field> read_object(const Reader& r, const Field& field, Scenario& 
     object.length = r.number(*f, Sign::kPositive);
   }
   object.rest_angle = kPi;
-  sc.model_length = object.length;
+  sc.model.object = object;
   const std::optional<Field> model_length = m.get("model_length");
-  if (model_length) sc.model_length = r.number(*model_length, Sign::kPositive);
+  if (model_length) sc.model.object.length = r.number(*model_length, Sign::kPositive);
   return model_length;
 }
 
@@ -297,10 +374,10 @@ struct ArmInitial {
 };
 
 std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
-                                     const std::vector<ArmModel>& arms) {
+                                     const std::vector<ChainModel<Planar>>& arms) {
   std::vector<ArmInitial> out(arms.size());
   std::vector<std::string_view> names;
-  for (const ArmModel& arm : arms) names.push_back(arm.name);
+  for (const ChainModel<Planar>& arm : arms) names.push_back(arm.name);
   for (const Entry& e : r.entries(field, "a map from arm name to {q, dq}")) {
     const auto it = std::find(names.begin(), names.end(), e.key);
     if (it == names.end()) {
@@ -308,7 +385,7 @@ std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
              fmt::format("unknown arm '{}'; arms are: {}", e.key, join(names, ", ")));
     }
     const auto i = static_cast<std::size_t>(it - names.begin());
-    const std::size_t nq = arms[i].links.size();
+    const auto nq = static_cast<std::size_t>(arms[i].nq());
     const std::string what = fmt::format("{} values (one per joint of {})", nq, arms[i].name);
     const MapView m(r, e.value, {"q", "dq"});
     if (auto f = m.get("q")) out[i].q = r.vector(*f, nq, Sign::kAny, what);
@@ -327,6 +404,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   if (auto f = top.get("gravity")) {
     sc.plant.gravity = r.vector(*f, 2, Sign::kAny, "2 values (g_x, g_y) [m/s^2]");
   }
+  const std::filesystem::path folder =
+      source.empty() || source.front() == '<' ? std::filesystem::path()
+                                              : std::filesystem::path(source).parent_path();
 
   // arms
   const Field arms = top.require("arms");
@@ -340,7 +420,8 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   for (std::size_t i = 0; i < arms.node.size(); ++i) {
     const YAML::Node arm = arms.node[i];
     arm_entries.push_back(
-        read_arm(r, Field{arm, index_path(arms.path, i), arm.IsNull() ? arms.mark : arm.Mark()}));
+        read_arm(r, Field{arm, index_path(arms.path, i), arm.IsNull() ? arms.mark : arm.Mark()},
+                 folder));
     sc.plant.arms.push_back(arm_entries.back().arm);
     sc.reference.elbows.push_back(arm_entries.back().elbow);
     sc.reference.seeds.push_back(arm_entries.back().seed);
@@ -360,7 +441,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   }
   const int n_arms = static_cast<int>(sc.plant.arms.size());
   int nq = 0;
-  for (const ArmModel& arm : sc.plant.arms) nq += arm.nq();
+  for (const ChainModel<Planar>& arm : sc.plant.arms) nq += arm.nq();
 
   const Field object = top.require("object");
   const std::optional<Field> model_length = read_object(r, object, sc);
@@ -376,10 +457,16 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
                          "elbow only)");
       }
       if (sc.plant.arms[i].nq() != 3) {
-        r.fail(arm_entries[i].links,
-               fmt::format("expected 3 links (task.inversion closed_form is for 3R arms; "
+        r.fail(arm_entries[i].joints,
+               fmt::format("expected 3 joints (task.inversion closed_form is for 3R arms; "
                            "use clik otherwise), got {}",
                            sc.plant.arms[i].nq()));
+      }
+      if (!straight_links(sc.plant.arms[i])) {
+        r.fail(arm_entries[i].joints,
+               "expected straight links (joint k+1 at (l_k, 0) in link k, the tip at (l_3, 0), "
+               "no rotation between them): task.inversion closed_form is for the paper's 3R "
+               "arm; use clik otherwise");
       }
     }
   }
@@ -399,11 +486,11 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   for (const Entry& e : run_entries) {
     sc.runs.push_back(read_run(r, e, n_arms, nq));
     const ControllerType type = sc.runs.back().controller.type;
-    if (uses_object_space(type) && !(sc.model_length > 0.0)) {
+    if (uses_object_space(type) && !(sc.model.object.length > 0.0)) {
       const std::string message = fmt::format(
           "expected a number > 0: run '{}' (controller {}) needs the modelled object "
           "length, got {:g}",
-          e.key, to_string(type), sc.model_length);
+          e.key, to_string(type), sc.model.object.length);
       if (model_length) r.fail(*model_length, message);
       r.fail(object.mark, child_path(object.path, "model_length"), message);
     }
@@ -413,27 +500,20 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const std::optional<Field> initial_field = top.get("initial");
   if (initial_field) initial = read_initial(r, *initial_field, sc.plant.arms);
 
-  // Backstop: the models' own validation.
-  for (std::size_t i = 0; i < sc.plant.arms.size(); ++i) {
-    try {
-      sc.plant.arms[i].validate();
-    } catch (const std::invalid_argument& e) {
-      r.fail(arms.node[i].Mark(), index_path(arms.path, i), e.what());
-    }
-  }
+  // The system as it is and as the controllers believe it: the same arms and gravity; the
+  // object's length differs when model_length is given (docs/model.md §4).
+  sc.model.arms = sc.plant.arms;
+  sc.model.gravity = sc.plant.gravity;
   try {
     sc.plant.object.validate();
+    sc.plant.finalize();
+    sc.model.finalize();
   } catch (const std::invalid_argument& e) {
     r.fail(object, e.what());
   }
+  const SystemModel& model = sc.model;
 
   // Reachability of the task reference, last: it needs everything above.
-  CooperativeModel model;
-  try {
-    model = sc.controller_model();
-  } catch (const std::invalid_argument& e) {
-    r.fail(arms, e.what());
-  }
   const ReferenceCheck check = check_reference(model, sc.reference, sc.simulation.duration);
   if (!check.ok) {
     r.fail_involving(task.mark, task.path, {"task", "arms", "object", "simulation.duration"},
@@ -458,19 +538,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
 
 }  // namespace
 
-CooperativeModel Scenario::controller_model() const {
-  CooperativeModel model;
-  model.arms = plant.arms;
-  // docs/model.md §4: s_i = (L_model/2, 0) in hand frame i, for every hand.
-  model.sticks.assign(plant.arms.size(), Vector2(0.5 * model_length, 0.0));
-  model.gravity = plant.gravity;
-  model.finalize();
-  return model;
-}
-
 ControllerSetup Scenario::controller_setup() const {
   ControllerSetup setup;
-  setup.model = controller_model();
+  setup.model = model;
   setup.reference = reference;
   return setup;
 }

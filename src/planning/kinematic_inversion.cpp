@@ -4,7 +4,8 @@
 #include <Eigen/LU>
 #include <Eigen/Eigenvalues>
 
-#include "coop/arm/kinematics.hpp"
+#include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/planar_chain.hpp"
 
 namespace coop {
 
@@ -31,14 +32,16 @@ Status solve_3r(double l1, double l2, double l3, const Vector3& base, const Vect
 
 }  // namespace
 
-Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow elbow,
+Status inverse_kinematics_3r(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow elbow,
                              JointVector& q, const JointVector* q_near) {
   if (model.nq() != 3) return Status::kSingular;
+  const std::optional<StraightLinks> links = straight_links(model);
+  if (!links) return Status::kSingular;
   double q1 = 0.0;
   double q2 = 0.0;
   double q3 = 0.0;
-  const Status s = solve_3r(model.links[0].length, model.links[1].length, model.links[2].length,
-                            model.base, x_tip, elbow, q1, q2, q3);
+  const Status s = solve_3r(links->lengths[0], links->lengths[1], links->lengths[2], links->base,
+                            x_tip, elbow, q1, q2, q3);
   if (!ok(s)) return s;
   if (q_near != nullptr) {
     const double shift = 2.0 * kPi * std::round(((*q_near)[0] - q1) / (2.0 * kPi));
@@ -50,17 +53,20 @@ Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow 
   return Status::kOk;
 }
 
-Status elbow_seed(const ArmModel& model, const Vector3& x_tip, Elbow elbow, JointVector& q) {
+Status elbow_seed(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow elbow,
+                  JointVector& q) {
   const int n = model.nq();
   if (n < 3) return Status::kSingular;
+  const std::optional<StraightLinks> links = straight_links(model);
+  if (!links) return Status::kSingular;
   // Virtual 3R arm: link 1, the middle links 2 … n−1 straight, link n.
   double l_middle = 0.0;
-  for (int k = 1; k + 1 < n; ++k) l_middle += model.links[static_cast<std::size_t>(k)].length;
+  for (int k = 1; k + 1 < n; ++k) l_middle += links->lengths[k];
   double q1 = 0.0;
   double q2 = 0.0;
   double q3 = 0.0;
-  const Status s = solve_3r(model.links.front().length, l_middle, model.links.back().length,
-                            model.base, x_tip, elbow, q1, q2, q3);
+  const Status s = solve_3r(links->lengths[0], l_middle, links->lengths[n - 1], links->base,
+                            x_tip, elbow, q1, q2, q3);
   if (!ok(s)) return s;
   q.setZero(n);
   q[0] = q1;
@@ -69,14 +75,18 @@ Status elbow_seed(const ArmModel& model, const Vector3& x_tip, Elbow elbow, Join
   return Status::kOk;
 }
 
-Elbow elbow_branch(const ArmModel& model, ArmData& data,
+Elbow elbow_branch(const ChainModel<Planar>& model, ChainData<Planar>& data,
                    const Eigen::Ref<const Eigen::VectorXd>& q) {
   forward_kinematics(model, data, q);
   const int n = model.nq();
-  const Vector2 o_0 = data.joint_positions.col(0);
+  // Joint k's origin o_{k−1} is data.X_W[k].p; the tip is data.X_W_tip.p.
+  const auto origin = [&](int j) -> Vector2 {
+    return j < n ? Vector2(data.X_W[static_cast<std::size_t>(j + 1)].p) : Vector2(data.X_W_tip.p);
+  };
+  const Vector2 o_0 = origin(0);
   // Elbow o_1 (joint 2) against the base-to-wrist line o_0 → o_{n−1}
-  const Vector2 elbow = data.joint_positions.col(std::min(1, n)) - o_0;
-  const Vector2 wrist = data.joint_positions.col(std::max(n - 1, 0)) - o_0;
+  const Vector2 elbow = origin(std::min(1, n)) - o_0;
+  const Vector2 wrist = origin(std::max(n - 1, 0)) - o_0;
   return cross2(wrist, elbow) < 0.0 ? Elbow::kPositive : Elbow::kNegative;
 }
 
@@ -116,18 +126,17 @@ Status damped_inverse(const Jacobian& J, const Eigen::Matrix<double, Rows, 1>& d
 
 }  // namespace
 
-Status inverse_velocity(const ArmModel& model, ArmData& data,
+Status inverse_velocity(const ChainModel<Planar>& model, ChainData<Planar>& data,
                         const Eigen::Ref<const Eigen::VectorXd>& q, const Vector3& dx,
                         JointVector& dq, const VelocityInversionOptions& options,
                         double* sigma_min) {
   forward_kinematics(model, data, q);
-  const PlanarJacobian& J = compute_jacobian(model, data);
+  const PlanarJacobian& J = compute_tip_jacobian(model, data);
   dq.resize(model.nq());
   return damped_inverse<3>(J, dx, options, dq, sigma_min);
 }
 
-ClikData::ClikData(const CooperativeModel& model) {
-  for (const ArmModel& arm : model.arms) arms.emplace_back(arm);
+ClikData::ClikData(const SystemModel& model) : system(model) {
   J.setZero(6, model.nq());
   dq.setZero(model.nq());
 }
@@ -137,16 +146,14 @@ namespace {
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 // x(q) and J(q) of the task variables for the stacked q.
-TaskVector task_kinematics(const CooperativeModel& model, ClikData& data,
+TaskVector task_kinematics(const SystemModel& model, ClikData& data,
                            const Eigen::Ref<const Eigen::VectorXd>& q) {
-  const ArmModel& a1 = model.arms[0];
-  const ArmModel& a2 = model.arms[1];
-  forward_kinematics(a1, data.arms[0], q.head(a1.nq()));
-  forward_kinematics(a2, data.arms[1], q.segment(a1.nq(), a2.nq()));
-  compute_jacobian(a1, data.arms[0]);
-  compute_jacobian(a2, data.arms[1]);
-  task_jacobian(data.arms[0].x_tip, data.arms[1].x_tip, data.arms[0].J, data.arms[1].J, data.J);
-  return task_variables(data.arms[0].x_tip, data.arms[1].x_tip);
+  SystemData& d = data.system;
+  compute_tip_kinematics(model, d, q);
+  const PlanarJacobian& J_1 = compute_tip_jacobian(model.arms[0], d.arms[0]);
+  const PlanarJacobian& J_2 = compute_tip_jacobian(model.arms[1], d.arms[1]);
+  task_jacobian(d.x_tip[0], d.x_tip[1], J_1, J_2, data.J);
+  return task_variables(d.x_tip[0], d.x_tip[1]);
 }
 
 double min_singular_value(const TaskJacobian& J) {
@@ -157,7 +164,7 @@ double min_singular_value(const TaskJacobian& J) {
 
 }  // namespace
 
-ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskVector& x_ref,
+ClikResult clik_solve(const SystemModel& model, ClikData& data, const TaskVector& x_ref,
                       Eigen::Ref<Eigen::VectorXd> q, const ClikOptions& options) {
   ClikResult result;
   if (model.n_arms() != 2) {
@@ -203,7 +210,7 @@ ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskV
   return result;
 }
 
-Status clik_velocity(const CooperativeModel& model, ClikData& data,
+Status clik_velocity(const SystemModel& model, ClikData& data,
                      const Eigen::Ref<const Eigen::VectorXd>& q, const TaskVector& dx_ref,
                      Eigen::Ref<Eigen::VectorXd> dq, const VelocityInversionOptions& options,
                      double* sigma_min) {
@@ -213,7 +220,7 @@ Status clik_velocity(const CooperativeModel& model, ClikData& data,
   return damped_inverse<6>(data.J, dx_ref, options, dq, sigma_min);
 }
 
-JointReferenceData::JointReferenceData(const CooperativeModel& model)
+JointReferenceData::JointReferenceData(const SystemModel& model)
     : clik(model),
       q_bar(StackedJointVector::Zero(model.nq())),
       dq_bar(StackedJointVector::Zero(model.nq())),
@@ -227,7 +234,7 @@ JointReferenceData::JointReferenceData(const CooperativeModel& model)
 namespace {
 
 // Closed form, arm by arm. q_near (optional) keeps q_1 continuous.
-Status closed_form_reference(const CooperativeModel& model, const JointReferenceModel& ref,
+Status closed_form_reference(const SystemModel& model, const JointReferenceModel& ref,
                              JointReferenceData& data, const TaskVector& x, const TaskVector& dx,
                              const StackedJointVector* q_near) {
   Status status = Status::kOk;
@@ -237,7 +244,7 @@ Status closed_form_reference(const CooperativeModel& model, const JointReference
   int offset = 0;
   for (int i = 0; i < 2; ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const ArmModel& arm = model.arms[iu];
+    const ChainModel<Planar>& arm = model.arms[iu];
     JointVector q_i(arm.nq());
     JointVector near_i;
     if (q_near != nullptr) near_i = q_near->segment(offset, arm.nq());
@@ -246,7 +253,7 @@ Status closed_form_reference(const CooperativeModel& model, const JointReference
     if (!ok(s)) return s;
     JointVector dq_i(arm.nq());
     const Status sv =
-        inverse_velocity(arm, data.clik.arms[iu], q_i, dx_tip[i], dq_i, ref.velocity);
+        inverse_velocity(arm, data.clik.system.arms[iu], q_i, dx_tip[i], dq_i, ref.velocity);
     if (!ok(sv)) return sv;
     if (sv == Status::kDamped) status = Status::kDamped;
     data.q_bar.segment(offset, arm.nq()) = q_i;
@@ -258,7 +265,7 @@ Status closed_form_reference(const CooperativeModel& model, const JointReference
 
 }  // namespace
 
-Status seed_clik(const CooperativeModel& model, const JointReferenceModel& ref,
+Status seed_clik(const SystemModel& model, const JointReferenceModel& ref,
                  JointReferenceData& data, const TaskVector& x, const TaskVector& dx) {
   if (model.n_arms() != 2) return Status::kSingular;  // the task of Eqs. (10)–(14) is two-arm
   Vector3 x_tip[2];
@@ -268,7 +275,7 @@ Status seed_clik(const CooperativeModel& model, const JointReferenceModel& ref,
   int offset = 0;
   for (int i = 0; i < model.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const ArmModel& arm = model.arms[iu];
+    const ChainModel<Planar>& arm = model.arms[iu];
     const int n = arm.nq();
     JointVector q_i(n);
     if (iu < ref.seeds.size() && ref.seeds[iu].size() == n) {
@@ -286,7 +293,7 @@ Status seed_clik(const CooperativeModel& model, const JointReferenceModel& ref,
   return status;
 }
 
-Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
+Status compute_joint_reference(const SystemModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t) {
   for (const JointReferenceData::CacheEntry& e : data.cache) {
     if (e.t == t) {
@@ -306,7 +313,7 @@ Status compute_joint_reference(const CooperativeModel& model, const JointReferen
   return status;
 }
 
-Status compute_joint_reference_uncached(const CooperativeModel& model,
+Status compute_joint_reference_uncached(const SystemModel& model,
                                         const JointReferenceModel& ref, JointReferenceData& data,
                                         double t) {
   if (model.n_arms() != 2) return Status::kSingular;

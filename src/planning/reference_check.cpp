@@ -8,6 +8,7 @@
 #include <optional>
 #include <utility>
 
+#include "coop/arm/planar_chain.hpp"
 #include "coop/cooperative/task_space.hpp"
 
 namespace coop {
@@ -38,7 +39,7 @@ struct UnreachableArm {
 /// The first arm that cannot follow the reference at t, if the cause is geometric: the tip
 /// target lies outside the arm's reach (or, for the 3R closed form, the wrist outside its
 /// annulus).
-std::optional<UnreachableArm> unreachable_arm(const CooperativeModel& model,
+std::optional<UnreachableArm> unreachable_arm(const SystemModel& model,
                                               const JointReferenceModel& reference, double t) {
   TaskVector x;
   TaskVector dx;
@@ -48,10 +49,10 @@ std::optional<UnreachableArm> unreachable_arm(const CooperativeModel& model,
   tip_poses_from_task(x, dx, x_tip[0], dx_tip[0], x_tip[1], dx_tip[1]);
   for (int i = 0; i < 2; ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const ArmModel& arm = model.arms[iu];
-    double reach = 0.0;
-    for (const Link& link : arm.links) reach += link.length;
-    const double distance = (x_tip[i].head<2>() - arm.base.head<2>()).norm();
+    const ChainModel<Planar>& arm = model.arms[iu];
+    const double reach = chain_reach(arm);
+    const Vector2 base = (arm.base * arm.joints.front().placement).p;  // joint 1's origin
+    const double distance = (x_tip[i].head<2>() - base).norm();
     JointVector q;
     const bool closed_form = reference.task.inversion == InversionMethod::kClosedForm;
     if (distance > reach ||
@@ -62,8 +63,8 @@ std::optional<UnreachableArm> unreachable_arm(const CooperativeModel& model,
                  "arm '{}' cannot reach its target at t = {:g} s: tip (x, y, angle) = ({:.6g}, "
                  "{:.6g}, {:.6g}) is {:.6g} m from its base ({:.6g}, {:.6g}); the arm's reach is "
                  "{:.6g} m{}",
-                 arm.name, t, x_tip[i].x(), x_tip[i].y(), x_tip[i].z(), distance, arm.base.x(),
-                 arm.base.y(), reach,
+                 arm.name, t, x_tip[i].x(), x_tip[i].y(), x_tip[i].z(), distance, base.x(),
+                 base.y(), reach,
                  distance > reach ? "" : " (with this tip angle the wrist is out of range)")};
     }
   }
@@ -72,12 +73,12 @@ std::optional<UnreachableArm> unreachable_arm(const CooperativeModel& model,
 
 }  // namespace
 
-ReferenceCheck check_reference(const CooperativeModel& model, const JointReferenceModel& reference,
+ReferenceCheck check_reference(const SystemModel& model, const JointReferenceModel& reference,
                                double horizon) {
   ReferenceCheck check;
   JointReferenceData data(model);
   check.branches.assign(model.arms.size(), ReferenceBranch{});
-  std::vector<ArmData> arm_data;
+  std::vector<ChainData<Planar>> arm_data;
   for (std::size_t i = 0; i < model.arms.size(); ++i) {
     arm_data.emplace_back(model.arms[i]);
     check.branches[i].arm = model.arms[i].name;

@@ -1,87 +1,65 @@
 #include "coop/sim/plant.hpp"
 
-#include <stdexcept>
+#include <cmath>
 
-#include "coop/arm/dynamics.hpp"
-#include "coop/arm/kinematics.hpp"
+#include "coop/arm/chain_algorithms.hpp"
 
 namespace coop {
 
-int PlantModel::nq() const {
-  int n = 0;
-  for (const ArmModel& arm : arms) n += arm.nq();
-  return n;
-}
-
-void PlantModel::validate() const {
-  if (arms.empty() || n_arms() > kMaxArms) {
-    throw std::invalid_argument("the plant needs 1 to " + std::to_string(kMaxArms) + " arms");
+JointVector joint_friction(const ChainModel<Planar>& arm,
+                           const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  JointVector tau_f(arm.nq());
+  for (int k = 0; k < arm.nq(); ++k) {
+    const ChainJoint<Planar>& j = arm.joints[static_cast<std::size_t>(k)];
+    tau_f[k] = j.damping * dq[k];
+    if (j.friction != 0.0) tau_f[k] += j.friction * std::tanh(dq[k] / kCoulombSpeed);
   }
-  for (const ArmModel& arm : arms) arm.validate();
-  object.validate();
-  if (object.type == ObjectType::kElastic && n_arms() != 2) {
-    throw std::invalid_argument("the elastic object is held by exactly two arms");
-  }
-  if (!gravity.allFinite()) throw std::invalid_argument("gravity must be finite");
+  return tau_f;
 }
 
-PlantData::PlantData(const PlantModel& model) {
-  model.validate();
-  for (const ArmModel& arm : model.arms) arms.emplace_back(arm);
-  x_tip.assign(model.arms.size(), Vector3::Zero());
-}
-
-void plant_kinematics(const PlantModel& model, PlantData& data,
+void plant_kinematics(const SystemModel& model, SystemData& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x) {
-  int offset = 0;
-  for (int i = 0; i < model.n_arms(); ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    const int n = model.arms[iu].nq();
-    data.x_tip[iu] = forward_kinematics(model.arms[iu], data.arms[iu], x.segment(offset, n));
-    offset += n;
-  }
-  data.wrenches = model.object.type == ObjectType::kElastic
-                      ? compute_object_wrenches(model.object, data.x_tip[0], data.x_tip[1])
-                      : ObjectWrenches{};
+  compute_tip_kinematics(model, data, x.head(model.nq()));
+  compute_contact_wrenches(model, data);
 }
 
-void plant_derivative(const PlantModel& model, PlantData& data,
+void plant_derivative(const SystemModel& model, SystemData& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& tau,
                       Eigen::Ref<Eigen::VectorXd> dx) {
-  const int nq = static_cast<int>(tau.size());
+  const int nq = model.nq();
   plant_kinematics(model, data, x);
-  int offset = 0;
   for (int i = 0; i < model.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const int n = model.arms[iu].nq();
+    const ChainModel<Planar>& arm = model.arms[iu];
+    const int offset = model.q_offsets[iu];
+    const int n = arm.nq();
     Vector3 h = Vector3::Zero();
     if (model.object.type == ObjectType::kElastic) {
       h = i == 0 ? data.wrenches.h_1 : data.wrenches.h_2;
     }
-    // docs/model.md §2: M q̈ + c + g + D q̇ = τ − Jᵀ h
-    dx.segment(offset, n) = x.segment(nq + offset, n);
-    dx.segment(nq + offset, n) = forward_dynamics_from_kinematics(
-        model.arms[iu], data.arms[iu], x.segment(nq + offset, n), tau.segment(offset, n),
-        model.gravity, h);
-    offset += n;
+    const auto dq = x.segment(nq + offset, n);
+    const JointVector tau_net = tau.segment(offset, n) - joint_friction(arm, dq);
+    // docs/model.md §2: M q̈ + c + g = τ − τ_f − J_tipᵀ h; the environment's wrench on the tip
+    // is −h.
+    dx.segment(offset, n) = dq;
+    dx.segment(nq + offset, n) =
+        forward_dynamics(arm, data.arms[iu], dq, tau_net, model.gravity, -h);
   }
 }
 
-double plant_energy(const PlantModel& model, PlantData& data,
+double plant_energy(const SystemModel& model, SystemData& data,
                     const Eigen::Ref<const Eigen::VectorXd>& x, bool include_gravity) {
   const int nq = model.nq();
   plant_kinematics(model, data, x);
   double E = data.wrenches.energy;
-  int offset = 0;
   for (int i = 0; i < model.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const int n = model.arms[iu].nq();
-    forward_kinematics(model.arms[iu], data.arms[iu], x.segment(offset, n));
-    compute_mass_matrix(model.arms[iu], data.arms[iu]);
-    E += kinetic_energy(data.arms[iu], x.segment(nq + offset, n));
-    if (include_gravity) E += potential_energy(model.arms[iu], data.arms[iu], model.gravity);
-    offset += n;
+    const ChainModel<Planar>& arm = model.arms[iu];
+    crba(arm, data.arms[iu]);
+    E += kinetic_energy<Planar>(data.arms[iu],
+                                x.segment(nq + model.q_offsets[iu], arm.nq()));
+    if (include_gravity) E += potential_energy(arm, data.arms[iu], model.gravity);
   }
   return E;
 }

@@ -7,7 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "coop/arm/kinematics.hpp"
+#include "coop/arm/chain_algorithms.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "coop/object/elastic_object.hpp"
 #include "coop/sim/radau5.hpp"
@@ -22,7 +22,7 @@ struct Simulator::Impl final : OdeSystem {
   using Dopri5 = odeint::runge_kutta_dopri5<OdeState>;
   using Controlled = odeint::controlled_runge_kutta<Dopri5>;
 
-  Impl(const PlantModel& plant_model, Controller& control, const SimulationOptions& options)
+  Impl(const SystemModel& plant_model, Controller& control, const SimulationOptions& options)
       : plant(plant_model),
         controller(control),
         data(plant_model),
@@ -51,9 +51,9 @@ struct Simulator::Impl final : OdeSystem {
     rhs(t, xm, dxm);
   }
 
-  const PlantModel& plant;
+  const SystemModel& plant;
   Controller& controller;
-  PlantData data;
+  SystemData data;
   Rk4 rk4;
   Controlled controlled;
   Radau5 radau;
@@ -65,7 +65,7 @@ struct Simulator::Impl final : OdeSystem {
   Status controller_status = Status::kOk;
 };
 
-Simulator::Simulator(const PlantModel& plant, Controller& controller,
+Simulator::Simulator(const SystemModel& plant, Controller& controller,
                      const SimulationOptions& options)
     : plant_(plant),
       controller_(controller),
@@ -280,10 +280,10 @@ Eigen::VectorXd initial_state(const SimulationSetup& setup) {
   return x;
 }
 
-std::vector<std::string> recording_columns(const PlantModel& plant) {
+std::vector<std::string> recording_columns(const SystemModel& plant) {
   std::vector<std::string> columns{"t"};
   for (const char* prefix : {"q", "dq", "tau"}) {
-    for (const ArmModel& arm : plant.arms) {
+    for (const ChainModel<Planar>& arm : plant.arms) {
       for (int k = 1; k <= arm.nq(); ++k) {
         columns.push_back(fmt::format("{}_{}_{}", prefix, arm.name, k));
       }
@@ -297,9 +297,10 @@ std::vector<std::string> recording_columns(const PlantModel& plant) {
   return columns;
 }
 
-StartForces start_forces(const SimulationSetup& setup, double model_length) {
+StartForces start_forces(const SimulationSetup& setup) {
+  const double model_length = setup.controller.model.object.length;
   StartForces out;
-  PlantData data(setup.plant);
+  SystemData data(setup.plant);
   plant_kinematics(setup.plant, data, initial_state(setup));
   const Vector3 h[2] = {data.wrenches.h_1, data.wrenches.h_2};
   const Vector3 x_tip[2] = {data.x_tip[0], data.x_tip[setup.plant.n_arms() > 1 ? 1 : 0]};
@@ -334,7 +335,7 @@ class Recorder {
   }
 
   void record(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
-    const PlantModel& plant = setup_.plant;
+    const SystemModel& plant = setup_.plant;
     const Eigen::Index nq = tau.size();
     rec_.values.push_back(t);
     rec_.values.insert(rec_.values.end(), x.data(), x.data() + x.size());
@@ -344,9 +345,8 @@ class Recorder {
     const Vector3& x_2 = data_.x_tip[plant.n_arms() > 1 ? 1 : 0];
     const TaskVector task = task_variables(x_1, x_2);
     if (plant.n_arms() == 2) {
-      compute_jacobian(plant.arms[0], data_.arms[0]);
-      compute_jacobian(plant.arms[1], data_.arms[1]);
-      task_jacobian(x_1, x_2, data_.arms[0].J, data_.arms[1].J, J_task_);
+      task_jacobian(x_1, x_2, compute_tip_jacobian(plant.arms[0], data_.arms[0]),
+                    compute_tip_jacobian(plant.arms[1], data_.arms[1]), J_task_);
       const Eigen::Matrix<double, 6, 6> JJt = J_task_ * J_task_.transpose();
       const double lambda_min =
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(JJt, Eigen::EigenvaluesOnly)
@@ -360,11 +360,11 @@ class Recorder {
     evaluate_task_reference(setup_.controller.reference.task, t, x_ref, dx_ref);
     rec_.values.push_back(x_ref[0]);
     rec_.values.push_back(x_ref[1]);
-    // docs/model.md §8: contact wrenches moved to the actual object centre, stick (L/2, 0) in
-    // each hand; h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
-    const Vector2 s(0.5 * plant.object.length, 0.0);
-    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, x_1, s);
-    const Vector3 h_2s = shift_wrench(data_.wrenches.h_2, x_2, s);
+    // docs/model.md §8: contact wrenches moved to the actual object centre, the plant's sticks
+    // (L/2, 0) in each hand; h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
+    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, x_1, plant.sticks[0]);
+    const Vector3 h_2s =
+        shift_wrench(data_.wrenches.h_2, x_2, plant.sticks[plant.n_arms() > 1 ? 1 : 0]);
     const Vector3 h_r = 0.5 * (h_2s - h_1s);
     const Vector3 h_a = h_1s + h_2s;
     rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
@@ -381,7 +381,7 @@ class Recorder {
  private:
   const SimulationSetup& setup_;
   Recording& rec_;
-  PlantData data_;
+  SystemData data_;
   TaskJacobian J_task_;
 };
 

@@ -27,7 +27,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
@@ -86,12 +86,12 @@ int run_cli(const std::string& args, std::string& output) {
 
 // σ_min of the 6 × nq task Jacobian of Eqs. (10)–(14) at the recorded joint angles of one row, by
 // a singular value decomposition (the recorder takes √λ_min(J Jᵀ) instead).
-double task_sigma_min(const PlantModel& plant, const Csv& csv, std::size_t r) {
+double task_sigma_min(const SystemModel& plant, const Csv& csv, std::size_t r) {
   Vector3 x[2];
   std::vector<ArmData> data;
-  for (const ArmModel& arm : plant.arms) data.emplace_back(arm);
+  for (const ArmModel& arm : to_arm_models(plant.arms)) data.emplace_back(arm);
   for (int i = 0; i < 2; ++i) {
-    const ArmModel& arm = plant.arms[static_cast<std::size_t>(i)];
+    const ArmModel arm = to_arm_model(plant.arms[static_cast<std::size_t>(i)]);
     Eigen::VectorXd q(arm.nq());
     for (int k = 0; k < arm.nq(); ++k) {
       q[k] = csv.at(r, "q_" + arm.name + "_" + std::to_string(k + 1));
@@ -223,7 +223,7 @@ TEST_F(SummaryFromCsv, DerivedFieldsEqualTheirRecomputationFromTheCsv) {
     EXPECT_NEAR(sigma_json, sigma, 1e-12 * sigma);
 
     // elbow_at_start: for these 3R arms, the sign of q_<arm>_2 at t = 0 (q(0) = q̄(0)).
-    for (const ArmModel& arm : scenario_.plant.arms) {
+    for (const ArmModel& arm : to_arm_models(scenario_.plant.arms)) {
       const double q2 = csv.at(0, "q_" + arm.name + "_2");
       EXPECT_EQ(summary_["reference"][arm.name]["elbow_at_start"].get<std::string>(),
                 q2 < 0.0 ? "negative" : "positive")

@@ -11,8 +11,8 @@
 #include <random>
 
 #include "coop/arm/chain_algorithms.hpp"
-#include "coop/arm/dynamics.hpp"
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/dynamics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "coop/arm/dynamics.hpp"
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/dynamics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "support/compare.hpp"
 #include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "support/compare.hpp"
 #include "support/finite_difference.hpp"
 #include "support/paper_fixture.hpp"

@@ -10,8 +10,8 @@
 #include <cmath>
 #include <random>
 
-#include "coop/arm/dynamics.hpp"
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/dynamics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "support/compare.hpp"
 #include "support/paper_fixture.hpp"
 
@@ -21,7 +21,7 @@ namespace {
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-Vector6 gravity_torques(const CooperativeModel& m, const Eigen::VectorXd& q) {
+Vector6 gravity_torques(const SystemModel& m, const Eigen::VectorXd& q) {
   Vector6 g;
   for (int i = 0; i < 2; ++i) {
     ArmData d(m.arms[static_cast<std::size_t>(i)]);
@@ -51,10 +51,10 @@ Reference joint_reference(double t) {
 }
 
 // J_s = diag(J_1s, J_2s) written out from the docs/model.md §4 formula, stick (0.1, 0).
-Matrix6 stick_jacobian(const CooperativeModel& m, const Eigen::VectorXd& q, Vector6* x_s) {
+Matrix6 stick_jacobian(const SystemModel& m, const Eigen::VectorXd& q, Vector6* x_s) {
   Matrix6 J = Matrix6::Zero();
   for (int i = 0; i < 2; ++i) {
-    const ArmModel& arm = m.arms[static_cast<std::size_t>(i)];
+    const ArmModel arm = to_arm_model(m.arms[static_cast<std::size_t>(i)]);
     ArmData d(arm);
     const Vector3 x = forward_kinematics(arm, d, q.segment(3 * i, 3));
     compute_jacobian(arm, d);
@@ -116,7 +116,7 @@ TEST_F(RandomState, JointSpaceIsEq15) {
 }
 
 TEST_F(RandomState, ObjectSpaceTaskSpecIsEq16) {
-  const CooperativeModel m = test::paper_cooperative_model();
+  const SystemModel m = test::paper_cooperative_model();
   const ControllerParams p = test::paper_params(ControllerType::kObjectSpaceTaskSpec);
   const Matrix6 J_s = stick_jacobian(m, q, nullptr);
   const Matrix6 U = explicit_U();
@@ -128,7 +128,7 @@ TEST_F(RandomState, ObjectSpaceTaskSpecIsEq16) {
 }
 
 TEST_F(RandomState, ObjectSpaceIsEqs6To9WithSpecReferences) {
-  const CooperativeModel m = test::paper_cooperative_model();
+  const SystemModel m = test::paper_cooperative_model();
   const ControllerParams p = test::paper_params(ControllerType::kObjectSpace);
   Vector6 x_s;
   const Matrix6 J_s = stick_jacobian(m, q, &x_s);
@@ -279,7 +279,7 @@ OtherReference other_reference(const ControllerSetup& s, double t) {
                         rotation(phi) * s.model.sticks[static_cast<std::size_t>(i)],
         phi;
     r.dx_stick[i] << dp_a, 0.0;  // φ̄_i is constant
-    const ArmModel& arm = s.model.arms[static_cast<std::size_t>(i)];
+    const ArmModel arm = to_arm_model(s.model.arms[static_cast<std::size_t>(i)]);
     const Eigen::Vector3d q = ik3(arm, r.x_tip[i], elbow[i]);
     r.q_bar.segment<3>(3 * i) = q;
     r.dq_bar.segment<3>(3 * i) = chain3(arm, q).J.partialPivLu().solve(r.dx_tip[i]);
@@ -292,7 +292,7 @@ OtherReference other_reference(const ControllerSetup& s, double t) {
 Matrix6 other_stick_jacobian(const ControllerSetup& s, const Vector6& q, Vector6& x_s) {
   Matrix6 J = Matrix6::Zero();
   for (int i = 0; i < 2; ++i) {
-    const Chain3 ch = chain3(s.model.arms[static_cast<std::size_t>(i)], q.segment<3>(3 * i));
+    const Chain3 ch = chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), q.segment<3>(3 * i));
     const Vector2& st = s.model.sticks[static_cast<std::size_t>(i)];
     const double phi = ch.x.z();
     x_s.segment<2>(3 * i) = ch.x.head<2>() + rotation(phi) * st;
@@ -307,7 +307,7 @@ Vector6 other_gravity(const ControllerSetup& s, const Vector6& q) {
   Vector6 g;
   for (int i = 0; i < 2; ++i) {
     g.segment<3>(3 * i) =
-        gravity3(s.model.arms[static_cast<std::size_t>(i)], q.segment<3>(3 * i), s.model.gravity);
+        gravity3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), q.segment<3>(3 * i), s.model.gravity);
   }
   return g;
 }
@@ -357,7 +357,7 @@ TEST(OtherTask, WrittenOutReferenceIsTheTask) {
     const OtherReference r = other_reference(s, t);
     for (int i = 0; i < 2; ++i) {
       const Chain3 ch =
-          chain3(s.model.arms[static_cast<std::size_t>(i)], r.q_bar.segment<3>(3 * i));
+          chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), r.q_bar.segment<3>(3 * i));
       EXPECT_MATRIX_NEAR(ch.x, r.x_tip[i], 1e-14) << "t = " << t;
       EXPECT_MATRIX_NEAR(Vector3(ch.J * r.dq_bar.segment<3>(3 * i)), r.dx_tip[i], 1e-14);
     }

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "support/compare.hpp"
 #include "support/finite_difference.hpp"

@@ -12,7 +12,7 @@ if(orocos_kdl_FOUND AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIB)
     ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(test_external_dynamics SYSTEM PRIVATE
     ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR})
-  target_link_libraries(test_external_dynamics PRIVATE coop GTest::gtest_main
+  target_link_libraries(test_external_dynamics PRIVATE coop coop_planar_reference GTest::gtest_main
                         ${orocos_kdl_LIBRARIES} ${MUJOCO_LIB} coop_warnings)
   gtest_discover_tests(test_external_dynamics DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   # Spatial chains (test_chain_external.cpp): also reads URDF with urdfdom (Debian
@@ -24,7 +24,7 @@ if(orocos_kdl_FOUND AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIB)
       ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
     target_include_directories(test_chain_external SYSTEM PRIVATE
       ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS})
-    target_link_libraries(test_chain_external PRIVATE coop GTest::gtest_main
+    target_link_libraries(test_chain_external PRIVATE coop coop_planar_reference GTest::gtest_main
                           ${orocos_kdl_LIBRARIES} ${MUJOCO_LIB} urdfdom::urdfdom_model coop_warnings)
     target_compile_definitions(test_chain_external PRIVATE
       COOP_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")

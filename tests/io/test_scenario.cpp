@@ -11,9 +11,14 @@
 #include <vector>
 
 #include "coop/io/scenario.hpp"
+#include "planar_arm/arm_data.hpp"
 
 namespace coop {
 namespace {
+
+// Link k of a scenario arm, read back through the reference link description.
+Link link_of(const ChainModel<Planar>& arm, std::size_t k) { return to_arm_model(arm).links[k]; }
+
 
 const std::string kSourceDir = COOP_SOURCE_DIR;
 const std::string kPaperPath = kSourceDir + "/scenarios/paper.yaml";
@@ -133,11 +138,11 @@ TEST(Scenario, PaperYamlHasTheSpecValues) {
   ASSERT_EQ(sc.plant.arms.size(), 2u);
   EXPECT_EQ(sc.plant.arms[0].name, "arm1");
   EXPECT_EQ(sc.plant.arms[1].name, "arm2");
-  EXPECT_EQ(sc.plant.arms[0].base, Vector3(0.0, 0.0, 0.0));
-  EXPECT_EQ(sc.plant.arms[1].base, Vector3(0.6, 0.0, 0.0));
+  EXPECT_EQ(to_arm_model(sc.plant.arms[0]).base, Vector3(0.0, 0.0, 0.0));
+  EXPECT_EQ(to_arm_model(sc.plant.arms[1]).base, Vector3(0.6, 0.0, 0.0));
   const double table[3][5] = {
       {0.4, 0.2, 15, 0.228, 1.5}, {0.3, 0.15, 10, 0.080, 1.5}, {0.2, 0.1, 5, 0.019, 1.5}};
-  for (const ArmModel& arm : sc.plant.arms) {
+  for (const ArmModel& arm : to_arm_models(sc.plant.arms)) {
     ASSERT_EQ(arm.links.size(), 3u);
     for (std::size_t k = 0; k < 3; ++k) {
       EXPECT_EQ(arm.links[k].length, table[k][0]) << arm.name << " link " << k;
@@ -153,7 +158,7 @@ TEST(Scenario, PaperYamlHasTheSpecValues) {
   EXPECT_EQ(sc.plant.object.stiffness, Vector3(1e5, 1e5, 1e5));
   EXPECT_EQ(sc.plant.object.length, 0.201);
   EXPECT_EQ(sc.plant.object.rest_angle, kPi);
-  EXPECT_EQ(sc.model_length, 0.200);
+  EXPECT_EQ(sc.model.object.length, 0.200);
 
   // docs/model.md §5: task and elbows.
   const TaskReference& task = sc.reference.task;
@@ -208,15 +213,15 @@ TEST(Scenario, PaperYamlHasTheSpecValues) {
   EXPECT_EQ(sc.runs[2].controller.kd, v6(5000, 5000, 500, 2500, 2500, 625));
 }
 
-TEST(Scenario, ControllerModelUsesModelledSticks) {
+TEST(Scenario, ControllersModelUsesModelledSticks) {
   const Scenario sc = load_scenario(kPaperPath);
-  const CooperativeModel model = sc.controller_model();
+  const SystemModel& model = sc.model;
   ASSERT_EQ(model.n_arms(), 2);
   // docs/model.md §4: s_i = (L_model/2, 0) = (0.1, 0) in both hand frames.
   for (const Vector2& s : model.sticks) EXPECT_EQ(s, Vector2(0.1, 0.0));
   EXPECT_EQ(model.gravity, Vector2(0.0, -9.81));
   EXPECT_EQ(model.U.rows(), 6);
-  EXPECT_EQ(model.arms[1].base, Vector3(0.6, 0.0, 0.0));
+  EXPECT_EQ(to_arm_model(model.arms[1]).base, Vector3(0.6, 0.0, 0.0));
   const ControllerSetup setup = sc.controller_setup();
   EXPECT_EQ(setup.model.sticks[0], Vector2(0.1, 0.0));
   EXPECT_EQ(setup.reference.elbows, sc.reference.elbows);
@@ -257,8 +262,8 @@ TEST(Scenario, OptionalKeysTakeTheStructDefaults) {
   const Scenario sc = parse_scenario(text, "t");
   EXPECT_EQ(sc.plant.gravity, Vector2(0.0, -9.81));
   EXPECT_EQ(sc.reference.elbows[1], Elbow::kPositive);
-  EXPECT_EQ(sc.plant.arms[1].links[2].damping, 0.0);
-  EXPECT_EQ(sc.model_length, 0.201);
+  EXPECT_EQ(link_of(sc.plant.arms[1], 2).damping, 0.0);
+  EXPECT_EQ(sc.model.object.length, 0.201);
   const SimulationOptions d;
   EXPECT_EQ(sc.simulation.duration, d.duration);
   EXPECT_EQ(sc.simulation.integrator, d.integrator);
@@ -548,7 +553,7 @@ TEST(ScenarioReject, ClosedFormNeedsThreeLinks) {
   const std::string text = replace(
       kBase, "      - {length: 0.2, com: 0.1, mass: 5, inertia: 0.019, damping: 1.5}\n", "");
   expect_error(error_of(text), locate(text, "- {length: 0.4"), "arms[0].links",
-               "expected 3 links (task.inversion closed_form is for 3R arms; use clik otherwise), "
+               "expected 3 joints (task.inversion closed_form is for 3R arms; use clik otherwise), "
                "got 2");
 }
 
@@ -604,7 +609,7 @@ TEST(ScenarioReject, ObjectSpaceRunNeedsModelLength) {
   text = text.substr(0, runs) + text.substr(text.find("  joint_space:"));
   const Scenario sc = parse_scenario(text, "t");
   EXPECT_EQ(sc.plant.object.type, ObjectType::kNone);
-  EXPECT_EQ(sc.model_length, 0.0);
+  EXPECT_EQ(sc.model.object.length, 0.0);
 }
 
 TEST(ScenarioReject, UnreachableTaskReference) {
@@ -737,7 +742,7 @@ TEST(ScenarioOverride, Scalars) {
                      {"object.length=0.203", "simulation.integrator=rk4", "simulation.duration=3",
                       "task.inversion=clik", "simulation.min_step=1e-10"});
   EXPECT_EQ(sc.plant.object.length, 0.203);
-  EXPECT_EQ(sc.model_length, 0.200);
+  EXPECT_EQ(sc.model.object.length, 0.200);
   EXPECT_EQ(sc.simulation.integrator, IntegratorType::kRk4);
   EXPECT_EQ(sc.simulation.duration, 3.0);
   EXPECT_EQ(sc.reference.task.inversion, InversionMethod::kClik);
@@ -757,11 +762,11 @@ TEST(ScenarioOverride, IndexedSequenceEntries) {
       parse_scenario(kBase, "t",
                      {"arms.0.links.1.mass=12", "arms[1].links[2].damping=0",
                       "arms.arm2.links.0.inertia=0.3", "gravity.1=-9.80665", "arms[0].base[2]=0"});
-  EXPECT_EQ(sc.plant.arms[0].links[1].mass, 12.0);
-  EXPECT_EQ(sc.plant.arms[1].links[2].damping, 0.0);
-  EXPECT_EQ(sc.plant.arms[1].links[0].inertia, 0.3);
+  EXPECT_EQ(link_of(sc.plant.arms[0], 1).mass, 12.0);
+  EXPECT_EQ(link_of(sc.plant.arms[1], 2).damping, 0.0);
+  EXPECT_EQ(link_of(sc.plant.arms[1], 0).inertia, 0.3);
   EXPECT_EQ(sc.plant.gravity, Vector2(0.0, -9.80665));
-  EXPECT_EQ(sc.plant.arms[0].links[0].mass, 15.0);
+  EXPECT_EQ(link_of(sc.plant.arms[0], 0).mass, 15.0);
 }
 
 TEST(ScenarioOverride, RunGains) {
@@ -833,8 +838,8 @@ TEST(ScenarioText, EffectiveYamlReloadsToTheSameScenario) {
   ASSERT_EQ(again.runs.size(), 3u);
   EXPECT_EQ(again.runs[1].name, "joint_space");
   EXPECT_DOUBLE_EQ(again.runs[1].controller.kp[5], 6.0);
-  EXPECT_DOUBLE_EQ(again.model_length, plain.model_length);
-  EXPECT_EQ(again.plant.arms[1].links[2].inertia, plain.plant.arms[1].links[2].inertia);
+  EXPECT_DOUBLE_EQ(again.model.object.length, plain.model.object.length);
+  EXPECT_EQ(link_of(again.plant.arms[1], 2).inertia, link_of(plain.plant.arms[1], 2).inertia);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
 #include "support/paper_fixture.hpp"
 
@@ -14,6 +14,7 @@ namespace {
 TEST(ClikSeed, ThreeLinkSeedIsTheClosedForm) {
   const ArmModel arm = test::paper_arm(1);
   ArmData data(arm);
+  ChainData<Planar> chain_data(to_chain(arm));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   int checked = 0;
@@ -30,7 +31,7 @@ TEST(ClikSeed, ThreeLinkSeedIsTheClosedForm) {
       EXPECT_EQ(seed, closed);
       // elbow_branch of a 3R arm is the sign of q_2 (away from q_2 = 0, π).
       if (std::abs(std::sin(closed[1])) > 1e-6) {
-        EXPECT_EQ(elbow_branch(arm, data, closed), e);
+        EXPECT_EQ(elbow_branch(arm, chain_data, closed), e);
         ++checked;
       }
     }
@@ -41,6 +42,7 @@ TEST(ClikSeed, ThreeLinkSeedIsTheClosedForm) {
 TEST(ClikSeed, FourLinkSeedReachesTheTipOnTheRequestedBranch) {
   const ArmModel arm = test::four_link_arm(Vector3(0.6, 0.1, 0.3));
   ArmData data(arm);
+  ChainData<Planar> chain_data(to_chain(arm));
   // Tip poses within reach of the virtual 3R arm (0.3, 0.45, 0.15).
   const Vector3 targets[] = {{0.9, 0.5, 1.0}, {0.2, 0.6, 2.5}, {0.7, 0.6, -0.4}};
   for (const Vector3& x : targets) {
@@ -51,7 +53,7 @@ TEST(ClikSeed, FourLinkSeedReachesTheTipOnTheRequestedBranch) {
       forward_kinematics(arm, data, q);
       EXPECT_LT((data.x_tip.head<2>() - x.head<2>()).norm(), 1e-12);
       EXPECT_NEAR(wrap_angle(data.x_tip.z() - x.z()), 0.0, 1e-12);
-      EXPECT_EQ(elbow_branch(arm, data, q), e);
+      EXPECT_EQ(elbow_branch(arm, chain_data, q), e);
     }
   }
   // Out of reach of the virtual arm; and a 2-link arm has no seed.

@@ -5,7 +5,7 @@
 #include <Eigen/LU>
 #include <random>
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
 #include "support/compare.hpp"
 #include "support/paper_fixture.hpp"
@@ -28,12 +28,16 @@ JointReferenceModel paper_reference(InversionMethod method = InversionMethod::kC
   return ref;
 }
 
+// Tip pose by the reference planar algorithms (tests/support/planar_arm).
 Vector3 fk(const ArmModel& arm, const Eigen::VectorXd& q) {
   ArmData d(arm);
   return forward_kinematics(arm, d, q);
 }
+Vector3 fk(const ChainModel<Planar>& arm, const Eigen::VectorXd& q) {
+  return fk(to_arm_model(arm), q);
+}
 
-TaskVector task_of(const CooperativeModel& m, const Eigen::VectorXd& q) {
+TaskVector task_of(const SystemModel& m, const Eigen::VectorXd& q) {
   const int n1 = m.arms[0].nq();
   return task_variables(fk(m.arms[0], q.head(n1)), fk(m.arms[1], q.tail(m.arms[1].nq())));
 }
@@ -47,8 +51,8 @@ void tips_at(const TaskReference& task, double t, Vector3& x1, Vector3& dx1, Vec
 
 using test::four_link_arm;
 
-CooperativeModel four_link_pair() {
-  CooperativeModel m;
+SystemModel four_link_pair() {
+  SystemModel m;
   m.arms = {four_link_arm(Vector3(0.0, 0.0, 0.0)), four_link_arm(Vector3(0.6, 0.0, 0.0))};
   m.sticks = {Vector2(0.1, 0.0), Vector2(0.1, 0.0)};
   m.finalize();
@@ -57,7 +61,7 @@ CooperativeModel four_link_pair() {
 
 TEST(KinematicInversion, ClosedFormAtStartGivesSpecJointAngles) {
   // docs/model.md §5: q̄_1(0) = (2.2143, −π/2, −0.6435), q̄_2(0) = (0.9273, π/2, 0.6435).
-  const CooperativeModel m = paper_cooperative_model();
+  const SystemModel m = paper_cooperative_model();
   const JointReferenceModel ref = paper_reference();
   JointReferenceData data(m);
   ASSERT_EQ(compute_joint_reference(m, ref, data, 0.0), Status::kOk);
@@ -156,8 +160,9 @@ TEST(KinematicInversion, InverseVelocitySolvesTipTwistAndDetectsSingularity) {
       for (int k = 0; k < arm.nq(); ++k) q[k] = u(rng);
       const Vector3 dx(v(rng), v(rng), v(rng));
       ArmData d(arm);
+      ChainData<Planar> chain_data(to_chain(arm));
       JointVector dq;
-      if (inverse_velocity(arm, d, q, dx, dq) != Status::kOk) continue;  // rare near-singular
+      if (inverse_velocity(arm, chain_data, q, dx, dq) != Status::kOk) continue;  // near-singular
       forward_kinematics(arm, d, q);
       const Eigen::MatrixXd J = compute_jacobian(arm, d);
       EXPECT_MATRIX_NEAR(Eigen::VectorXd(J * dq), dx, 1e-8) << arm.name;
@@ -172,24 +177,25 @@ TEST(KinematicInversion, InverseVelocitySolvesTipTwistAndDetectsSingularity) {
   // bounded: ‖Jᵀ(J Jᵀ + λ²I)⁻¹‖ ≤ 1/(2λ) with λ = λ_max at σ_min = 0.
   const ArmModel a1 = paper_arm(0);
   ArmData d(a1);
+  ChainData<Planar> chain_data(to_chain(a1));
   JointVector dq;
   double sigma = -1.0;
   const VelocityInversionOptions opt;
   const Vector3 dx(0.1, 0.0, 0.0);  // along the stretched arm: not achievable
-  EXPECT_EQ(inverse_velocity(a1, d, Eigen::VectorXd::Zero(3), dx, dq, opt, &sigma),
+  EXPECT_EQ(inverse_velocity(a1, chain_data, Eigen::VectorXd::Zero(3), dx, dq, opt, &sigma),
             Status::kDamped);
   EXPECT_NEAR(sigma, 0.0, 1e-7);
   ASSERT_TRUE(dq.allFinite());
   EXPECT_LE(dq.norm(), dx.norm() / (2.0 * opt.max_damping) + 1e-12);
   // An achievable twist at the singularity (rotation about the base) is still realised.
   const Vector3 dx_ok(0.0, 0.9, 1.0);  // q̇ = (1, 0, 0)
-  EXPECT_EQ(inverse_velocity(a1, d, Eigen::VectorXd::Zero(3), dx_ok, dq, opt), Status::kDamped);
+  EXPECT_EQ(inverse_velocity(a1, chain_data, Eigen::VectorXd::Zero(3), dx_ok, dq, opt), Status::kDamped);
   forward_kinematics(a1, d, Eigen::VectorXd::Zero(3));
   EXPECT_MATRIX_NEAR(Eigen::VectorXd(compute_jacobian(a1, d) * dq), dx_ok, 1e-3);
 }
 
 TEST(KinematicInversion, ClosedFormReproducesTipPosesAlongThePath) {
-  const CooperativeModel m = paper_cooperative_model();
+  const SystemModel m = paper_cooperative_model();
   const JointReferenceModel ref = paper_reference();
   JointReferenceData data(m);
   for (int i = 0; i < 50; ++i) {
@@ -211,7 +217,7 @@ TEST(KinematicInversion, ClosedFormReproducesTipPosesAlongThePath) {
 }
 
 TEST(KinematicInversion, ClosedFormVelocityIsTimeDerivativeOfJointReference) {
-  const CooperativeModel m = paper_cooperative_model();
+  const SystemModel m = paper_cooperative_model();
   const JointReferenceModel ref = paper_reference();
   JointReferenceData data(m), dp(m), dm(m);
   double max_rate = 0.0;
@@ -230,7 +236,7 @@ TEST(KinematicInversion, ClosedFormVelocityIsTimeDerivativeOfJointReference) {
 
 TEST(KinematicInversion, ClikAgreesWithClosedFormAlongThePaperTask) {
   // docs/model.md §5: a CLIK solver must agree with the closed form to 1e-9 rad.
-  const CooperativeModel m = paper_cooperative_model();
+  const SystemModel m = paper_cooperative_model();
   const JointReferenceModel closed = paper_reference(InversionMethod::kClosedForm);
   const JointReferenceModel clik = paper_reference(InversionMethod::kClik);
   JointReferenceData dc(m), di(m);
@@ -248,7 +254,7 @@ TEST(KinematicInversion, ClikAgreesWithClosedFormAlongThePaperTask) {
 }
 
 TEST(KinematicInversion, ClikConvergesFromPerturbedStart) {
-  const CooperativeModel m = paper_cooperative_model();
+  const SystemModel m = paper_cooperative_model();
   ClikData data(m);
   TaskVector x_ref, dx_ref;
   evaluate_task_reference(paper_task(), 0.7, x_ref, dx_ref);
@@ -272,7 +278,7 @@ TEST(KinematicInversion, ClikConvergesFromPerturbedStart) {
 }
 
 TEST(KinematicInversion, UnreachableTargetIsReportedByClosedFormAndClik) {
-  const CooperativeModel m = paper_cooperative_model();
+  const SystemModel m = paper_cooperative_model();
   // Relative distance 3.0 m: the tips can be at most 0.6 + 2·0.9 = 2.4 m apart.
   // Absolute position (5, 5): out of reach of both arms.
   for (int variant = 0; variant < 2; ++variant) {
@@ -310,7 +316,7 @@ TEST(KinematicInversion, UnreachableTargetIsReportedByClosedFormAndClik) {
 }
 
 TEST(KinematicInversion, ClikSolvesRedundantFourLinkPair) {
-  const CooperativeModel m = four_link_pair();
+  const SystemModel m = four_link_pair();
   ClikData data(m);
   Eigen::VectorXd q(8);
   q << 1.8, -0.9, -0.6, -0.3, 1.3, 0.9, 0.6, 0.3;  // elbows out, away from singularities
@@ -325,7 +331,7 @@ TEST(KinematicInversion, ClikSolvesRedundantFourLinkPair) {
 }
 
 TEST(KinematicInversion, JointReferenceForRedundantPairTracksTaskAndRates) {
-  const CooperativeModel m = four_link_pair();
+  const SystemModel m = four_link_pair();
   JointReferenceModel ref = paper_reference(InversionMethod::kClik);
   JointReferenceData data(m);
   ClikData scratch(m);
@@ -359,7 +365,7 @@ namespace coop {
 namespace {
 
 TEST(KinematicInversion, CachedJointReferenceEqualsTheUncachedOne) {
-  const CooperativeModel m = test::paper_cooperative_model();
+  const SystemModel m = test::paper_cooperative_model();
   const ControllerSetup setup = test::paper_controller_setup();
   JointReferenceData cached(m), fresh(m);
   // Revisits, more distinct times than cache entries, and a time seen long ago.

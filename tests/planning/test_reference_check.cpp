@@ -10,6 +10,7 @@
 
 #include "coop/cooperative/task_space.hpp"
 #include "coop/planning/reference_check.hpp"
+#include "planar_arm/arm_data.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -32,14 +33,14 @@ std::vector<double> sampled_instants(double horizon, double motion_end) {
 
 // Distance of arm i's wrist (the tip minus the last link along the tip angle) from its base at
 // t; the 3R closed form reaches it when it is at most ℓ_1 + ℓ_2.
-double wrist_distance(const CooperativeModel& model, const TaskReference& task, int i, double t) {
+double wrist_distance(const SystemModel& model, const TaskReference& task, int i, double t) {
   TaskVector x;
   TaskVector dx;
   evaluate_task_reference(task, t, x, dx);
   Vector3 tip[2];
   Vector3 dtip[2];
   tip_poses_from_task(x, dx, tip[0], dtip[0], tip[1], dtip[1]);
-  const ArmModel& arm = model.arms[static_cast<std::size_t>(i)];
+  const ArmModel arm = to_arm_model(model.arms[static_cast<std::size_t>(i)]);
   const double last = arm.links.back().length;
   const Vector2 wrist =
       tip[i].head<2>() - last * Vector2(std::cos(tip[i].z()), std::sin(tip[i].z()));
@@ -98,7 +99,7 @@ TEST(ReferenceCheck, BranchesReportTheRequestAndTheSeed) {
 
 TEST(ReferenceCheck, GoalOutOfReachFailsAtTheFirstSampledInstantBeyondIt) {
   // The goal (0.3, 1.5) takes arm 1's wrist beyond ℓ_1 + ℓ_2 = 0.7 m during the motion.
-  const CooperativeModel model = test::paper_cooperative_model();
+  const SystemModel model = test::paper_cooperative_model();
   JointReferenceModel reference = paper_reference();
   reference.task.absolute_position.goal = Vector2(0.3, 1.5);
   double first_beyond = std::nan("");
@@ -144,8 +145,8 @@ TEST(ReferenceCheck, TargetBeyondTheArmsReachAtTheStartNamesTheArm) {
 }
 
 TEST(ReferenceCheck, MovedBaseNamesArmTwo) {
-  CooperativeModel model = test::paper_cooperative_model();
-  model.arms[1].base = Vector3(3.0, 0.0, 0.0);
+  SystemModel model = test::paper_cooperative_model();
+  model.arms[1].base = planar_pose(3.0, 0.0, 0.0);
   model.finalize();
   const ReferenceCheck check = check_reference(model, paper_reference(), kHorizon);
   EXPECT_FALSE(check.ok);

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 #include "coop/object/elastic_object.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
 #include "coop/sim/simulator.hpp"
@@ -143,10 +143,10 @@ TEST(PaperCaseStudy, CompressionFallsBelowOnePercentAtTheDocumentedTimes) {
 
 // docs/model.md §9: at rest, K_P(q̄ − q) = J(q)ᵀ h(q) for each arm (gravity is compensated exactly
 // and friction and damping vanish). Newton on q, independent of the simulator.
-Eigen::VectorXd joint_space_equilibrium(const PlantModel& plant, const Eigen::VectorXd& q_bar,
+Eigen::VectorXd joint_space_equilibrium(const SystemModel& plant, const Eigen::VectorXd& q_bar,
                                         double kp) {
   std::vector<ArmData> data;
-  for (const ArmModel& arm : plant.arms) data.emplace_back(arm);
+  for (const ArmModel& arm : to_arm_models(plant.arms)) data.emplace_back(arm);
   auto residual = [&](const Eigen::VectorXd& q) {
     const Vector3 x1 = forward_kinematics(plant.arms[0], data[0], q.head(3));
     const Vector3 x2 = forward_kinematics(plant.arms[1], data[1], q.tail(3));
@@ -178,7 +178,7 @@ TEST(PaperCaseStudy, JointSpaceBiasMatchesStaticEquilibrium) {
 
   // h_r at the equilibrium (docs/model.md §8).
   std::vector<ArmData> data;
-  for (const ArmModel& arm : setup.plant.arms) data.emplace_back(arm);
+  for (const ArmModel& arm : to_arm_models(setup.plant.arms)) data.emplace_back(arm);
   const Vector3 x1 = forward_kinematics(setup.plant.arms[0], data[0], q_eq.head(3));
   const Vector3 x2 = forward_kinematics(setup.plant.arms[1], data[1], q_eq.tail(3));
   const ObjectWrenches w = compute_object_wrenches(setup.plant.object, x1, x2);
@@ -200,10 +200,10 @@ TEST(PaperCaseStudy, JointSpaceBiasMatchesStaticEquilibrium) {
 
 // Gravitational potential −Σ m_k gᵀ c_k of all links from the recorded joint angles, written out
 // here (link angles θ_k = θ_b + Σ_{j≤k} q_j, centres c_k = o_k + ℓ_ck u(θ_k)).
-double gravitational_energy(const PlantModel& plant, const Recording& rec, std::size_t row) {
+double gravitational_energy(const SystemModel& plant, const Recording& rec, std::size_t row) {
   std::size_t col = rec.column("q_" + plant.arms[0].name + "_1");
   double V = 0.0;
-  for (const ArmModel& arm : plant.arms) {
+  for (const ArmModel& arm : to_arm_models(plant.arms)) {
     Vector2 o(arm.base.x(), arm.base.y());
     double theta = arm.base.z();
     for (const Link& l : arm.links) {
@@ -227,13 +227,13 @@ struct EnergyBalance {
 // d/dt (T + V_elastic + V_g) = τᵀ q̇ − q̇ᵀ D q̇ for the closed chain (docs/model.md §2–§3: the
 // object's wrenches are ∂V/∂x_i, gravity is conservative, friction is viscous). Integrated with
 // the trapezoid rule on the recorded samples.
-EnergyBalance energy_balance(const PlantModel& plant, const Recording& rec) {
+EnergyBalance energy_balance(const SystemModel& plant, const Recording& rec) {
   const std::size_t nq = static_cast<std::size_t>(plant.nq());
   const std::size_t q0 = rec.column("q_" + plant.arms[0].name + "_1");
   const std::size_t dq0 = q0 + nq, tau0 = q0 + 2 * nq;
   const std::size_t e = rec.column("energy");
   std::vector<double> d;
-  for (const ArmModel& arm : plant.arms) {
+  for (const ArmModel& arm : to_arm_models(plant.arms)) {
     for (const Link& l : arm.links) d.push_back(l.damping);
   }
   auto powers = [&](std::size_t r, double& p_tau, double& p_fric) {
@@ -277,7 +277,7 @@ EnergyBalance energy_balance(const PlantModel& plant, const Recording& rec) {
 // 7.4e-5 J (scheme 1), 7.8e-5 J (2), 7.5e-5 J (3). Bound 2e-4 J: 2.6× the largest, 250× below
 // the smallest sign slip above.
 TEST(PaperCaseStudy, EnergyBalanceOfThePlantHoldsOnEveryRun) {
-  const PlantModel plant = test::paper_plant();
+  const SystemModel plant = test::paper_plant();
   for (ControllerType type : kSchemes) {
     const EnergyBalance b = energy_balance(plant, paper_run(type).rec);
     EXPECT_LT(b.residual, 2e-4) << to_string(type);
@@ -294,8 +294,8 @@ TEST(PaperCaseStudy, EnergyBalanceOfThePlantHoldsOnEveryRun) {
     s.options.duration = 0.5;
     if (mutation == 0) s.plant.gravity.x() = 0.5;
     if (mutation == 1) {
-      for (ArmModel& arm : s.plant.arms) {
-        for (Link& l : arm.links) l.damping *= 2.0;
+      for (ChainModel<Planar>& arm : s.plant.arms) {
+        for (ChainJoint<Planar>& j : arm.joints) j.damping *= 2.0;
       }
     }
     const Recording wrong = simulate(s, test::paper_params(ControllerType::kObjectSpace));
@@ -303,7 +303,7 @@ TEST(PaperCaseStudy, EnergyBalanceOfThePlantHoldsOnEveryRun) {
     EXPECT_GT(residual, 50 * 2e-4) << (mutation == 0 ? "gravity" : "friction");
   }
   // The elastic energy released on the way: ½ k (1 mm)² = 0.05 J at the start.
-  PlantData data(plant);
+  SystemData data(plant);
   const Recording& rec = paper_run(ControllerType::kObjectSpace).rec;
   Eigen::VectorXd x0(12);
   for (std::size_t j = 0; j < 12; ++j) x0[static_cast<Eigen::Index>(j)] = rec.at(0, 1 + j);

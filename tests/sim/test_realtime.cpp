@@ -228,9 +228,9 @@ TEST(RealTime, GuardSeesMallocNewAndEigenTemporaries) {
 }
 
 TEST(RealTime, GuardSeesAllocationsInsideTheLibrary) {
-  const PlantModel plant = test::paper_plant();
+  const SystemModel plant = test::paper_plant();
   AllocationGuard g;
-  auto data = std::make_unique<PlantData>(plant);  // std::vectors of ArmData, in libcoop.a
+  auto data = std::make_unique<SystemData>(plant);  // std::vectors of ArmData, in libcoop.a
   keep(data);
   data.reset();
   g.stop();
@@ -271,8 +271,8 @@ TEST(RealTime, ControllerUpdateDoesNotAllocate) {
 }
 
 TEST(RealTime, PlantDerivativeDoesNotAllocate) {
-  const PlantModel plant = test::paper_plant();
-  PlantData data(plant);
+  const SystemModel plant = test::paper_plant();
+  SystemData data(plant);
   Eigen::VectorXd x(12), dx(12), tau = Eigen::VectorXd::Ones(6);
   x << test::paper_q0(), Eigen::VectorXd::Constant(6, 0.2);
   AllocationGuard g;

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-#include "coop/arm/dynamics.hpp"
+#include "planar_arm/dynamics.hpp"
 #include "support/compare.hpp"
 #include "support/paper_fixture.hpp"
 
@@ -19,8 +19,8 @@ namespace {
 // The paper's arms and elastic object (compressed 1 mm at q̄(0)) with chosen friction/gravity.
 SimulationSetup free_plant(double damping, Vector2 gravity) {
   SimulationSetup s = test::paper_setup();
-  for (ArmModel& arm : s.plant.arms) {
-    for (Link& l : arm.links) l.damping = damping;
+  for (ChainModel<Planar>& arm : s.plant.arms) {
+    for (ChainJoint<Planar>& j : arm.joints) j.damping = damping;
   }
   s.plant.gravity = gravity;
   s.controller.model.gravity = gravity;
@@ -79,6 +79,7 @@ SimulationSetup pendulum(IntegratorType integrator, double step, double tol) {
   for (Link& l : arm.links) l.damping = 0.0;
   s.plant.arms = {arm};
   s.plant.object.type = ObjectType::kNone;
+  s.plant.finalize();
   s.controller.model.arms = {arm};
   s.controller.model.sticks = {Vector2::Zero()};
   s.controller.model.finalize();
@@ -218,7 +219,7 @@ TEST(Simulator, SingularStartIsDampedAndReported) {
   // joints and all samples (an undamped J⁻¹ would be infinite at the stretched start).
   double worst = 0.0;
   std::string worst_column;
-  for (const ArmModel& arm : s.plant.arms) {
+  for (const ArmModel& arm : to_arm_models(s.plant.arms)) {
     for (int k = 1; k <= arm.nq(); ++k) {
       const std::string c = "dq_" + arm.name + "_" + std::to_string(k);
       for (double v : rec.column_values(c)) {

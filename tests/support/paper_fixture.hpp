@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "coop/arm/arm_model.hpp"
 #include "coop/control/controller.hpp"
 #include "coop/sim/plant.hpp"
 #include "coop/sim/simulator.hpp"
@@ -35,15 +36,21 @@ inline ArmModel four_link_arm(const Vector3& base) {
   return arm;
 }
 
-inline PlantModel paper_plant() {
-  PlantModel p;
-  p.arms = {paper_arm(0), paper_arm(1)};
+// The paper's system (docs/model.md §2–§4) with an object of rest length `length`; sticks
+// (length/2, 0).
+inline SystemModel paper_system(double length) {
+  SystemModel p;
+  p.arms = {to_chain(paper_arm(0)), to_chain(paper_arm(1))};
   p.object.type = ObjectType::kElastic;
   p.object.stiffness = Vector3(1e5, 1e5, 1e5);
-  p.object.length = 0.201;
+  p.object.length = length;
   p.gravity = Vector2(0.0, -9.81);
+  p.finalize();
   return p;
 }
+
+// The system as it is: the object 0.201 m long.
+inline SystemModel paper_plant() { return paper_system(0.201); }
 
 inline TaskReference paper_task() {
   TaskReference t;
@@ -54,13 +61,9 @@ inline TaskReference paper_task() {
   return t;
 }
 
-inline CooperativeModel paper_cooperative_model(double model_length = 0.200) {
-  CooperativeModel m;
-  m.arms = {paper_arm(0), paper_arm(1)};
-  m.sticks = {Vector2(0.5 * model_length, 0.0), Vector2(0.5 * model_length, 0.0)};
-  m.gravity = Vector2(0.0, -9.81);
-  m.finalize();
-  return m;
+// The system as the controllers believe it: the object model_length long.
+inline SystemModel paper_cooperative_model(double model_length = 0.200) {
+  return paper_system(model_length);
 }
 
 inline ControllerSetup paper_controller_setup() {

@@ -792,7 +792,7 @@ def motion_figure(runs, arms, run=None, instants=5, t_f=None, kinematics=None):
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     legend_row(fig, legend_ax, handles + path_handles)
-    joints = "+".join(str(len(a.links)) for a in arms)
+    joints = "+".join(str(a.nq) for a in arms)
     title = (f"Motion of run {data.name} ({joints} joints): {len(frames)} instants evenly "
              f"spaced along the reference path, light to dark")
     if data.partial:

@@ -93,7 +93,7 @@ def test_arm_functions_shapes_and_cross_checks(paper):
     tau = coop.rnea(arm, q, dq, ddq, g)
     np.testing.assert_allclose(tau, M @ ddq + coop.bias_torques(arm, q, dq, g), atol=1e-10)
     # Forward dynamics includes the plant's friction D q̇.
-    D = np.array([l.damping for l in arm.links])
+    D = np.array(arm.damping)
     np.testing.assert_allclose(coop.forward_dynamics(arm, q, dq, tau + D * dq, g), ddq, atol=1e-9)
     with pytest.raises(ValueError, match="size nq"):
         coop.jacobian(arm, np.zeros(2))
@@ -114,7 +114,7 @@ def test_cooperative_formulation_shapes(paper):
     assert [J.shape for J in J_s] == [(3, 3), (3, 3)]
     np.testing.assert_allclose(coop.object_variables(model, q0), [0.3, 0.5, np.pi / 2, 0, 0, np.pi],
                                atol=1e-12)
-    assert coop.task_jacobian(paper.arms[0], paper.arms[1], q0).shape == (6, 6)
+    assert coop.task_jacobian(model, q0).shape == (6, 6)
 
 
 def test_a_python_loop_with_a_controller_matches_the_simulator(paper):

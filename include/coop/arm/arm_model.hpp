@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Planar revolute arm: constant model and its workspace.
+/// The paper's planar revolute arm as a list of links (`links:` in a scenario), and its chain.
 
 #include <string>
 #include <vector>
@@ -34,6 +34,10 @@ struct ArmModel {
   /// (no links, too many links, non-positive length/mass/inertia, negative damping, com outside
   /// [0, length]).
   void validate() const;
+
+  /// The chain of these links, to_chain(*this): an ArmModel is a way to write a planar chain, so
+  /// it converts wherever a ChainModel<Planar> is expected.
+  operator ChainModel<Planar>() const;  // NOLINT(google-explicit-constructor)
 };
 
 /// The planar arm as a chain of revolute joints about z (docs/model.md §2): joint k sits at the
@@ -41,35 +45,9 @@ struct ArmModel {
 /// inertia I_k about it, the tip is (ℓ_n, 0) in the last body, the base is (x, y, angle).
 ChainModel<Planar> to_chain(const ArmModel& arm);
 
-/// Workspace of one arm, sized from its model. Every field names the function that writes it.
-struct ArmData {
-  explicit ArmData(const ArmModel& model);
-
-  // --- forward_kinematics() ---
-  Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints + 1> joint_positions;  ///< o_k, world
-  JointVector link_angles;  ///< θ_k = base angle + Σ_{j≤k} q_j [rad]
-  Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints> link_axes;  ///< (cos θ_k, sin θ_k)
-  Vector3 x_tip;            ///< (p, φ) of the tip, world frame
-
-  // --- compute_jacobian() ---
-  PlanarJacobian J;  ///< 3 × nq geometric Jacobian of (p, φ), world frame
-
-  // --- compute_mass_matrix() ---
-  JointMatrix M;  ///< nq × nq joint-space inertia
-
-  // --- rnea() and friends ---
-  JointVector tau;  ///< rnea() output
-  JointVector g;    ///< compute_gravity() output
-  JointVector b;    ///< compute_bias() output: c(q, q̇) + g(q)
-
-  // --- forward_dynamics() ---
-  JointVector ddq;  ///< q̈
-  JointMatrix L;  ///< Cholesky factor of M (lower triangle), M = L Lᵀ
-
-  // --- internal scratch of rnea() / crba ---
-  Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints + 1> a_joint;  ///< joint-origin accel
-  Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxJoints> a_com;        ///< CoM accel
-  JointVector omega, alpha;  ///< link angular velocity and acceleration
-};
+/// The link description of a planar chain with straight links (straight_links()) and centres of
+/// mass on the link axes: the inverse of to_chain().
+/// @throws std::invalid_argument for any other chain.
+ArmModel to_arm_model(const ChainModel<Planar>& chain);
 
 }  // namespace coop

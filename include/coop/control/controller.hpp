@@ -4,14 +4,14 @@
 ///
 /// Lifecycle (as ros2_control): configure() validates the parameters, sizes every buffer and may
 /// allocate and throw; update() is the real-time path: no allocation, no throw, no parameter
-/// lookup. Stacked vectors follow CooperativeModel: q = (q_1; …; q_N).
+/// lookup. Stacked vectors follow SystemModel: q = (q_1; …; q_N).
 
 #include <memory>
 #include <string_view>
 #include <vector>
 
 #include "coop/core/status.hpp"
-#include "coop/cooperative/cooperative_model.hpp"
+#include "coop/cooperative/system_model.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
 
 namespace coop {
@@ -34,10 +34,10 @@ struct ControllerParams {
   Eigen::VectorXd kd;
 };
 
-/// Everything a controller knows about the system: the controllers' (modelled) cooperative
-/// model, the task and how to invert it.
+/// Everything a controller knows about the system: the system as the controllers believe it is,
+/// the task and how to invert it.
 struct ControllerSetup {
-  CooperativeModel model;           ///< arms, modelled sticks, gravity; finalize()d
+  SystemModel model;                ///< arms, modelled object and sticks, gravity
   JointReferenceModel reference;    ///< task reference, elbows, CLIK options
 };
 

@@ -52,16 +52,18 @@ struct Scenario {
   /// The effective scenario as YAML: the file's text, or, after `--set` overrides, the
   /// overridden tree re-emitted (loading it again gives the same Scenario).
   std::string text;
-  PlantModel plant;               ///< arms, actual object, gravity
-  double model_length = 0.0;      ///< L the controllers assume [m]
+  /// The system as it is (arms, actual object, gravity) and as the controllers believe it is
+  /// (the same arms and gravity, the object of length `model_length`, sticks from it): two
+  /// parameter sets of one description (docs/design.md); both finalize()d.
+  SystemModel plant;
+  SystemModel model;
   JointReferenceModel reference;  ///< task reference, elbows (one per arm), CLIK options
   InitialState initial;
   SimulationOptions simulation;
   std::vector<RunSpec> runs;  ///< in file order
   std::vector<ReferenceBranch> branches;  ///< one per arm, from check_reference()
 
-  /// The controllers' view: the plant's arms, sticks (model_length/2, 0) in each hand, gravity.
-  CooperativeModel controller_model() const;
+  /// The controllers' model and the task reference.
   ControllerSetup controller_setup() const;
   /// Everything simulate() needs for one run of this scenario: plant, controllers' setup,
   /// options and initial state.

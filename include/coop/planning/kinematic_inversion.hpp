@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "coop/core/status.hpp"
-#include "coop/cooperative/cooperative_model.hpp"
+#include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "coop/planning/task_reference.hpp"
 
@@ -18,22 +18,24 @@ namespace coop {
 ///   q_2 = ±acos c_2 (sign = elbow),  q_1 = atan2(w_y, w_x) − θ_b − atan2(ℓ_2 sin q_2, ℓ_1 + ℓ_2 c_2),
 ///   q_3 = φ − θ_b − q_1 − q_2.
 /// q_1 is taken as the 2π-equivalent nearest to q_near(0) when q_near is given (continuity).
-/// @return kOk, kUnreachable (|c_2| > 1: q left untouched), or kSingular (model is not 3R).
+/// @return kOk, kUnreachable (|c_2| > 1: q left untouched), or kSingular (model is not a 3R arm
+/// with straight links, straight_links()).
 /// @note Real-time safe.
-Status inverse_kinematics_3r(const ArmModel& model, const Vector3& x_tip, Elbow elbow,
+Status inverse_kinematics_3r(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow elbow,
                              JointVector& q, const JointVector* q_near = nullptr);
 
 /// CLIK seed from the elbow choice, for a planar arm of n ≥ 3 links: the closed form of the
 /// virtual 3R arm (ℓ_1, ℓ_2 + … + ℓ_{n−1}, ℓ_n), i.e. q = (q_1, q_2, 0, …, 0, q_3) with the middle
 /// links straight. For n = 3 this is inverse_kinematics_3r().
-/// @return kOk, kUnreachable (the virtual arm cannot reach x_tip), kSingular (n < 3).
+/// @return kOk, kUnreachable (the virtual arm cannot reach x_tip), kSingular (n < 3, or links
+/// that are not straight).
 /// @note Real-time safe.
-Status elbow_seed(const ArmModel& model, const Vector3& x_tip, Elbow elbow, JointVector& q);
+Status elbow_seed(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow elbow, JointVector& q);
 
 /// The elbow branch of a planar arm at q: kPositive when the elbow (joint 2) lies right of the
 /// line from the base to the wrist (the last joint), seen along that line; for a 3R arm this is
 /// the sign of q_2. @note Real-time safe.
-Elbow elbow_branch(const ArmModel& model, ArmData& data,
+Elbow elbow_branch(const ChainModel<Planar>& model, ChainData<Planar>& data,
                    const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// Damping of the velocity inversion near singularities.
@@ -49,7 +51,7 @@ struct VelocityInversionOptions {
 /// @param[out] sigma_min if not null, σ_min(J)
 /// @return kOk, kDamped (near a singularity), kSingular (no finite solution).
 /// @note Real-time safe.
-Status inverse_velocity(const ArmModel& model, ArmData& data,
+Status inverse_velocity(const ChainModel<Planar>& model, ChainData<Planar>& data,
                         const Eigen::Ref<const Eigen::VectorXd>& q, const Vector3& dx,
                         JointVector& dq, const VelocityInversionOptions& options = {},
                         double* sigma_min = nullptr);
@@ -70,8 +72,8 @@ struct ClikResult {
 
 /// Workspace of clik_solve(), built once (allocates).
 struct ClikData {
-  explicit ClikData(const CooperativeModel& model);
-  std::vector<ArmData> arms;
+  explicit ClikData(const SystemModel& model);
+  SystemData system;
   TaskJacobian J;
   StackedJointVector dq;
 };
@@ -82,11 +84,11 @@ struct ClikData {
 /// kUnreachable; running out of iterations as kNoConvergence.
 /// @pre model.n_arms() == 2. @param[in,out] q stacked joints, size model.nq()
 /// @note Real-time safe (bounded iterations, no allocation).
-ClikResult clik_solve(const CooperativeModel& model, ClikData& data, const TaskVector& x_ref,
+ClikResult clik_solve(const SystemModel& model, ClikData& data, const TaskVector& x_ref,
                       Eigen::Ref<Eigen::VectorXd> q, const ClikOptions& options = {});
 
 /// Task-space velocity inversion q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ̄ at q, damped as inverse_velocity().
-Status clik_velocity(const CooperativeModel& model, ClikData& data,
+Status clik_velocity(const SystemModel& model, ClikData& data,
                      const Eigen::Ref<const Eigen::VectorXd>& q, const TaskVector& dx_ref,
                      Eigen::Ref<Eigen::VectorXd> dq, const VelocityInversionOptions& options = {},
                      double* sigma_min = nullptr);
@@ -102,7 +104,7 @@ struct JointReferenceModel {
 };
 
 struct JointReferenceData {
-  explicit JointReferenceData(const CooperativeModel& model);
+  explicit JointReferenceData(const SystemModel& model);
   ClikData clik;
   StackedJointVector q_bar, dq_bar;  ///< written by compute_joint_reference()
   StackedJointVector q_warm;         ///< CLIK warm start (last solution)
@@ -124,7 +126,7 @@ struct JointReferenceData {
 /// Writes the CLIK seed into data.q_bar: per arm ref.seeds[i] if given, else elbow_seed() for
 /// the tip pose of the task reference x (zero where that fails: returns kUnreachable then).
 /// kSingular unless the model has two arms (the task reference is two-arm).
-Status seed_clik(const CooperativeModel& model, const JointReferenceModel& ref,
+Status seed_clik(const SystemModel& model, const JointReferenceModel& ref,
                  JointReferenceData& data, const TaskVector& x, const TaskVector& dx);
 
 /// Writes data.q_bar, data.dq_bar for time t.
@@ -136,11 +138,11 @@ Status seed_clik(const CooperativeModel& model, const JointReferenceModel& ref,
 /// (they wrap every angle difference).
 /// Results are cached for the last JointReferenceData::kCacheSize distinct times.
 /// @note Real-time safe.
-Status compute_joint_reference(const CooperativeModel& model, const JointReferenceModel& ref,
+Status compute_joint_reference(const SystemModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t);
 
 /// compute_joint_reference() without the cache.
-Status compute_joint_reference_uncached(const CooperativeModel& model,
+Status compute_joint_reference_uncached(const SystemModel& model,
                                         const JointReferenceModel& ref, JointReferenceData& data,
                                         double t);
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "coop/cooperative/cooperative_model.hpp"
+#include "coop/cooperative/system_model.hpp"
 #include "coop/core/status.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
 #include "coop/planning/task_reference.hpp"
@@ -54,7 +54,7 @@ struct ReferenceCheck {
 /// (reference.task.absolute_position.duration), in increasing order, and stops at the first one
 /// where it fails or returns a non-finite q̄.
 /// @pre model.n_arms() == 2, reference.elbows has one entry per arm
-ReferenceCheck check_reference(const CooperativeModel& model, const JointReferenceModel& reference,
+ReferenceCheck check_reference(const SystemModel& model, const JointReferenceModel& reference,
                                double horizon);
 
 }  // namespace coop

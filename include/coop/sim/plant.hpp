@@ -1,47 +1,36 @@
 #pragma once
 /// @file
-/// The simulated plant: N arms (rigid links, viscous joint friction) closed through the actual
-/// object (docs/model.md §2–§3). State x = (q; q̇) stacked over the arms.
+/// The simulated plant: the arms of a SystemModel (rigid links, viscous and Coulomb joint
+/// friction) closed through its object (docs/model.md §2–§3), the system as it is. State
+/// x = (q; q̇) stacked over the arms.
 
-#include <vector>
-
-#include "coop/arm/arm_model.hpp"
-#include "coop/object/elastic_object.hpp"
+#include "coop/cooperative/system_model.hpp"
 
 namespace coop {
 
-struct PlantModel {
-  std::vector<ArmModel> arms;
-  ElasticObjectModel object;              ///< actual object (the elastic object needs 2 arms)
-  Vector2 gravity = Vector2(0.0, -9.81);  ///< [m/s²]
+/// Regularization speed of Coulomb friction: τ_c = −F_c tanh(q̇ / v_c) (docs/model.md §2).
+inline constexpr double kCoulombSpeed = 1e-3;  ///< v_c [rad/s or m/s]
 
-  int n_arms() const { return static_cast<int>(arms.size()); }
-  int nq() const;
-  /// @throws std::invalid_argument on an inconsistent plant.
-  void validate() const;
-};
-
-struct PlantData {
-  explicit PlantData(const PlantModel& model);
-  std::vector<ArmData> arms;
-  std::vector<Vector3> x_tip;  ///< tip poses, written by plant_derivative() / plant_outputs()
-  ObjectWrenches wrenches;     ///< contact wrenches, written by the same
-};
-
-/// ẋ = f(x, τ): each arm's forward dynamics with the object wrench at its tip.
-/// @param[in] x size 2·nq; tau size nq; @param[out] dx size 2·nq
+/// τ_f = D q̇ + F_c tanh(q̇ / v_c) of one arm's joints (viscous and regularized Coulomb friction).
 /// @note Real-time safe.
-void plant_derivative(const PlantModel& model, PlantData& data,
+JointVector joint_friction(const ChainModel<Planar>& arm,
+                           const Eigen::Ref<const Eigen::VectorXd>& dq);
+
+/// ẋ = f(x, τ): each arm's forward dynamics with the object's wrench at its tip,
+///   M q̈ + c + g + D q̇ + F_c tanh(q̇/v_c) = τ − J_tipᵀ h           (docs/model.md §2)
+/// @param[in] x size 2·nq; tau size nq; @param[out] dx size 2·nq
+/// @pre model.finalize(). @note Real-time safe.
+void plant_derivative(const SystemModel& model, SystemData& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> dx);
 
-/// Tip poses and object wrenches at x (no dynamics). @note Real-time safe.
-void plant_kinematics(const PlantModel& model, PlantData& data,
+/// Tip poses (data.x_tip) and the object's wrenches (data.wrenches) at x
+/// (no dynamics). @note Real-time safe.
+void plant_kinematics(const SystemModel& model, SystemData& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x);
 
 /// Total mechanical energy: kinetic + elastic (+ gravitational if include_gravity).
-/// @pre none (computes what it needs).
-double plant_energy(const PlantModel& model, PlantData& data,
+double plant_energy(const SystemModel& model, SystemData& data,
                     const Eigen::Ref<const Eigen::VectorXd>& x, bool include_gravity);
 
 }  // namespace coop

@@ -39,7 +39,7 @@ struct SimulationStats {
 /// throw (the real-time path).
 class Simulator {
  public:
-  Simulator(const PlantModel& plant, Controller& controller, const SimulationOptions& options);
+  Simulator(const SystemModel& plant, Controller& controller, const SimulationOptions& options);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
@@ -72,7 +72,7 @@ class Simulator {
   StepStatus check_state() noexcept;
   StepStatus integrate_segment(double t_end) noexcept;
 
-  const PlantModel& plant_;
+  const SystemModel& plant_;
   Controller& controller_;
   SimulationOptions options_;
   std::unique_ptr<Impl> impl_;
@@ -127,7 +127,7 @@ class SimulationInterrupted : public SimulationError {
 
 /// What simulate() needs beyond the plant and the controller.
 struct SimulationSetup {
-  PlantModel plant;
+  SystemModel plant;  ///< the system as it is; finalize()d
   ControllerSetup controller;  ///< the controllers' model and task (for references, q̄(0))
   SimulationOptions options;
   /// x(0) = (q; q̇); empty q means q(0) = q̄(0) (docs/model.md §7), empty dq means q̇(0) = 0.
@@ -135,7 +135,7 @@ struct SimulationSetup {
 };
 
 /// The columns simulate() records for this plant, in order (docs/output.md).
-std::vector<std::string> recording_columns(const PlantModel& plant);
+std::vector<std::string> recording_columns(const SystemModel& plant);
 
 /// Largest contact force |f_i| (over the contacts) at x(0), and the force the modelling error
 /// alone implies: the actual object's stiffness times the difference between the actual and
@@ -145,8 +145,9 @@ struct StartForces {
   int arm = -1;  ///< the arm whose hand starts farthest from its place at q̄(0) (first on a tie)
   double model_error_force = 0.0;  ///< k_x |L − L_model| [N]
 };
-/// Forces at the initial state x(0) = initial_state(setup); model_length is L_model.
-StartForces start_forces(const SimulationSetup& setup, double model_length);
+/// Forces at the initial state x(0) = initial_state(setup); L_model is the length of the
+/// controllers' object (setup.controller.model.object).
+StartForces start_forces(const SimulationSetup& setup);
 
 /// x(0) for a setup: the given state or q̄(0) and zero velocity.
 /// @throws std::invalid_argument if the reference cannot be inverted at t = 0.

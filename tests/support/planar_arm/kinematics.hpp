@@ -1,8 +1,10 @@
 #pragma once
 /// @file
+/// coop 0.1's hand-written planar arm algorithms, kept out of the library as an independent
+/// reference for the chain algorithms (tests, benchmarks).
 /// Forward kinematics and geometric Jacobian of a planar revolute arm.
 
-#include "coop/arm/arm_model.hpp"
+#include "planar_arm/arm_data.hpp"
 
 namespace coop {
 
@@ -31,5 +33,14 @@ Vector3 hand_point_pose(const ArmData& data, const Vector2& s);
 /// @pre compute_jacobian() was called.
 /// @param[out] J_s 3 × nq
 void hand_point_jacobian(const ArmData& data, const Vector2& s, PlanarJacobian& J_s);
+
+/// The reference algorithms on the link description of a straight-link chain (to_arm_model()).
+inline const Vector3& forward_kinematics(const ChainModel<Planar>& chain, ArmData& data,
+                                         const Eigen::Ref<const Eigen::VectorXd>& q) {
+  return forward_kinematics(to_arm_model(chain), data, q);
+}
+inline const PlanarJacobian& compute_jacobian(const ChainModel<Planar>& chain, ArmData& data) {
+  return compute_jacobian(to_arm_model(chain), data);
+}
 
 }  // namespace coop

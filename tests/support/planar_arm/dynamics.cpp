@@ -1,6 +1,6 @@
-#include "coop/arm/dynamics.hpp"
+#include "planar_arm/dynamics.hpp"
 
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 
 namespace coop {
 

@@ -5,7 +5,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "coop/cooperative/cooperative_model.hpp"
+#include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/grasp.hpp"
 #include "support/compare.hpp"
 #include "support/finite_difference.hpp"
@@ -24,8 +24,8 @@ constexpr double kFdStep = 1e-6;
 constexpr double kFdTol = 1e-8;
 
 // A three-arm system mixing the paper arms and a redundant 4-link arm with a rotated base.
-CooperativeModel three_arm_model() {
-  CooperativeModel m;
+SystemModel three_arm_model() {
+  SystemModel m;
   ArmModel a4;
   a4.name = "four";
   a4.base = Vector3(0.3, 1.2, -kPi / 2);
@@ -46,21 +46,21 @@ Eigen::VectorXd random_vec(std::mt19937& rng, int n, double lo, double hi) {
   return v;
 }
 
-Eigen::VectorXd stick_poses(const CooperativeModel& m, const Eigen::VectorXd& q) {
-  CooperativeData d(m);
+Eigen::VectorXd stick_poses(const SystemModel& m, const Eigen::VectorXd& q) {
+  SystemData d(m);
   compute_stick_kinematics(m, d, q);
   return d.x_s;
 }
 
-Eigen::VectorXd object_variables(const CooperativeModel& m, const Eigen::VectorXd& q) {
-  CooperativeData d(m);
+Eigen::VectorXd object_variables(const SystemModel& m, const Eigen::VectorXd& q) {
+  SystemData d(m);
   compute_stick_kinematics(m, d, q);
   return compute_object_variables(m, d);
 }
 
 // J_s = diag(J_1s, …, J_Ns) built explicitly.
-Eigen::MatrixXd block_diagonal_stick_jacobian(const CooperativeModel& m,
-                                              const CooperativeData& d) {
+Eigen::MatrixXd block_diagonal_stick_jacobian(const SystemModel& m,
+                                              const SystemData& d) {
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3 * m.n_arms(), m.nq());
   for (int i = 0; i < m.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
@@ -69,8 +69,8 @@ Eigen::MatrixXd block_diagonal_stick_jacobian(const CooperativeModel& m,
   return J;
 }
 
-TEST(CooperativeModel, JointBookkeeping) {
-  const CooperativeModel m = three_arm_model();
+TEST(SystemModel, JointBookkeeping) {
+  const SystemModel m = three_arm_model();
   EXPECT_EQ(m.n_arms(), 3);
   EXPECT_EQ(m.nq(), 10);
   EXPECT_EQ(m.joint_offset(0), 0);
@@ -80,19 +80,19 @@ TEST(CooperativeModel, JointBookkeeping) {
   EXPECT_MATRIX_NEAR(m.U, decomposition_matrix(3), 0.0);
 }
 
-TEST(CooperativeModel, FinalizeRejectsStickCountMismatch) {
-  CooperativeModel m = paper_cooperative_model();
+TEST(SystemModel, FinalizeRejectsStickCountMismatch) {
+  SystemModel m = paper_cooperative_model();
   m.sticks.pop_back();
   EXPECT_THROW(m.finalize(), std::invalid_argument);
-  CooperativeModel empty;
+  SystemModel empty;
   EXPECT_THROW(empty.finalize(), std::invalid_argument);
 }
 
-TEST(CooperativeModel, PaperStickTipsAndObjectVariablesAtInitialConfiguration) {
+TEST(SystemModel, PaperStickTipsAndObjectVariablesAtInitialConfiguration) {
   // docs/model.md §4: x_1s = (0.3, 0.5, 0), x_2s = (0.3, 0.5, π);
   // docs/model.md §6: x_a = (0.3, 0.5, π/2), x_r = (0, 0, π).
-  const CooperativeModel m = paper_cooperative_model();
-  CooperativeData d(m);
+  const SystemModel m = paper_cooperative_model();
+  SystemData d(m);
   compute_stick_kinematics(m, d, paper_q0());
   Eigen::VectorXd x_s_expected(6), x_o_expected(6);
   x_s_expected << 0.3, 0.5, 0.0, 0.3, 0.5, kPi;
@@ -102,12 +102,12 @@ TEST(CooperativeModel, PaperStickTipsAndObjectVariablesAtInitialConfiguration) {
   EXPECT_MATRIX_NEAR(d.x_o, x_o_expected, 1e-12);
 }
 
-TEST(CooperativeModel, StickJacobiansMatchFiniteDifferences) {
+TEST(SystemModel, StickJacobiansMatchFiniteDifferences) {
   std::mt19937 rng(41);
-  for (const CooperativeModel& m : {paper_cooperative_model(), three_arm_model()}) {
+  for (const SystemModel& m : {paper_cooperative_model(), three_arm_model()}) {
     for (int trial = 0; trial < 20; ++trial) {
       const Eigen::VectorXd q = random_vec(rng, m.nq(), -kPi, kPi);
-      CooperativeData d(m);
+      SystemData d(m);
       compute_stick_kinematics(m, d, q);
       const Eigen::MatrixXd J = block_diagonal_stick_jacobian(m, d);
       const Eigen::MatrixXd J_fd = test::central_difference(
@@ -118,16 +118,16 @@ TEST(CooperativeModel, StickJacobiansMatchFiniteDifferences) {
   }
 }
 
-TEST(CooperativeModel, ObjectVelocityIsDecompositionOfStickVelocities) {
+TEST(SystemModel, ObjectVelocityIsDecompositionOfStickVelocities) {
   // ẋ_o = Uᵀ J_s q̇ equals the time derivative of compute_object_variables() along
   // q(t) = q0 + t·v, by central differences.
   std::mt19937 rng(42);
-  for (const CooperativeModel& m : {paper_cooperative_model(), three_arm_model()}) {
+  for (const SystemModel& m : {paper_cooperative_model(), three_arm_model()}) {
     for (int trial = 0; trial < 20; ++trial) {
       const Eigen::VectorXd q0 =
           m.n_arms() == 2 && trial == 0 ? paper_q0() : random_vec(rng, m.nq(), -kPi, kPi);
       const Eigen::VectorXd v = random_vec(rng, m.nq(), -1.5, 1.5);
-      CooperativeData d(m);
+      SystemData d(m);
       compute_stick_kinematics(m, d, q0);
       StackedTaskVector v_s;
       stick_velocities(m, d, v, v_s);
@@ -141,12 +141,12 @@ TEST(CooperativeModel, ObjectVelocityIsDecompositionOfStickVelocities) {
   }
 }
 
-TEST(CooperativeModel, StickWrenchTorquesAddJacobianTransposeProduct) {
+TEST(SystemModel, StickWrenchTorquesAddJacobianTransposeProduct) {
   std::mt19937 rng(43);
-  for (const CooperativeModel& m : {paper_cooperative_model(), three_arm_model()}) {
+  for (const SystemModel& m : {paper_cooperative_model(), three_arm_model()}) {
     for (int trial = 0; trial < 10; ++trial) {
       const Eigen::VectorXd q = random_vec(rng, m.nq(), -kPi, kPi);
-      CooperativeData d(m);
+      SystemData d(m);
       compute_stick_kinematics(m, d, q);
       const StackedTaskVector h_s = random_vec(rng, 3 * m.n_arms(), -50.0, 50.0);
       const Eigen::VectorXd tau0 = random_vec(rng, m.nq(), -10.0, 10.0);
@@ -160,14 +160,14 @@ TEST(CooperativeModel, StickWrenchTorquesAddJacobianTransposeProduct) {
   }
 }
 
-TEST(CooperativeModel, StickWrenchTorquesArePowerDualToStickVelocities) {
+TEST(SystemModel, StickWrenchTorquesArePowerDualToStickVelocities) {
   // τ = J_sᵀ h_s and v_s = J_s q̇ give τᵀ q̇ = h_sᵀ v_s.
   std::mt19937 rng(44);
-  for (const CooperativeModel& m : {paper_cooperative_model(), three_arm_model()}) {
+  for (const SystemModel& m : {paper_cooperative_model(), three_arm_model()}) {
     for (int trial = 0; trial < 20; ++trial) {
       const Eigen::VectorXd q = random_vec(rng, m.nq(), -kPi, kPi);
       const Eigen::VectorXd dq = random_vec(rng, m.nq(), -2.0, 2.0);
-      CooperativeData d(m);
+      SystemData d(m);
       compute_stick_kinematics(m, d, q);
       const StackedTaskVector h_s = random_vec(rng, 3 * m.n_arms(), -50.0, 50.0);
       Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.nq());

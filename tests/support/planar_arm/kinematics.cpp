@@ -1,6 +1,40 @@
-#include "coop/arm/kinematics.hpp"
+#include "planar_arm/kinematics.hpp"
 
 namespace coop {
+
+ArmData::ArmData(const ArmModel& model)
+    : joint_positions(2, model.nq() + 1),
+      link_angles(model.nq()),
+      link_axes(2, model.nq()),
+      J(3, model.nq()),
+      M(model.nq(), model.nq()),
+      tau(model.nq()),
+      g(model.nq()),
+      b(model.nq()),
+      ddq(model.nq()),
+      L(model.nq(), model.nq()),
+      a_joint(2, model.nq() + 1),
+      a_com(2, model.nq()),
+      omega(model.nq()),
+      alpha(model.nq()) {
+  model.validate();
+  joint_positions.setZero();
+  link_angles.setZero();
+  link_axes.setZero();
+  x_tip.setZero();
+  J.setZero();
+  M.setIdentity();
+  tau.setZero();
+  g.setZero();
+  b.setZero();
+  ddq.setZero();
+  L.setIdentity();
+  a_joint.setZero();
+  a_com.setZero();
+  omega.setZero();
+  alpha.setZero();
+}
+
 
 const Vector3& forward_kinematics(const ArmModel& model, ArmData& data,
                                   const Eigen::Ref<const Eigen::VectorXd>& q) {

@@ -1,5 +1,7 @@
 #pragma once
 /// @file
+/// coop 0.1's hand-written planar arm algorithms, kept out of the library as an independent
+/// reference for the chain algorithms (tests, benchmarks).
 /// Rigid-body dynamics of a planar revolute arm:
 ///   M(q) q̈ + c(q, q̇) + g(q) + D q̇ = τ − J(q)ᵀ h                         (docs/model.md §2)
 /// with h the wrench the tip exerts on the environment (world frame).
@@ -9,7 +11,7 @@
 /// inertias about the world origin. A spatial arm instantiates the same two recursions with 6-D
 /// motion and force vectors.
 
-#include "coop/arm/arm_model.hpp"
+#include "planar_arm/arm_data.hpp"
 
 namespace coop {
 
@@ -81,5 +83,23 @@ double kinetic_energy(const ArmData& data, const Eigen::Ref<const Eigen::VectorX
 
 /// Gravitational potential energy −Σ m_k gᵀ c_k. @pre forward_kinematics() was called.
 double potential_energy(const ArmModel& model, const ArmData& data, const Vector2& gravity);
+
+/// The reference algorithms on the link description of a straight-link chain (to_arm_model()).
+inline const JointVector& compute_gravity(const ChainModel<Planar>& chain, ArmData& data,
+                                          const Eigen::Ref<const Eigen::VectorXd>& q,
+                                          const Vector2& gravity) {
+  return compute_gravity(to_arm_model(chain), data, q, gravity);
+}
+inline const JointVector& compute_gravity_from_kinematics(const ChainModel<Planar>& chain,
+                                                          ArmData& data, const Vector2& gravity) {
+  return compute_gravity_from_kinematics(to_arm_model(chain), data, gravity);
+}
+inline const JointMatrix& compute_mass_matrix(const ChainModel<Planar>& chain, ArmData& data) {
+  return compute_mass_matrix(to_arm_model(chain), data);
+}
+inline double potential_energy(const ChainModel<Planar>& chain, const ArmData& data,
+                               const Vector2& gravity) {
+  return potential_energy(to_arm_model(chain), data, gravity);
+}
 
 }  // namespace coop
