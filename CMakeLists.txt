@@ -60,6 +60,9 @@ add_library(coop
   src/io/overrides.cpp
   src/io/scenario.cpp
   src/io/results.cpp
+  src/sweep/sweep_spec.cpp
+  src/sweep/sweep_metrics.cpp
+  src/sweep/sweep_runner.cpp
 )
 add_library(coop::coop ALIAS coop)
 set_target_properties(coop PROPERTIES EXPORT_NAME coop POSITION_INDEPENDENT_CODE ON)
@@ -71,6 +74,30 @@ target_link_libraries(coop PUBLIC Eigen3::Eigen PRIVATE Boost::boost yaml-cpp fm
                       nlohmann_json::nlohmann_json urdfdom::urdfdom_model
                       $<BUILD_INTERFACE:coop_warnings>)
 target_compile_definitions(coop PRIVATE COOP_VERSION="${PROJECT_VERSION}")
+
+# The MPI engine of `coop sweep` (src/sweep/sweep_mpi.cpp): AUTO builds it when MPI is found.
+set(COOP_WITH_MPI AUTO CACHE STRING "Build the MPI sweep engine: AUTO, ON or OFF")
+set_property(CACHE COOP_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+set(COOP_HAVE_MPI OFF)
+if(NOT COOP_WITH_MPI STREQUAL "OFF")
+  if(COOP_WITH_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    set(COOP_HAVE_MPI ON)
+    target_sources(coop PRIVATE src/sweep/sweep_mpi.cpp)
+    target_link_libraries(coop PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(coop PRIVATE COOP_HAVE_MPI=1)
+  endif()
+endif()
+message(STATUS "coop: MPI sweep engine ${COOP_HAVE_MPI}")
+if(COOP_HAVE_MPI)
+  set(COOP_MPI_DEPENDENCY "find_dependency(MPI COMPONENTS CXX)")
+else()
+  set(COOP_MPI_DEPENDENCY "")
+endif()
 
 add_executable(coop_cli apps/coop/main.cpp)
 set_target_properties(coop_cli PROPERTIES OUTPUT_NAME coop)

@@ -10,7 +10,8 @@ function(coop_add_test area name)
   add_dependencies(${target} coop_cli)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
-    COOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" COOP_CLI="$<TARGET_FILE:coop_cli>")
+    COOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" COOP_CLI="$<TARGET_FILE:coop_cli>"
+    $<$<BOOL:${COOP_HAVE_MPI}>:COOP_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 

@@ -8,9 +8,11 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +25,8 @@
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
+#include "coop/sweep/sweep_runner.hpp"
+#include "coop/sweep/sweep_spec.hpp"
 
 namespace {
 
@@ -326,6 +330,143 @@ int inspect_command(const std::string& file, const std::string& base, const std:
   return kExitOk;
 }
 
+// --- coop sweep -------------------------------------------------------------------------------
+
+struct SweepArgs {
+  std::string file;
+  std::string out;
+  int jobs = 0;
+  std::string shard;
+  bool resume = false;
+  bool keep_runs = false;
+  bool progress = false;
+};
+
+// MPI_Init/MPI_Finalize around a sweep when an MPI launcher started coop.
+struct MpiScope {
+  MpiScope() { coop::mpi_initialize(nullptr, nullptr); }
+  ~MpiScope() { coop::mpi_finalize(); }
+  MpiScope(const MpiScope&) = delete;
+  MpiScope& operator=(const MpiScope&) = delete;
+};
+
+// The launcher's world size when coop runs under mpirun/srun, else 1.
+int launcher_world_size() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    if (const char* v = std::getenv(name)) return std::max(1, std::atoi(v));
+  }
+  return 1;
+}
+
+// "\rcoop sweep: 12/39 points (30.8 %), 3.10 points/s, ETA 9 s" on stderr, at most 5 per second.
+class ProgressLine {
+ public:
+  void operator()(std::size_t done, std::size_t total, std::size_t resumed) {
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point now = Clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(200) && shown_) return;
+    last_ = now;
+    shown_ = true;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0.0 ? static_cast<double>(done - resumed) / elapsed : 0.0;
+    const std::string eta =
+        rate > 0.0 ? fmt::format("{:.0f} s", static_cast<double>(total - done) / rate) : "?";
+    fmt::print(stderr, "\rcoop sweep: {}/{} points ({:.1f} %), {:.3g} points/s, ETA {}   ", done,
+               total, total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total)
+                                : 100.0,
+               rate, eta);
+    std::fflush(stderr);
+  }
+  void finish() const {
+    if (shown_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+  bool shown_ = false;
+};
+
+int sweep_command(const SweepArgs& a) {
+  const MpiScope mpi;
+  const bool mpi_run = coop::mpi_launched();
+  if (!mpi_run && launcher_world_size() > 1) {
+    throw BadInput("coop sweep: started by an MPI launcher, but this coop was built without MPI "
+                   "(COOP_WITH_MPI): every rank would run the whole sweep; rebuild with MPI or "
+                   "use --jobs / --shard");
+  }
+  const bool root = coop::mpi_rank() == 0;
+  coop::SweepOptions options;
+  if (!a.shard.empty()) {
+    try {
+      options.shard = coop::parse_shard(a.shard);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(e.what());
+    }
+  }
+  const coop::SweepSpec spec = coop::load_sweep(a.file);
+  const std::string out =
+      a.out.empty() ? "results/" + std::filesystem::path(a.file).stem().string() : a.out;
+  if (a.jobs < 0) throw BadInput(fmt::format("--jobs: expected an integer >= 0, got {}", a.jobs));
+  options.jobs = a.jobs;
+  options.resume = a.resume;
+  options.keep_runs = a.keep_runs;
+  options.stop = &g_stop;
+  ProgressLine line;
+  if (root && (a.progress || ::isatty(STDERR_FILENO) != 0)) {
+    options.progress = [&line](std::size_t done, std::size_t total, std::size_t resumed) {
+      line(done, total, resumed);
+    };
+  }
+  install_signal_handlers();
+  coop::SweepOutcome outcome;
+  try {
+    outcome = mpi_run ? coop::run_sweep_mpi(spec, out, options) : coop::run_sweep(spec, out, options);
+  } catch (const coop::SweepFolderError& e) {
+    line.finish();
+    if (!root) return kExitBadInput;
+    throw BadInput(e.what());
+  } catch (const std::exception&) {
+    line.finish();
+    if (!root) return kExitOther;
+    throw;
+  }
+  line.finish();
+  if (!root) return outcome.interrupted ? kExitInterrupted : kExitOk;
+  const std::size_t recorded = outcome.resumed + outcome.ran;
+  if (outcome.interrupted) {
+    fmt::print(stderr,
+               "coop sweep: interrupted; {} of {} points recorded in {} (coop sweep {} --out {} "
+               "--resume runs the rest)\n",
+               recorded, outcome.total, out, a.file, out);
+    return kExitInterrupted;
+  }
+  if (options.shard.count > 1) {
+    fmt::print("coop sweep: shard {}/{}: {} points recorded ({} resumed, {} run) in {:.3g} s; "
+               "`coop sweep merge {}` once every shard is done\n",
+               options.shard.index, options.shard.count, recorded, outcome.resumed, outcome.ran,
+               outcome.wall_time_s, out);
+    return kExitOk;
+  }
+  fmt::print("coop sweep: {} points x {} runs recorded ({} resumed, {} run) in {:.3g} s; wrote "
+             "{}\n",
+             recorded, spec.runs.size(), outcome.resumed, outcome.ran, outcome.wall_time_s,
+             (std::filesystem::path(out) / "sweep.csv").string());
+  return kExitOk;
+}
+
+int sweep_merge_command(const std::string& dir) {
+  coop::SweepSpec spec;
+  try {
+    spec = coop::merge_sweep(dir);
+  } catch (const coop::SweepFolderError& e) {
+    throw BadInput(e.what());
+  }
+  fmt::print("coop sweep merge: {} points x {} runs; wrote {}\n", spec.point_count(),
+             spec.runs.size(), (std::filesystem::path(dir) / "sweep.csv").string());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -366,6 +507,23 @@ int main(int argc, char** argv) {
   inspect->add_option("--tip", tip_link, "tip link (default: the only leaf link)");
   inspect->add_option("--base", base_link, "base link (default: the URDF's root link)");
 
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "run a parameter sweep of a scenario (docs/sweep.md)");
+  SweepArgs sweep_args;
+  sweep->add_option("sweep", sweep_args.file, "sweep file (YAML)");
+  sweep->add_option("--out", sweep_args.out, "output folder (default: results/<sweep name>)");
+  sweep->add_option("--jobs", sweep_args.jobs, "threads (default: all cores; 1 per MPI rank)");
+  sweep->add_option("--shard", sweep_args.shard,
+                    "run the K-th of N slices, 0 <= K < N (Slurm job arrays)");
+  sweep->add_flag("--resume", sweep_args.resume, "run only the points not yet recorded in --out");
+  sweep->add_flag("--keep-runs", sweep_args.keep_runs,
+                  "also write each point's run folder, DIR/runs/point_<index>");
+  sweep->add_flag("--progress", sweep_args.progress,
+                  "print the progress line even when stderr is not a terminal");
+  CLI::App* merge = sweep->add_subcommand("merge", "combine the records of sweep shards");
+  std::string merge_dir;
+  merge->add_option("dir", merge_dir, "sweep folder (--out of the shards)")->required();
+
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> known;
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
@@ -390,6 +548,14 @@ int main(int argc, char** argv) {
       const coop::Scenario sc = coop::load_scenario(file, overrides);
       fmt::print("{}: ok ({} arms, {} runs)\n", file, sc.plant.arms.size(), sc.runs.size());
       return kExitOk;
+    }
+    if (*sweep) {
+      if (*merge) return sweep_merge_command(merge_dir);
+      if (sweep_args.file.empty()) {
+        throw BadInput("coop sweep: a sweep file is required (coop sweep SWEEP.yaml --out DIR, "
+                       "or coop sweep merge DIR)");
+      }
+      return sweep_command(sweep_args);
     }
     if (*plot_cmd) {
       const int code = plot_command(results_dir, !no_animation);
