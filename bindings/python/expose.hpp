@@ -13,5 +13,6 @@ void expose_planning(pybind11::module_& m);
 void expose_control(pybind11::module_& m);
 void expose_sim(pybind11::module_& m);
 void expose_io(pybind11::module_& m);
+void expose_sweep(pybind11::module_& m);
 
 }  // namespace coop::python

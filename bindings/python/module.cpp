@@ -13,4 +13,5 @@ PYBIND11_MODULE(_coop, m) {
   coop::python::expose_control(m);
   coop::python::expose_sim(m);
   coop::python::expose_io(m);
+  coop::python::expose_sweep(m);
 }

@@ -32,10 +32,10 @@ constexpr std::size_t kMaxSweepBytes = std::size_t{1} << 20;  // 1 MiB
 /// Shortest round-trip text of x.
 std::string shortest(double x) { return fmt::format("{}", x); }
 
-/// x rounded to 15 significant digits: a grid value reads as written (0.1975, not
-/// 0.19749999999999998).
-double round15(double x) {
-  const std::string text = fmt::format("{:.15g}", x);
+/// x rounded to 13 significant digits: a grid value reads as written (0.1975, not
+/// 0.19749999999999998; 1e-08, not 9.99999999999998e-09 from exp(log(…))).
+double round13(double x) {
+  const std::string text = fmt::format("{:.13g}", x);
   double y = x;
   std::from_chars(text.data(), text.data() + text.size(), y);
   return y;
@@ -87,7 +87,7 @@ std::vector<double> spaced_values(const Reader& reader, const MapView& map) {
     } else {
       const double s = static_cast<double>(i) / static_cast<double>(num - 1);
       // (S1) linear: v_i = from + (to − from)·i/(num − 1); log: the same on log v.
-      out.push_back(round15(log ? std::exp(std::log(from) + (std::log(to) - std::log(from)) * s)
+      out.push_back(round13(log ? std::exp(std::log(from) + (std::log(to) - std::log(from)) * s)
                                 : from + (to - from) * s));
     }
   }

@@ -20,3 +20,4 @@ Quick start::
 from ._coop import *  # noqa: F401,F403
 from ._coop import __version__  # noqa: F401
 from .results import Results, run, write_results  # noqa: F401
+from .sweep import read_sweep_table, sweep  # noqa: F401

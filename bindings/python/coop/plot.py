@@ -110,6 +110,9 @@ def main(argv=None):
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
     results_dir = Path(args.dir)
     start = time.perf_counter()
+    if (results_dir / "sweep.csv").is_file():  # a `coop sweep` folder: coop.sweep_figures
+        from . import sweep_figures
+        return sweep_figures.main(results_dir, say)
     try:
         summary = figures.load_summary(results_dir)
         api = _coop_api()

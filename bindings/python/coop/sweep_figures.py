@@ -1,0 +1,185 @@
+"""Figures and report of a `coop sweep` folder (DIR/sweep.csv, DIR/sweep.json).
+
+Each metric against the swept parameter: one line per run for one grid axis, a heat map per
+run for two grid axes, histograms (one colour per run) for a Monte Carlo sweep or for more
+axes. Writes ``DIR/figures/sweep_*.png|svg`` and ``DIR/report.html``. ``coop plot DIR`` calls
+:func:`main` when DIR holds sweep.csv.
+"""
+
+import datetime
+import html
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .sweep import read_sweep_table
+
+METRICS = ("h_r_fx_T", "h_r_fy_T", "h_r_m_T", "h_r_fx_peak", "h_r_fy_peak", "h_r_m_peak",
+           "h_r_fx_rms_last", "h_r_fy_rms_last", "h_r_m_rms_last", "tracking_rms",
+           "tracking_max", "settling_time", "steps", "rhs_evaluations")
+UNITS = {"h_r_fx": "N", "h_r_fy": "N", "h_r_m": "N m", "tracking": "m", "settling": "s"}
+
+
+def _unit(metric):
+    for prefix, unit in UNITS.items():
+        if metric.startswith(prefix):
+            return f" [{unit}]"
+    return ""
+
+
+def _axis_positions(values):
+    """Numeric positions and tick labels of an axis's values (categorical if not numeric)."""
+    try:
+        return np.array([float(v) for v in values]), None
+    except (TypeError, ValueError):
+        return np.arange(len(values), dtype=float), [str(v) for v in values]
+
+
+def _save(fig, folder, stem):
+    folder.mkdir(parents=True, exist_ok=True)
+    png = folder / f"{stem}.png"
+    fig.savefig(png, dpi=110)
+    fig.savefig(folder / f"{stem}.svg")
+    return png
+
+
+def _panels(plt, n):
+    cols = 4
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])
+
+
+def _lines(plt, table, meta, folder):
+    axis = meta["parameters"][0]
+    values = meta["grid"][axis]
+    x, labels = _axis_positions(values)
+    fig, axes = _panels(plt, len(METRICS))
+    for ax, metric in zip(axes, METRICS):
+        for run in meta["runs"]:
+            rows = table[table["run"] == run]
+            ax.plot(x[: len(rows)], rows[metric].astype(float), marker="o", ms=3, label=run)
+        ax.set_title(metric + _unit(metric), fontsize=9)
+        ax.set_xlabel(axis, fontsize=8)
+        if labels is not None:
+            ax.set_xticks(x, labels, fontsize=7)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Metrics against {axis}, one line per run")
+    fig.tight_layout()
+    png = _save(fig, folder, "sweep_lines")
+    plt.close(fig)
+    return {"sweep_lines": (png, f"Each metric against {axis}, one line per run; missing "
+                                 "points are diverged or invalid runs.")}
+
+
+def _heat_maps(plt, table, meta, folder):
+    a, b = meta["parameters"][:2]
+    va, vb = meta["grid"][a], meta["grid"][b]
+    images = {}
+    for run in meta["runs"]:
+        rows = table[table["run"] == run]
+        fig, axes = _panels(plt, len(METRICS))
+        for ax, metric in zip(axes, METRICS):
+            grid = rows[metric].astype(float).reshape(len(va), len(vb))
+            im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+            ax.set_xticks(range(len(vb)), [str(v) for v in vb], fontsize=6, rotation=45)
+            ax.set_yticks(range(len(va)), [str(v) for v in va], fontsize=6)
+            ax.set_xlabel(b, fontsize=8)
+            ax.set_ylabel(a, fontsize=8)
+            ax.set_title(metric + _unit(metric), fontsize=9)
+            fig.colorbar(im, ax=ax)
+        fig.suptitle(f"Run {run}: metrics over {a} \u00d7 {b} (blank: diverged or invalid)")
+        fig.tight_layout()
+        stem = f"sweep_heat_{run}"
+        images[stem] = (_save(fig, folder, stem),
+                        f"Run {run}: each metric as a heat map over {a} (rows) and {b} "
+                        "(columns); blank cells are diverged or invalid points.")
+        plt.close(fig)
+    return images
+
+
+def _histograms(plt, table, meta, folder):
+    fig, axes = _panels(plt, len(METRICS))
+    for ax, metric in zip(axes, METRICS):
+        for run in meta["runs"]:
+            v = table[table["run"] == run][metric].astype(float)
+            v = v[np.isfinite(v)]
+            if len(v):
+                ax.hist(v, bins=min(30, max(5, len(v) // 3)), alpha=0.5, label=run)
+        ax.set_title(metric + _unit(metric), fontsize=9)
+        ax.tick_params(labelsize=7)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Distributions over the {meta['points']} points, one colour per run")
+    fig.tight_layout()
+    png = _save(fig, folder, "sweep_histograms")
+    plt.close(fig)
+    return {"sweep_histograms": (png, "Histogram of each metric over the sweep's points, one "
+                                      "colour per run (finite values only).")}
+
+
+def make_sweep_figures(results_dir):
+    """Draw the figures of a sweep folder; return {stem: (png path, caption)}."""
+    import matplotlib
+
+    matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
+    import matplotlib.pyplot as plt
+
+    results_dir = Path(results_dir)
+    table = read_sweep_table(results_dir / "sweep.csv")
+    meta = json.loads((results_dir / "sweep.json").read_text())
+    folder = results_dir / "figures"
+    grid_axes = list(meta.get("grid", {}))
+    monte_carlo = "monte_carlo" in meta
+    if not monte_carlo and len(grid_axes) == 1:
+        return _lines(plt, table, meta, folder)
+    if not monte_carlo and len(grid_axes) == 2:
+        return _heat_maps(plt, table, meta, folder)
+    return _histograms(plt, table, meta, folder)
+
+
+def build_sweep_report(results_dir, images):
+    """The HTML text of a sweep folder's report (figures embedded)."""
+    from .report import CSS, data_uri
+
+    results_dir = Path(results_dir)
+    meta = json.loads((results_dir / "sweep.json").read_text())
+    counts = meta.get("counts", {})
+    parts = [
+        "<!DOCTYPE html>", "<html lang=\"en\"><head><meta charset=\"utf-8\">",
+        "<title>coop sweep report \u2013 " + html.escape(results_dir.name) + "</title>",
+        "<style>" + CSS + "</style>", "</head><body>",
+        "<h1>Parameter sweep</h1>",
+        f"<p class=\"meta\">Sweep <code>{html.escape(str(meta.get('sweep')))}</code> of "
+        f"<code>{html.escape(str(meta.get('scenario')))}</code>: {meta.get('points')} points "
+        f"\u00d7 {len(meta.get('runs', []))} runs; ok {counts.get('ok', 0)}, diverged "
+        f"{counts.get('diverged', 0)}, invalid {counts.get('invalid', 0)}; coop "
+        f"{html.escape(str(meta.get('coop_version')))}; written "
+        f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}.</p>",
+        "<h2>Figures</h2>",
+    ]
+    for stem, (png, caption) in images.items():
+        parts.append(f"<figure><img src=\"{data_uri(png)}\" alt=\"{html.escape(stem)}\">"
+                     f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    parts.append("<h2>Sweep file</h2>")
+    parts.append("<pre>" + html.escape(meta.get("sweep_text", "")) + "</pre>")
+    parts.append("</body></html>\n")
+    return "\n".join(parts)
+
+
+def main(results_dir, say=print):
+    """Figures and report.html of a sweep folder; returns the exit code (0)."""
+    results_dir = Path(results_dir)
+    images = make_sweep_figures(results_dir)
+    say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'}")
+    path = results_dir / "report.html"
+    tmp = results_dir / ".report.html.tmp"
+    tmp.write_text(build_sweep_report(results_dir, images), encoding="utf-8")
+    os.replace(tmp, path)
+    say(f"report: {path}")
+    return 0

@@ -1,0 +1,38 @@
+"""`coop plot DIR` on sweep folders: lines for one axis, heat maps for two, histograms for MC."""
+
+import coop
+from support import PAPER, coop_cli
+
+BASE = {"scenario": PAPER, "runs": ["joint_space", "object_space"],
+        "set": ["simulation.duration=0.3"]}
+
+
+def _plot(tmp_path, name, extra):
+    out = tmp_path / name
+    coop.sweep({**BASE, **extra}, out=out, as_frame=False)
+    proc = coop_cli("plot", out)
+    assert "report:" in proc.stdout
+    report = (out / "report.html").read_text()
+    assert "Parameter sweep" in report
+    return out, report
+
+
+def test_one_axis_draws_lines(tmp_path):
+    out, report = _plot(tmp_path, "one", {"grid": {"object.length": [0.199, 0.2, 0.201]}})
+    assert (out / "figures" / "sweep_lines.png").stat().st_size > 10000
+    assert (out / "figures" / "sweep_lines.svg").is_file()
+    assert report.count("<img") == 1
+
+
+def test_two_axes_draw_a_heat_map_per_run(tmp_path):
+    out, report = _plot(tmp_path, "two", {"grid": {"object.length": [0.199, 0.201],
+                                                   "simulation.integrator": ["radau", "dopri5"]}})
+    for run in BASE["runs"]:
+        assert (out / "figures" / f"sweep_heat_{run}.png").is_file()
+    assert report.count("<img") == 2
+
+
+def test_monte_carlo_draws_histograms(tmp_path):
+    out, _ = _plot(tmp_path, "mc", {"monte_carlo": {"samples": 6, "seed": 2, "parameters": {
+        "object.length": {"distribution": "uniform", "low": 0.199, "high": 0.201}}}})
+    assert (out / "figures" / "sweep_histograms.png").is_file()
