@@ -94,12 +94,14 @@ def _heat_maps(plt, table, meta, folder):
             ax.set_ylabel(a, fontsize=8)
             ax.set_title(metric + _unit(metric), fontsize=9)
             fig.colorbar(im, ax=ax)
-        fig.suptitle(f"Run {run}: metrics over {a} \u00d7 {b} (blank: diverged or invalid)")
+        fig.suptitle(f"Run {run}: metrics over {a} \u00d7 {b} (blank: not measured or never "
+                     "settled)")
         fig.tight_layout()
         stem = f"sweep_heat_{run}"
         images[stem] = (_save(fig, folder, stem),
                         f"Run {run}: each metric as a heat map over {a} (rows) and {b} "
-                        "(columns); blank cells are diverged or invalid points.")
+                        "(columns); blank cells are diverged or invalid points, or a run "
+                        "that never settled (settling_time nan).")
         plt.close(fig)
     return images
 
