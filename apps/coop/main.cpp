@@ -198,8 +198,10 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   return code;
 }
 
-// Runs `python3 -m coop.plot DIR` (figures, animation, report.html) and returns its exit code.
-int plot_command(const std::string& dir, bool animation) {
+// Runs `python3 -m coop.<module> DIR <options...>` (coop.plot: figures, animation, report.html;
+// coop.view: the interactive view) and returns its exit code.
+int python_command(const std::string& module, const std::string& dir,
+                   const std::vector<std::string>& options) {
 #ifdef COOP_PYTHON_EXECUTABLE
   if (!std::filesystem::is_directory(dir)) {
     throw BadInput(fmt::format("{}: no such results folder", dir));
@@ -217,8 +219,8 @@ int plot_command(const std::string& dir, bool animation) {
   ::setenv("PYTHONPATH", path.c_str(), 1);
   ::setenv("MPLBACKEND", "Agg", 0);
   std::fflush(stdout);
-  std::vector<std::string> args = {COOP_PYTHON_EXECUTABLE, "-m", "coop.plot", dir};
-  if (!animation) args.emplace_back("--no-animation");
+  std::vector<std::string> args = {COOP_PYTHON_EXECUTABLE, "-m", "coop." + module, dir};
+  args.insert(args.end(), options.begin(), options.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -228,14 +230,21 @@ int plot_command(const std::string& dir, bool animation) {
   }
   int status = 0;
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) {
-    throw std::runtime_error("the plotting process did not finish");
+    throw std::runtime_error(fmt::format("the coop.{} process did not finish", module));
   }
   return WEXITSTATUS(status);
 #else
   (void)dir;
-  (void)animation;
-  throw std::runtime_error("this coop was built without Python (COOP_BUILD_PYTHON=OFF): no plots");
+  (void)options;
+  throw std::runtime_error(fmt::format(
+      "this coop was built without Python (COOP_BUILD_PYTHON=OFF): no coop {}", module));
 #endif
+}
+
+int plot_command(const std::string& dir, bool animation) {
+  return python_command("plot", dir,
+                        animation ? std::vector<std::string>{}
+                                  : std::vector<std::string>{"--no-animation"});
 }
 
 // --- coop inspect ----------------------------------------------------------------------------
@@ -354,6 +363,14 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("dir", results_dir, "results folder written by coop run")->required();
   plot_cmd->add_flag("--no-animation", no_animation, "skip the GIF/MP4");
 
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "interactive 3D view of existing results: one HTML page that opens offline");
+  std::string view_out;
+  std::string view_runs;
+  view_cmd->add_option("dir", results_dir, "results folder written by coop run")->required();
+  view_cmd->add_option("--out", view_out, "output page (default: DIR/view.html)");
+  view_cmd->add_option("--runs", view_runs, "comma-separated run names (default: all)");
+
   CLI::App* validate = app.add_subcommand("validate", "check a scenario file without running it");
   validate->add_option("scenario", file, "scenario file (YAML)")->required();
   validate->add_option("--set", overrides, "override a value: key.path=value (repeatable)");
@@ -393,6 +410,13 @@ int main(int argc, char** argv) {
     }
     if (*plot_cmd) {
       const int code = plot_command(results_dir, !no_animation);
+      return code == 0 ? kExitOk : (code == 2 ? kExitBadInput : kExitOther);
+    }
+    if (*view_cmd) {
+      std::vector<std::string> options;
+      if (!view_out.empty()) options.insert(options.end(), {"--out", view_out});
+      if (!view_runs.empty()) options.insert(options.end(), {"--runs", view_runs});
+      const int code = python_command("view", results_dir, options);
       return code == 0 ? kExitOk : (code == 2 ? kExitBadInput : kExitOther);
     }
     if (out_dir.empty()) out_dir = "results/" + std::filesystem::path(file).stem().string();

@@ -18,7 +18,8 @@ target_link_libraries(_coop PRIVATE coop fmt::fmt coop_warnings)
 target_compile_definitions(_coop PRIVATE COOP_VERSION="${PROJECT_VERSION}")
 set_target_properties(_coop PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${COOP_PYTHON_DIR}/coop)
 
-file(GLOB coop_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coop/*.py)
+file(GLOB coop_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coop/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/coop/*.js)
 set(coop_python_outputs)
 foreach(src IN LISTS coop_python_sources)
   get_filename_component(name ${src} NAME)

@@ -270,7 +270,7 @@ nlohmann::json read_json(const fs::path& p) {
 TEST(Cli, UnknownSubcommandListsTheKnownOnes) {
   const Result r = run("simulate " + kPaper);
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("unknown command 'simulate'; commands: run, plot, validate"),
+  EXPECT_NE(r.out.find("unknown command 'simulate'; commands: run, plot, view, validate"),
             std::string::npos)
       << r.out;
 }

@@ -20,3 +20,13 @@ Quick start::
 from ._coop import *  # noqa: F401,F403
 from ._coop import __version__  # noqa: F401
 from .results import Results, run, write_results  # noqa: F401
+
+
+def write_view(results_dir, out=None, runs=None):
+    """Write the interactive 3D view of a results folder: one HTML page that opens offline.
+
+    ``out`` defaults to ``results_dir/view.html``; ``runs`` selects run names (default all).
+    Returns the page's Path. Same as ``coop view DIR [--out FILE]``; see :mod:`coop.view`.
+    """
+    from .view import write_view as _write_view
+    return _write_view(results_dir, out, runs)

@@ -15,6 +15,8 @@ matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
 from matplotlib.animation import FFMpegWriter  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.transforms import Bbox  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.colors import LinearSegmentedColormap, Normalize  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
@@ -43,6 +45,10 @@ def frame_indices(t, times):
     right = t[idx]
     return np.where(times - left <= right - times, idx - 1, idx)
 
+
+_OVERLAP_PAD = 4.0
+"""Pixels around the moving artists' region within which a later artist is redrawn per frame
+(anti-aliasing reaches about one pixel beyond an artist's extent)."""
 
 PANELS_PER_ROW = 5
 """Arm panels per row; more runs wrap to further rows."""
@@ -139,6 +145,10 @@ class ArmsAnimation:
         self.update(0)
         figures.fit_to_canvas(self.fig)
         self.fig.set_layout_engine("none")
+        self._per_frame = self._per_frame_artists()
+        for artist, _ in self._per_frame:
+            artist.set_animated(True)
+        self._background = None
 
     def _limits(self, pad=0.05):
         pts = np.vstack([p for frames in self.frames for frame in frames for p in frame]
@@ -172,10 +182,61 @@ class ArmsAnimation:
             self.force_lines[j].set_data(data.t[: i + 1], data["h_r_fx"][: i + 1])
         self.cursor.set_xdata([t, t])
 
+    def _moving(self):
+        """The artists :meth:`update` changes."""
+        moving = [line for lines in self.arm_artists for line in lines]
+        moving += self.obj_artists + self.text_artists + self.force_lines
+        return moving + [self.cursor, self.title]
+
+    def _per_frame_artists(self):
+        """``(artist, parent)`` pairs redrawn on every frame, in drawing order.
+
+        In each axes (and in the figure), the artists :meth:`update` changes and every artist
+        drawn after the first of them in the parent's order (zorder, then insertion), so that
+        a frame composed over the static background is the full drawing, pixel for pixel.
+        """
+        moving = set(map(id, self._moving()))
+        renderer = self.fig.canvas.get_renderer()
+        out = []
+        for parent in self.fig.axes + [self.fig]:
+            children = [a for a in parent.get_children()
+                        if a is not parent.patch and not isinstance(a, Axes)]
+            order = sorted(children, key=lambda a: a.get_zorder())
+            first = next((i for i, a in enumerate(order) if id(a) in moving), None)
+            if first is None:
+                continue
+            # Where the moving artists can draw: their axes (lines are clipped to it) and the
+            # extent of those not clipped (texts); an artist drawn later that stays clear of
+            # it (a title above the axes, a legend beside it) can stay in the background.
+            boxes = [parent.bbox] if isinstance(parent, Axes) else []
+            boxes += [a.get_window_extent(renderer) for a in order[first:]
+                      if id(a) in moving and not (a.get_clip_on() and a.get_clip_box()
+                                                  is not None)]
+            region = Bbox.union(boxes).padded(_OVERLAP_PAD)
+            for a in order[first:]:
+                if not a.get_visible():
+                    continue
+                if id(a) in moving or a.get_window_extent(renderer).overlaps(region):
+                    out.append((a, parent))
+        return out
+
+    def _draw_frame(self):
+        """Draw the current state: the static background (drawn once per canvas size), then
+        the per-frame artists over it (:meth:`_per_frame_artists`)."""
+        canvas = self.fig.canvas
+        size = tuple(self.fig.bbox.size)
+        if self._background is None or self._background[0] != size:
+            canvas.draw()
+            self._background = (size, canvas.copy_from_bbox(self.fig.bbox))
+        canvas.restore_region(self._background[1])
+        renderer = canvas.get_renderer()
+        for artist, _ in self._per_frame:
+            artist.draw(renderer)
+
     def render(self, k):
         """Draw frame ``k``; return it as an RGB :class:`PIL.Image.Image`."""
         self.update(k)
-        self.fig.canvas.draw()
+        self._draw_frame()
         return self.image()
 
     def image(self):
@@ -183,6 +244,15 @@ class ArmsAnimation:
         return Image.frombuffer("RGBA", self.fig.canvas.get_width_height(),
                                 self.fig.canvas.buffer_rgba(), "raw", "RGBA", 0, 1
                                 ).convert("RGB")
+
+
+class _CanvasWriter(FFMpegWriter):
+    """``FFMpegWriter`` fed with the canvas as last drawn, instead of drawing the figure again
+    (``grab_frame`` is a full ``savefig``). Same ffmpeg arguments and frame size."""
+
+    def write_canvas(self):
+        """Send the figure's canvas (RGBA, as drawn) to ffmpeg as the next frame."""
+        self._proc.stdin.write(bytes(self.fig.canvas.buffer_rgba()))
 
 
 def _palette(anim, colours):
@@ -213,8 +283,8 @@ def write_animation(results_dir, runs, arms, fps=FPS, mp4=None, colours=96, kine
         kinematics: ``f(arm, q) -> ndarray (nq+1, 2)``; default ``coop.joint_positions``.
         stem: file name without extension.
 
-    Each frame is rendered once: with ffmpeg, the GIF frame is read back from the canvas that
-    ``FFMpegWriter.grab_frame`` has just drawn.
+    Each frame is drawn once, over a background drawn once (:meth:`ArmsAnimation.render`); the
+    same RGBA pixels go to ffmpeg and, quantized to the global palette, to the GIF.
 
     Returns:
         dict with "gif" (Path), "mp4" (Path or None), "frames" (int), "duration_ms" (int).
@@ -230,18 +300,15 @@ def write_animation(results_dir, runs, arms, fps=FPS, mp4=None, colours=96, kine
     writer = None
     mp4_tmp = out_dir / f".{stem}.tmp.mp4"
     if mp4:
-        writer = FFMpegWriter(fps=fps, codec="h264", bitrate=-1,
-                              extra_args=["-pix_fmt", "yuv420p", "-crf", "26"])
+        writer = _CanvasWriter(fps=fps, codec="h264", bitrate=-1,
+                               extra_args=["-pix_fmt", "yuv420p", "-crf", "26"])
         writer.setup(anim.fig, str(mp4_tmp), dpi=anim.fig.dpi)
     frames = []
     try:
         for k in range(len(anim)):
-            if writer is None:
-                image = anim.render(k)
-            else:
-                anim.update(k)
-                writer.grab_frame()
-                image = anim.image()
+            image = anim.render(k)
+            if writer is not None:
+                writer.write_canvas()
             frames.append(image.quantize(palette=palette, dither=Image.Dither.NONE))
     finally:
         if writer is not None:

@@ -18,6 +18,7 @@ from collections import namedtuple
 from pathlib import Path
 
 import matplotlib
+import matplotlib.image
 
 matplotlib.use("Agg")
 
@@ -471,18 +472,39 @@ def fit_to_canvas(fig, pad=0.04, rounds=4):
     the figure by the overflow and lays it out again.
 
     Returns:
-        the figure.
+        the figure; without fixed-aspect axes, drawn on its Agg canvas at its final size
+        (:func:`save_figure` then writes the PNG from that drawing).
     """
+    # Axes of a fixed aspect ratio are placed when drawn: those figures are drawn each round;
+    # the others only laid out (the same layout and extents, without rendering), then drawn.
+    fixed_aspect = any(ax.get_aspect() != "auto" for ax in fig.axes)
     for _ in range(rounds):
-        fig.canvas.draw()
-        box = fig.get_tightbbox(fig.canvas.get_renderer())
+        renderer = fig.canvas.get_renderer()
+        engine = fig.get_layout_engine()
+        if fixed_aspect:
+            fig.canvas.draw()
+        elif engine is not None:
+            engine.execute(fig)
+        box = fig.get_tightbbox(renderer)
         width, height = fig.get_size_inches()
         over_x = max(0.0, -box.x0 + pad) + max(0.0, box.x1 - width + pad)
         over_y = max(0.0, -box.y0 + pad) + max(0.0, box.y1 - height + pad)
         if over_x <= 1e-3 and over_y <= 1e-3:
             break
         fig.set_size_inches(width + over_x, height + over_y)
+    if not fixed_aspect:
+        fig.canvas.draw()
     return fig
+
+
+def _drawn_canvas(fig):
+    """True when the Agg canvas holds ``fig`` as it is now (drawn at its size and dpi, nothing
+    changed since): :func:`save_figure` then writes the PNG from it instead of drawing again."""
+    renderer = getattr(fig.canvas, "renderer", None)
+    if renderer is None or fig.stale or not isinstance(fig.canvas, FigureCanvasAgg):
+        return False
+    width, height = fig.bbox.size
+    return (renderer.width, renderer.height) == (int(width), int(height)) and fig.dpi == DPI
 
 
 def save_figure(fig, results_dir, stem):
@@ -499,7 +521,12 @@ def save_figure(fig, results_dir, stem):
     for ext in ("png", "svg"):
         path = out_dir / f"{stem}.{ext}"
         tmp = out_dir / f".{stem}.{ext}.tmp"
-        fig.savefig(tmp, format=ext, dpi=DPI, metadata=_metadata(ext))
+        if ext == "png" and _drawn_canvas(fig):
+            # What savefig(dpi=DPI) writes, without drawing the figure a second time.
+            matplotlib.image.imsave(tmp, fig.canvas.buffer_rgba(), format="png",
+                                    origin="upper", dpi=DPI, metadata=_metadata(ext))
+        else:
+            fig.savefig(tmp, format=ext, dpi=DPI, metadata=_metadata(ext))
         os.replace(tmp, path)
         paths.append(path)
     return paths

@@ -3,9 +3,10 @@
 Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b]``
 
 Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` when ffmpeg is
-installed) and ``DIR/report.html``. Runs that stopped early are drawn from their
+installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. Runs that stopped early are drawn from their
 ``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR or one of its files is
-missing or malformed, 1 on any other failure.
+missing or malformed, 1 on any other failure (among them three.js missing: the report is then
+written without the interactive view).
 """
 
 import argparse
@@ -100,6 +101,44 @@ def _check_arms(arms, data, scenario_path):
                 f"{run.path}: arms {run.arm_names} do not match {scenario_path} ({names})")
 
 
+def load_folder(results_dir, runs_option=None):
+    """Read a results folder: its summary, scenario, arms and runs.
+
+    Args:
+        results_dir: results folder (Path).
+        runs_option: comma-separated run names (``--runs``), or None for every run with a CSV.
+
+    Returns:
+        ``(summary, scenario, arms, runs)``: parsed summary.json, the :class:`coop.Scenario`
+        (None without the extension module), ``list(scenario.arms)`` (or None) and dict run name
+        -> :class:`coop.figures.RunData`.
+
+    Raises:
+        figures.ResultsError: a missing or malformed file (named in the message).
+        _Usage: an empty ``--runs`` list.
+    """
+    summary = figures.load_summary(results_dir)
+    api = _coop_api()
+    arms = None
+    scenario = None
+    if api is not None:
+        load_scenario, scenario_error = api
+        scenario_path = _scenario_path(results_dir, summary)
+        try:
+            scenario = load_scenario(str(scenario_path), [])
+        except scenario_error as e:
+            raise figures.ResultsError(f"{scenario_path}: {e}") from None
+        arms = list(scenario.arms)
+    order = list(scenario.run_names) if scenario is not None else None
+    controllers = ({r.name: r.controller.type.name for r in scenario.runs}
+                   if scenario is not None else None)
+    selected = _select_runs(summary, runs_option, results_dir, order)
+    runs = figures.load_runs(results_dir, selected, summary, controllers)
+    if arms is not None:
+        _check_arms(arms, runs, scenario_path)
+    return summary, scenario, arms, runs
+
+
 def main(argv=None):
     """Run the command line; return the exit code (0 ok, 2 bad input, 1 other failure)."""
     try:
@@ -111,31 +150,13 @@ def main(argv=None):
     results_dir = Path(args.dir)
     start = time.perf_counter()
     try:
-        summary = figures.load_summary(results_dir)
-        api = _coop_api()
-        arms = None
-        scenario = None
-        if api is not None:
-            load_scenario, scenario_error = api
-            scenario_path = _scenario_path(results_dir, summary)
-            try:
-                scenario = load_scenario(str(scenario_path), [])
-            except scenario_error as e:
-                raise figures.ResultsError(f"{scenario_path}: {e}") from None
-            arms = list(scenario.arms)
-        order = list(scenario.run_names) if scenario is not None else None
-        controllers = ({r.name: r.controller.type.name for r in scenario.runs}
-                       if scenario is not None else None)
-        selected = _select_runs(summary, args.runs, results_dir, order)
-        runs = figures.load_runs(results_dir, selected, summary, controllers)
-        if arms is not None:
-            _check_arms(arms, runs, scenario_path)
+        summary, scenario, arms, runs = load_folder(results_dir, args.runs)
     except (figures.ResultsError, _Usage) as e:
         print(f"coop.plot: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
     try:
-        from . import animation, report
+        from . import animation, report, view
 
         status = EXIT_OK
         if arms is None:
@@ -156,7 +177,18 @@ def main(argv=None):
             say(f"animation: {gif} ({result['frames']} frames, {result['duration_ms']} ms "
                 f"each, {size:.2f} MB)" + (f" and {mp4}" if mp4 else "")
                 + f" ({time.perf_counter() - t0:.1f} s)")
-        path = report.write_report(results_dir, summary, images, gif, runs, mp4)
+        viewer = None
+        if arms is not None:
+            t0 = time.perf_counter()
+            try:
+                viewer = view.viewer_section(runs, arms, scenario)
+                say(f"view: {len(viewer) / 1e6:.2f} MB of HTML "
+                    f"({time.perf_counter() - t0:.1f} s)")
+            except view.ViewError as e:
+                print(f"coop.plot: no interactive view in the report: {e}", file=sys.stderr)
+                viewer = report.ViewMissing(str(e))
+                status = EXIT_FAILURE
+        path = report.write_report(results_dir, summary, images, gif, runs, mp4, viewer)
         say(f"report: {path} (total {time.perf_counter() - start:.1f} s)")
         return status
     except Exception as e:  # noqa: BLE001

@@ -67,6 +67,10 @@ CAPTIONS = {
 }
 
 
+class ViewMissing(str):
+    """Why the report has no interactive view (shown in its place)."""
+
+
 def data_uri(path):
     """The file at ``path`` as a ``data:<mime>;base64,...`` string."""
     path = Path(path)
@@ -160,7 +164,8 @@ def _scenario_text(results_dir, summary):
     return path.read_text(encoding="utf-8", errors="replace"), name
 
 
-def build_report(results_dir, summary, images, animation=None, runs=None, mp4=None):
+def build_report(results_dir, summary, images, animation=None, runs=None, mp4=None,
+                 viewer=None):
     """The report's HTML text.
 
     Args:
@@ -170,6 +175,8 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         animation: GIF path, or None.
         runs: dict run name -> :class:`coop.figures.RunData` (for scheme titles), or None.
         mp4: MP4 path, or None (mentioned, not embedded).
+        viewer: the interactive view as an HTML fragment (:func:`coop.view.viewer_section`),
+            or None; a str is shown as the reason why there is no view.
     """
     results_dir = Path(results_dir)
     runs = runs or {}
@@ -200,6 +207,12 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
     parts.append("<p class=\"meta\">h<sub>r</sub>: internal wrench, tension positive; tracking: "
                  "norm of p\u0304<sub>a</sub> \u2212 p<sub>a</sub>; steps, rhs evaluations and "
                  "wall time are measured by the simulator.</p>")
+    if viewer is not None:
+        parts.append("<h2>Interactive view</h2>")
+        if isinstance(viewer, ViewMissing):
+            parts.append(f"<p class=\"failed\">No interactive view: {html.escape(viewer)}</p>")
+        else:
+            parts.append(viewer)
     if animation is not None:
         parts.append("<h2>Animation</h2>")
         caption = ("The arms carrying the object, real time (25 frames per second of simulated "
@@ -233,14 +246,15 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
     return "\n".join(parts)
 
 
-def write_report(results_dir, summary, images, animation=None, runs=None, mp4=None):
+def write_report(results_dir, summary, images, animation=None, runs=None, mp4=None,
+                 viewer=None):
     """Write ``results_dir/report.html`` atomically; arguments as :func:`build_report`.
 
     Returns:
         the report's Path.
     """
     results_dir = Path(results_dir)
-    text = build_report(results_dir, summary, images, animation, runs, mp4)
+    text = build_report(results_dir, summary, images, animation, runs, mp4, viewer)
     path = results_dir / "report.html"
     tmp = results_dir / ".report.html.tmp"
     with open(tmp, "w", encoding="utf-8") as f:
@@ -249,4 +263,4 @@ def write_report(results_dir, summary, images, animation=None, runs=None, mp4=No
     return path
 
 
-__all__ = ["data_uri", "summary_table", "build_report", "write_report"]
+__all__ = ["ViewMissing", "data_uri", "summary_table", "build_report", "write_report"]

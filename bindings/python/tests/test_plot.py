@@ -218,6 +218,22 @@ def test_gif_runs_in_real_time_over_the_horizon(plotted):
         assert abs(sum(durations) / 1000.0 - (expected / animation.FPS)) < 1e-9
 
 
+def test_animation_frames_are_the_full_drawing(runs, scenario):
+    """Frames drawn over a cached background (blitting) equal a full redraw, pixel for pixel."""
+    anim = animation.ArmsAnimation(runs, scenario.arms)
+    for k in (0, len(anim) // 3, len(anim) - 1):
+        fast = np.asarray(anim.render(k))
+        for artist, _ in anim._per_frame:
+            artist.set_animated(False)
+        anim.fig.canvas.draw()
+        full = np.asarray(anim.image())
+        for artist, _ in anim._per_frame:
+            artist.set_animated(True)
+        assert fast.shape == full.shape
+        np.testing.assert_array_equal(fast, full, err_msg=f"frame {k}")
+    assert len({id(a) for a, _ in anim._per_frame}) >= 2 * len(runs)
+
+
 def test_frame_times_cover_the_horizon():
     t = animation.frame_times(4.0)
     assert len(t) == 101 and t[-1] == pytest.approx(4.0) and t[1] == pytest.approx(0.04)
@@ -251,8 +267,13 @@ def _tags(text):
 def test_report_is_self_contained(plotted):
     out, _, _ = plotted
     text = (out / "report.html").read_text(encoding="utf-8")
-    assert "http://" not in text and "https://" not in text
     tags = _tags(text)
+    # Nothing refers to a file or a server: every src or href is a data URI or a fragment.
+    # (three.js, inlined, holds XML namespace URIs and links in comments, never fetched;
+    # test_view.py opens the report with the network off.)
+    refs = [a[k] for t, a in tags for k in ("src", "href") if a.get(k) is not None]
+    assert [r for r in refs if not r.startswith(("data:", "#"))] == []
+    assert "url(http" not in text and "@import" not in text
     assert not [t for t, a in tags if t in ("link", "iframe", "object", "embed")]
     srcs = [a["src"] for t, a in tags if "src" in a]
     images = [a for t, a in tags if t == "img"]
