@@ -11,8 +11,10 @@ h_r at the end of each run, and which runs end with an internal-force bias, i.e.
 |f_r(T)| > max(1 % of |f_r(0)|, 1 N) with f_r = (h_r_fx, h_r_fy) (:func:`internal_bias`).
 """
 
+import concurrent.futures
 import json
 import math
+import multiprocessing
 import os
 from collections import namedtuple
 from pathlib import Path
@@ -866,7 +868,7 @@ def _mix(c0, c1, w):
     return tuple(float(v) for v in (1 - w) * a + w * b)
 
 
-def make_figures(results_dir, runs, arms=None, kinematics=None):
+def make_figures(results_dir, runs, arms=None, kinematics=None, jobs=1):
     """Write every static figure of ``runs`` into ``results_dir/figures``.
 
     Args:
@@ -874,21 +876,42 @@ def make_figures(results_dir, runs, arms=None, kinematics=None):
         runs: dict run name -> :class:`RunData` (:func:`load_runs`, :func:`runs_from_results`).
         arms: ``Scenario.arms``; the motion sketch is skipped when None.
         kinematics: passed to :func:`motion_figure`.
+        jobs: processes drawing the figures (forked; 1: all in this process). Each figure is
+            drawn by one process, as it would be alone: the files are the same.
 
     Returns:
         dict figure stem -> PNG path, in report order.
     """
-    written = {}
+    global _FIGURE_JOBS
     t_f = motion_end_time(_reference_run(runs))
+    tasks = []
     if arms is not None:
-        written["motion"] = _save(motion_figure(runs, arms, t_f=t_f, kinematics=kinematics),
-                                  results_dir, "motion")
-    written["comparison"] = _save(comparison_figure(runs, t_f), results_dir, "comparison")
-    written["tracking"] = _save(tracking_figure(runs, t_f), results_dir, "tracking")
+        tasks.append(("motion", lambda: motion_figure(runs, arms, t_f=t_f,
+                                                      kinematics=kinematics)))
+    tasks.append(("comparison", lambda: comparison_figure(runs, t_f)))
+    tasks.append(("tracking", lambda: tracking_figure(runs, t_f)))
     for name, data in runs.items():
-        written[f"internal_{name}"] = _save(internal_figure(data, t_f), results_dir,
-                                            f"internal_{name}")
-    return written
+        tasks.append((f"internal_{name}", (lambda d: lambda: internal_figure(d, t_f))(data)))
+    _FIGURE_JOBS = (results_dir, tasks)
+    if jobs > 1 and len(tasks) > 1 and "fork" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("fork")
+        with concurrent.futures.ProcessPoolExecutor(min(jobs, len(tasks)), context) as pool:
+            # The most expensive first, so that the processes finish together.
+            order = sorted(range(len(tasks)), key=lambda i: tasks[i][0] != "tracking")
+            paths = dict(zip(order, pool.map(_draw_task, order)))
+        return {tasks[i][0]: paths[i] for i in range(len(tasks))}
+    return {stem: _draw_task(i) for i, (stem, _) in enumerate(tasks)}
+
+
+_FIGURE_JOBS = None
+"""(results_dir, [(stem, build)]) of the current :func:`make_figures` (read by forked
+workers)."""
+
+
+def _draw_task(index):
+    results_dir, tasks = _FIGURE_JOBS
+    stem, build = tasks[index]
+    return _save(build(), results_dir, stem)
 
 
 def _save(fig, results_dir, stem):

@@ -10,6 +10,9 @@ written without the interactive view).
 """
 
 import argparse
+import concurrent.futures
+import multiprocessing
+import os
 import sys
 import time
 from pathlib import Path
@@ -101,6 +104,46 @@ def _check_arms(arms, data, scenario_path):
                 f"{run.path}: arms {run.arm_names} do not match {scenario_path} ({names})")
 
 
+_ANIMATION_JOB = None
+"""(results_dir, runs, arms) of the animation a forked worker draws (see _start_animation)."""
+
+
+def _cpus():
+    """CPUs this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return os.cpu_count() or 1
+
+
+def _animate():
+    from . import animation
+    return animation.write_animation(*_ANIMATION_JOB)
+
+
+def _start_animation(results_dir, runs, arms):
+    """Start drawing the animation; return a function that waits for it and returns the
+    result of :func:`coop.animation.write_animation`.
+
+    With two or more CPUs, a forked process draws the animation while this one draws the
+    figures (the two share nothing but the input data, and write different files); with one
+    CPU, or without ``fork``, it is drawn here when the result is asked for.
+    """
+    global _ANIMATION_JOB
+    _ANIMATION_JOB = (results_dir, runs, arms)
+    if _cpus() < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return _animate
+    pool = concurrent.futures.ProcessPoolExecutor(
+        max_workers=1, mp_context=multiprocessing.get_context("fork"))
+    future = pool.submit(_animate)
+
+    def wait():
+        try:
+            return future.result()
+        finally:
+            pool.shutdown()
+    return wait
+
+
 def load_folder(results_dir, runs_option=None):
     """Read a results folder: its summary, scenario, arms and runs.
 
@@ -165,18 +208,20 @@ def main(argv=None):
                   file=sys.stderr)
             status = EXIT_FAILURE
         t0 = time.perf_counter()
-        images = figures.make_figures(results_dir, runs, arms)
+        animating = None
+        if arms is not None and not args.no_animation:
+            animating = _start_animation(results_dir, runs, arms)
+        images = figures.make_figures(results_dir, runs, arms, jobs=_cpus())
         say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
             f"({time.perf_counter() - t0:.1f} s)")
         gif = mp4 = None
-        if arms is not None and not args.no_animation:
-            t0 = time.perf_counter()
-            result = animation.write_animation(results_dir, runs, arms)
+        if animating is not None:
+            result = animating()
             gif, mp4 = result["gif"], result["mp4"]
             size = gif.stat().st_size / 1e6
             say(f"animation: {gif} ({result['frames']} frames, {result['duration_ms']} ms "
                 f"each, {size:.2f} MB)" + (f" and {mp4}" if mp4 else "")
-                + f" ({time.perf_counter() - t0:.1f} s)")
+                + f" (ready {time.perf_counter() - t0:.1f} s after the figures began)")
         viewer = None
         if arms is not None:
             t0 = time.perf_counter()

@@ -218,6 +218,15 @@ def test_gif_runs_in_real_time_over_the_horizon(plotted):
         assert abs(sum(durations) / 1000.0 - (expected / animation.FPS)) < 1e-9
 
 
+def test_figures_drawn_in_parallel_are_the_same_files(runs, scenario, tmp_path):
+    serial = figures.make_figures(tmp_path / "serial", runs, scenario.arms, jobs=1)
+    parallel = figures.make_figures(tmp_path / "parallel", runs, scenario.arms, jobs=2)
+    assert list(parallel) == list(serial) == STEMS
+    for stem in STEMS:
+        assert parallel[stem].read_bytes() == serial[stem].read_bytes(), stem
+        assert parallel[stem].parent == tmp_path / "parallel" / "figures"
+
+
 def test_animation_frames_are_the_full_drawing(runs, scenario):
     """Frames drawn over a cached background (blitting) equal a full redraw, pixel for pixel."""
     anim = animation.ArmsAnimation(runs, scenario.arms)
