@@ -115,6 +115,16 @@ def _cpus():
     return os.cpu_count() or 1
 
 
+def _idle_cpus():
+    """CPUs not kept busy by other work (1-minute load average), at least 1: on a loaded
+    machine, more processes only add the cost of forking them."""
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = 0.0
+    return max(1, _cpus() - int(load + 0.5))
+
+
 def _animate():
     from . import animation
     return animation.write_animation(*_ANIMATION_JOB)
@@ -211,7 +221,7 @@ def main(argv=None):
         animating = None
         if arms is not None and not args.no_animation:
             animating = _start_animation(results_dir, runs, arms)
-        images = figures.make_figures(results_dir, runs, arms, jobs=_cpus())
+        images = figures.make_figures(results_dir, runs, arms, jobs=_idle_cpus())
         say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
             f"({time.perf_counter() - t0:.1f} s)")
         gif = mp4 = None
