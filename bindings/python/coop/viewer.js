@@ -49,8 +49,18 @@
   var spanX = box.hi[0] - box.lo[0], spanY = box.hi[1] - box.lo[1];
   var GAP = 0.25 * spanX;
 
-  var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true,
-                                          preserveDrawingBuffer: true});
+  var renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true,
+                                        preserveDrawingBuffer: true});
+  } catch (e) {
+    // No WebGL (disabled, or no GPU and no software fallback): say so where the view would be.
+    root.querySelector("[data-role=values]").textContent =
+        "No interactive view: this browser gives no WebGL context (" + e.message + ").";
+    root.dataset.error = "webgl";
+    console.error("coop view: no WebGL context: " + e.message);
+    return;
+  }
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0xffffff, 1);
   var scene = new THREE.Scene();
