@@ -3,12 +3,16 @@
 Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b]``
 
 Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` when ffmpeg is
-installed) and ``DIR/report.html``. Runs that stopped early are drawn from their
+installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. Runs that stopped early are drawn from their
 ``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR or one of its files is
-missing or malformed, 1 on any other failure.
+missing or malformed, 1 on any other failure (among them three.js missing: the report is then
+written without the interactive view).
 """
 
 import argparse
+import concurrent.futures
+import multiprocessing
+import os
 import sys
 import time
 from pathlib import Path
@@ -100,6 +104,94 @@ def _check_arms(arms, data, scenario_path):
                 f"{run.path}: arms {run.arm_names} do not match {scenario_path} ({names})")
 
 
+_ANIMATION_JOB = None
+"""(results_dir, runs, arms) of the animation a forked worker draws (see _start_animation)."""
+
+
+def _cpus():
+    """CPUs this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return os.cpu_count() or 1
+
+
+def _idle_cpus():
+    """CPUs not kept busy by other work (1-minute load average), at least 1: on a loaded
+    machine, more processes only add the cost of forking them."""
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = 0.0
+    return max(1, _cpus() - int(load + 0.5))
+
+
+def _animate():
+    from . import animation
+    return animation.write_animation(*_ANIMATION_JOB)
+
+
+def _start_animation(results_dir, runs, arms):
+    """Start drawing the animation; return a function that waits for it and returns the
+    result of :func:`coop.animation.write_animation`.
+
+    With two or more CPUs, a forked process draws the animation while this one draws the
+    figures (the two share nothing but the input data, and write different files); with one
+    CPU, or without ``fork``, it is drawn here when the result is asked for.
+    """
+    global _ANIMATION_JOB
+    _ANIMATION_JOB = (results_dir, runs, arms)
+    if _cpus() < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return _animate
+    pool = concurrent.futures.ProcessPoolExecutor(
+        max_workers=1, mp_context=multiprocessing.get_context("fork"))
+    future = pool.submit(_animate)
+
+    def wait():
+        try:
+            return future.result()
+        finally:
+            pool.shutdown()
+    return wait
+
+
+def load_folder(results_dir, runs_option=None):
+    """Read a results folder: its summary, scenario, arms and runs.
+
+    Args:
+        results_dir: results folder (Path).
+        runs_option: comma-separated run names (``--runs``), or None for every run with a CSV.
+
+    Returns:
+        ``(summary, scenario, arms, runs)``: parsed summary.json, the :class:`coop.Scenario`
+        (None without the extension module), ``list(scenario.arms)`` (or None) and dict run name
+        -> :class:`coop.figures.RunData`.
+
+    Raises:
+        figures.ResultsError: a missing or malformed file (named in the message).
+        _Usage: an empty ``--runs`` list.
+    """
+    summary = figures.load_summary(results_dir)
+    api = _coop_api()
+    arms = None
+    scenario = None
+    if api is not None:
+        load_scenario, scenario_error = api
+        scenario_path = _scenario_path(results_dir, summary)
+        try:
+            scenario = load_scenario(str(scenario_path), [])
+        except scenario_error as e:
+            raise figures.ResultsError(f"{scenario_path}: {e}") from None
+        arms = list(scenario.arms)
+    order = list(scenario.run_names) if scenario is not None else None
+    controllers = ({r.name: r.controller.type.name for r in scenario.runs}
+                   if scenario is not None else None)
+    selected = _select_runs(summary, runs_option, results_dir, order)
+    runs = figures.load_runs(results_dir, selected, summary, controllers)
+    if arms is not None:
+        _check_arms(arms, runs, scenario_path)
+    return summary, scenario, arms, runs
+
+
 def main(argv=None):
     """Run the command line; return the exit code (0 ok, 2 bad input, 1 other failure)."""
     try:
@@ -114,31 +206,13 @@ def main(argv=None):
         from . import sweep_figures
         return sweep_figures.main(results_dir, say)
     try:
-        summary = figures.load_summary(results_dir)
-        api = _coop_api()
-        arms = None
-        scenario = None
-        if api is not None:
-            load_scenario, scenario_error = api
-            scenario_path = _scenario_path(results_dir, summary)
-            try:
-                scenario = load_scenario(str(scenario_path), [])
-            except scenario_error as e:
-                raise figures.ResultsError(f"{scenario_path}: {e}") from None
-            arms = list(scenario.arms)
-        order = list(scenario.run_names) if scenario is not None else None
-        controllers = ({r.name: r.controller.type.name for r in scenario.runs}
-                       if scenario is not None else None)
-        selected = _select_runs(summary, args.runs, results_dir, order)
-        runs = figures.load_runs(results_dir, selected, summary, controllers)
-        if arms is not None:
-            _check_arms(arms, runs, scenario_path)
+        summary, scenario, arms, runs = load_folder(results_dir, args.runs)
     except (figures.ResultsError, _Usage) as e:
         print(f"coop.plot: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
     try:
-        from . import animation, report
+        from . import animation, report, view
 
         status = EXIT_OK
         if arms is None:
@@ -147,19 +221,32 @@ def main(argv=None):
                   file=sys.stderr)
             status = EXIT_FAILURE
         t0 = time.perf_counter()
-        images = figures.make_figures(results_dir, runs, arms)
+        animating = None
+        if arms is not None and not args.no_animation:
+            animating = _start_animation(results_dir, runs, arms)
+        images = figures.make_figures(results_dir, runs, arms, jobs=_idle_cpus())
         say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
             f"({time.perf_counter() - t0:.1f} s)")
         gif = mp4 = None
-        if arms is not None and not args.no_animation:
-            t0 = time.perf_counter()
-            result = animation.write_animation(results_dir, runs, arms)
+        if animating is not None:
+            result = animating()
             gif, mp4 = result["gif"], result["mp4"]
             size = gif.stat().st_size / 1e6
             say(f"animation: {gif} ({result['frames']} frames, {result['duration_ms']} ms "
                 f"each, {size:.2f} MB)" + (f" and {mp4}" if mp4 else "")
-                + f" ({time.perf_counter() - t0:.1f} s)")
-        path = report.write_report(results_dir, summary, images, gif, runs, mp4)
+                + f" (ready {time.perf_counter() - t0:.1f} s after the figures began)")
+        viewer = None
+        if arms is not None:
+            t0 = time.perf_counter()
+            try:
+                viewer = view.viewer_section(runs, arms, scenario)
+                say(f"view: {len(viewer) / 1e6:.2f} MB of HTML "
+                    f"({time.perf_counter() - t0:.1f} s)")
+            except view.ViewError as e:
+                print(f"coop.plot: no interactive view in the report: {e}", file=sys.stderr)
+                viewer = report.ViewMissing(str(e))
+                status = EXIT_FAILURE
+        path = report.write_report(results_dir, summary, images, gif, runs, mp4, viewer)
         say(f"report: {path} (total {time.perf_counter() - start:.1f} s)")
         return status
     except Exception as e:  # noqa: BLE001
