@@ -402,7 +402,11 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
                     {"gravity", "arms", "object", "task", "simulation", "runs", "initial"});
 
   if (auto f = top.get("gravity")) {
-    sc.plant.gravity = r.vector(*f, 2, Sign::kAny, "2 values (g_x, g_y) [m/s^2]");
+    // 2 numbers (the plane) or 3 (space): the arms move in the x-y plane, so g_z acts across
+    // the plane of motion, is borne by the joints' bearings and does no work (docs/scenario.md).
+    constexpr std::string_view what = "2 values (g_x, g_y) or 3 values (g_x, g_y, g_z) [m/s^2]";
+    const std::size_t n = f->node.IsSequence() && f->node.size() == 3 ? 3 : 2;
+    sc.plant.gravity = r.vector(*f, n, Sign::kAny, what).head<2>();
   }
   const std::filesystem::path folder =
       source.empty() || source.front() == '<' ? std::filesystem::path()

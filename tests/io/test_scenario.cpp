@@ -422,9 +422,11 @@ TEST(ScenarioReject, WrongVectorSize) {
                  "expected 6 values (one per joint), got 3");
   }
   {
-    const std::string text = replace(kBase, "gravity: [0.0, -9.81]", "gravity: [0.0, -9.81, 0.0]");
-    expect_error(error_of(text), locate(text, "[0.0, -9.81, 0.0]"), "gravity",
-                 "expected 2 values (g_x, g_y) [m/s^2], got 3");
+    // 2 numbers (the plane) or 3 (space, tests/io/test_scenario_urdf.cpp); not 4.
+    const std::string text =
+        replace(kBase, "gravity: [0.0, -9.81]", "gravity: [0.0, -9.81, 0.0, 1.0]");
+    expect_error(error_of(text), locate(text, "[0.0, -9.81, 0.0, 1.0]"), "gravity",
+                 "expected 2 values (g_x, g_y) or 3 values (g_x, g_y, g_z) [m/s^2], got 4");
   }
   {
     const std::string text = replace(kBase, "goal: [0.2, 0.4]", "goal: [0.2]");
