@@ -1,4 +1,5 @@
-// Per-call cost of the arm kinematics and dynamics on the paper's 3R arm: coop vs Orocos KDL vs
+// Per-call cost of the arm kinematics and dynamics on the paper's 3R arm: coop (the chain
+// algorithms the plant and the controllers run) vs Orocos KDL vs
 // MuJoCo computing the same quantity (the models are the ones cross-checked to ~1e-14 in
 // tests/external/). Names are BM_<Quantity>/<library> so that bench/ratios.py can pair them.
 
@@ -8,8 +9,9 @@
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
-#include "planar_arm/dynamics.hpp"
-#include "planar_arm/kinematics.hpp"
+#include "coop/arm/chain_algorithms.hpp"
+#include "coop/cooperative/system_model.hpp"
+#include "coop/sim/plant.hpp"
 #include "fixture.hpp"
 
 namespace coop::bench {
@@ -17,102 +19,112 @@ namespace {
 
 const KDL::Vector kKdlGravity(0.0, -9.81, 0.0);
 
-// --- coop ---------------------------------------------------------------------------------------
+// --- coop: the chain algorithms the plant and the controllers run (ChainModel<Planar>) --------
+
+const ChainModel<Planar>& paper_chain() {
+  static const ChainModel<Planar> chain = to_chain(paper_arm());
+  return chain;
+}
 
 void coop_fk(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   std::size_t i = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(forward_kinematics(arm, data, s.q[i++ & kMask]).data());
+    forward_kinematics(arm, data, s.q[i++ & kMask]);
+    benchmark::DoNotOptimize(data.X_W_tip.p.data());
     benchmark::ClobberMemory();
   }
 }
 
 void coop_jacobian(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   std::size_t i = 0;
   for (auto _ : st) {
     forward_kinematics(arm, data, s.q[i++ & kMask]);
-    benchmark::DoNotOptimize(compute_jacobian(arm, data).data());
+    benchmark::DoNotOptimize(compute_tip_jacobian(arm, data).data());
     benchmark::ClobberMemory();
   }
 }
 
+// The stick tip pose and Jacobian of one arm, as compute_stick_kinematics() computes them.
 void coop_stick(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  SystemModel one;
+  one.arms = {paper_chain()};
+  one.sticks = {kStick};
+  one.finalize();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
-  PlanarJacobian J_s(3, arm.nq());
+  SystemData data(one);
   std::size_t i = 0;
   for (auto _ : st) {
-    forward_kinematics(arm, data, s.q[i++ & kMask]);
-    compute_jacobian(arm, data);
-    Vector3 x_s = hand_point_pose(data, kStick);
-    hand_point_jacobian(data, kStick, J_s);
-    benchmark::DoNotOptimize(x_s);
-    benchmark::DoNotOptimize(J_s.data());
+    compute_stick_kinematics(one, data, s.q[i++ & kMask]);
+    benchmark::DoNotOptimize(data.x_s.data());
+    benchmark::DoNotOptimize(data.J_s[0].data());
     benchmark::ClobberMemory();
   }
 }
 
 void coop_mass(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   std::size_t i = 0;
   for (auto _ : st) {
     forward_kinematics(arm, data, s.q[i++ & kMask]);
-    benchmark::DoNotOptimize(compute_mass_matrix(arm, data).data());
+    benchmark::DoNotOptimize(crba(arm, data).data());
     benchmark::ClobberMemory();
   }
 }
 
 void coop_bias(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   std::size_t i = 0;
   for (auto _ : st) {
     const std::size_t j = i++ & kMask;
-    benchmark::DoNotOptimize(compute_bias(arm, data, s.q[j], s.dq[j], kGravity).data());
+    forward_kinematics(arm, data, s.q[j]);
+    benchmark::DoNotOptimize(compute_bias(arm, data, s.dq[j], kGravity).data());
     benchmark::ClobberMemory();
   }
 }
 
 void coop_id(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   std::size_t i = 0;
   for (auto _ : st) {
     const std::size_t j = i++ & kMask;
-    benchmark::DoNotOptimize(rnea(arm, data, s.q[j], s.dq[j], s.ddq[j], kGravity).data());
+    forward_kinematics(arm, data, s.q[j]);
+    benchmark::DoNotOptimize(rnea(arm, data, s.dq[j], s.ddq[j], kGravity).data());
     benchmark::ClobberMemory();
   }
 }
 
+// Forward dynamics with the joint friction D q̇, as the plant computes it (plant_derivative()).
 void coop_fd(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   std::size_t i = 0;
   for (auto _ : st) {
     const std::size_t j = i++ & kMask;
-    benchmark::DoNotOptimize(
-        forward_dynamics(arm, data, s.q[j], s.dq[j], s.tau[j], kGravity).data());
+    forward_kinematics(arm, data, s.q[j]);
+    const JointVector tau = s.tau[j] - joint_friction(arm, s.dq[j]);
+    benchmark::DoNotOptimize(forward_dynamics(arm, data, s.dq[j], tau, kGravity).data());
     benchmark::ClobberMemory();
   }
 }
 
 // One explicit step: forward dynamics then semi-implicit Euler (for comparison with mj_step).
 void coop_step(benchmark::State& st) {
-  const ArmModel& arm = paper_arm();
+  const ChainModel<Planar>& arm = paper_chain();
   const ArmStates& s = paper_states();
-  ArmData data(arm);
+  ChainData<Planar> data(arm);
   Eigen::VectorXd q(3), dq(3);
   constexpr double h = 1e-3;
   std::size_t i = 0;
@@ -120,7 +132,9 @@ void coop_step(benchmark::State& st) {
     const std::size_t j = i++ & kMask;
     q = s.q[j];
     dq = s.dq[j];
-    const JointVector& ddq = forward_dynamics(arm, data, q, dq, s.tau[j], kGravity);
+    forward_kinematics(arm, data, q);
+    const JointVector tau = s.tau[j] - joint_friction(arm, dq);
+    const JointVector& ddq = forward_dynamics(arm, data, dq, tau, kGravity);
     dq += h * ddq;
     q += h * dq;
     benchmark::DoNotOptimize(q.data());

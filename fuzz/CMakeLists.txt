@@ -17,6 +17,8 @@ endif()
 get_target_property(coop_sources coop SOURCES)
 list(TRANSFORM coop_sources PREPEND "${PROJECT_SOURCE_DIR}/"
      REGEX "^[^/]")  # relative to the top-level directory
+# The MPI sweep engine is not on any fuzzed path (and clang would need MPI's include paths).
+list(FILTER coop_sources EXCLUDE REGEX "sweep_mpi\\.cpp$")
 
 set(COOP_FUZZ_SANITIZERS address,undefined)
 
