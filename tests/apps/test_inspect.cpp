@@ -11,22 +11,13 @@
 #include <fstream>
 #include <string>
 
+#include "support/cli.hpp"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using Result = coop::test::CliResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(COOP_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe != nullptr ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return coop::test::run_cli(args); }
 
 const std::string kRobots = std::string(COOP_SOURCE_DIR) + "/robots/";
 const std::string kCorpus = std::string(COOP_SOURCE_DIR) + "/tests/fuzz/urdf/";

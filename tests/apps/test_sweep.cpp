@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "sweep/sweep_fixture.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
@@ -33,19 +34,10 @@ using coop::test::fresh_dir;
 using coop::test::read_text;
 using coop::test::write_sweep;
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using Result = coop::test::CliResult;
 
 Result run(const std::string& args, const std::string& prefix = "") {
-  const std::string cmd = prefix + std::string(COOP_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe != nullptr ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return coop::test::run_cli(args, prefix);
 }
 
 // Starts `coop args…` with output to `log`; returns its pid.
