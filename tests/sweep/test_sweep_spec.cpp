@@ -176,9 +176,13 @@ TEST(SweepSpec, ScenarioPathIsRelativeToTheSweepFile) {
   EXPECT_EQ(s.point_count(), 13u);
   EXPECT_NE(s.hash(), 0u);
   EXPECT_NO_THROW(load_sweep(std::string(COOP_SOURCE_DIR) + "/scenarios/sweeps/gains.yaml"));
-  EXPECT_EQ(load_sweep(std::string(COOP_SOURCE_DIR) + "/scenarios/sweeps/link_masses.yaml")
+  EXPECT_EQ(load_sweep(std::string(COOP_SOURCE_DIR) + "/scenarios/sweeps/masses_mc.yaml")
                 .point_count(),
-            64u);
+            200u);
+  // 5 control periods x 3 gain scales.
+  EXPECT_EQ(load_sweep(std::string(COOP_SOURCE_DIR) + "/scenarios/sweeps/sampling.yaml")
+                .point_count(),
+            15u);
 }
 
 }  // namespace
