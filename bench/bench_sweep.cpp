@@ -1,0 +1,82 @@
+// `coop sweep` (issue 11): the overhead of the sweep machinery per point against the point's own
+// simulation, and the thread pool's speed-up. Names pair in bench/ratios.py style:
+//   BM_SweepPoint/simulate        one simulate() of the paper's joint-space run (Radau, 4 s)
+//   BM_SweepPoint/evaluate_point  the same run as a sweep point: scenario parse with the point's
+//                                 override, reference check, simulate(), metrics
+//   BM_SweepJobs/jobs:1, jobs:2   run_sweep() of 16 object lengths x joint_space into a fresh
+//                                 folder (records, fsync, sweep.csv), 1 and 2 threads
+// MPI (mpirun -np 2) cannot run inside this binary: docs/sweep.md gives the command that times it.
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+
+#include "coop/io/scenario.hpp"
+#include "coop/sim/simulator.hpp"
+#include "coop/sweep/sweep_runner.hpp"
+#include "coop/sweep/sweep_spec.hpp"
+#include "fixture.hpp"
+
+namespace coop::bench {
+namespace {
+
+const std::string kScenarioDir = std::string(COOP_ROBOTS_DIR) + "/../scenarios";
+
+SweepSpec joint_space_sweep(int points) {
+  std::string text = "scenario: " + kScenarioDir + "/paper.yaml\nruns: [joint_space]\n";
+  text += "grid:\n  object.length:\n    from: 0.199\n    to: 0.203\n    num: " +
+          std::to_string(points) + "\n";
+  return parse_sweep(text, "bench_sweep.yaml");
+}
+
+void sweep_point_simulate(benchmark::State& st) {
+  const Scenario sc = load_scenario(kScenarioDir + "/paper.yaml", {"object.length=0.201"});
+  const SimulationSetup setup = sc.simulation_setup();
+  const ControllerParams& params = sc.runs[1].controller;  // joint_space
+  for (auto _ : st) {
+    const Recording rec = simulate(setup, params);
+    benchmark::DoNotOptimize(rec.values.data());
+  }
+}
+
+void sweep_point_evaluate(benchmark::State& st) {
+  const SweepSpec spec = joint_space_sweep(5);  // point 2: object.length = 0.201
+  for (auto _ : st) {
+    const std::vector<PointResult> r = evaluate_point(spec, 2);
+    benchmark::DoNotOptimize(r.data());
+  }
+}
+
+void sweep_jobs(benchmark::State& st) {
+  const SweepSpec spec = joint_space_sweep(16);
+  SweepOptions options;
+  options.jobs = static_cast<int>(st.range(0));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("coop_bench_sweep_" + std::to_string(options.jobs));
+  for (auto _ : st) {
+    st.PauseTiming();
+    std::filesystem::remove_all(dir);
+    st.ResumeTiming();
+    const SweepOutcome out = run_sweep(spec, dir, options);
+    benchmark::DoNotOptimize(out.ran);
+  }
+  std::filesystem::remove_all(dir);
+  st.counters["points"] = 16;
+}
+
+}  // namespace
+
+BENCHMARK(sweep_point_simulate)->Name("BM_SweepPoint/simulate")->Unit(benchmark::kMillisecond);
+BENCHMARK(sweep_point_evaluate)
+    ->Name("BM_SweepPoint/evaluate_point")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(sweep_jobs)
+    ->Name("BM_SweepJobs")
+    ->ArgName("jobs")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+}  // namespace coop::bench
