@@ -45,6 +45,7 @@ add_library(coop
   src/arm/planar_chain.cpp
   src/object/elastic_object.cpp
   src/cooperative/grasp.cpp
+  src/cooperative/object_variables.cpp
   src/cooperative/system_model.cpp
   src/cooperative/task_space.cpp
   src/planning/trajectory.cpp

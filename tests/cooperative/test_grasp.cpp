@@ -133,55 +133,56 @@ TEST(Grasp, TwoArmExplicitForm) {
 //   (internal wrenches do not change the absolute wrench).
 // (Power duality h_sᵀ v_s = h_oᵀ v_o holds for any U once v_o := Uᵀ v_s, so it tests nothing.)
 // Returns the first violation; the Perturbed* test below shows that wrong matrices are caught.
+// b = 3 (planar) or 6 (spatial): the dimension of one twist or wrench.
 ::testing::AssertionResult decomposition_matches_formulas(const Eigen::MatrixXd& U, int n,
-                                                          unsigned seed) {
-  const int m = 3 * n;
+                                                          unsigned seed, int b = 3) {
+  const int m = b * n;
   if (U.rows() != m || U.cols() != m) {
     return ::testing::AssertionFailure() << "U is " << U.rows() << "x" << U.cols();
   }
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(3, m);
-  for (int i = 0; i < n; ++i) W.block(0, 3 * i, 3, 3).setIdentity();
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(b, m);
+  for (int i = 0; i < n; ++i) W.block(0, b * i, b, b).setIdentity();
   const Eigen::MatrixXd WU = W * U;
   // Entries are 0, ±1, ±1/N: sums of ≤ 8 such terms are exact to a few ulps.
   const double exact = kExactTol;
-  if ((WU.leftCols(3) - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > exact) {
-    return ::testing::AssertionFailure() << "W W† != I:\n" << WU.leftCols(3);
+  if ((WU.leftCols(b) - Eigen::MatrixXd::Identity(b, b)).cwiseAbs().maxCoeff() > exact) {
+    return ::testing::AssertionFailure() << "W W† != I:\n" << WU.leftCols(b);
   }
-  if (n > 1 && WU.rightCols(m - 3).cwiseAbs().maxCoeff() > exact) {
-    return ::testing::AssertionFailure() << "W V != 0:\n" << WU.rightCols(m - 3);
+  if (n > 1 && WU.rightCols(m - b).cwiseAbs().maxCoeff() > exact) {
+    return ::testing::AssertionFailure() << "W V != 0:\n" << WU.rightCols(m - b);
   }
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::VectorXd h_o = random_vec(rng, m);
     const Eigen::VectorXd h_s = U * h_o;
-    const Vector3 h_a = h_o.head<3>();
-    Vector3 sum_h_r = Vector3::Zero();
-    for (int k = 0; k + 1 < n; ++k) sum_h_r += h_o.segment<3>(3 * (k + 1));
+    const Eigen::VectorXd h_a = h_o.head(b);
+    Eigen::VectorXd sum_h_r = Eigen::VectorXd::Zero(b);
+    for (int k = 0; k + 1 < n; ++k) sum_h_r += h_o.segment(b * (k + 1), b);
     // |h| ≤ 10, ≤ 8 terms: round-off ≲ 1e-14 · 10 · 8; 1e-12 leaves a margin and is still 1e10
     // times below the 1e-2 … 10 changes a wrong entry makes.
     const double tol = 1e-12;
-    if ((h_s.head<3>() - (h_a / n - sum_h_r)).cwiseAbs().maxCoeff() > tol) {
+    if ((h_s.head(b) - (h_a / n - sum_h_r)).cwiseAbs().maxCoeff() > tol) {
       return ::testing::AssertionFailure()
-             << "h_1s != h_a/N - sum h_r: " << h_s.head<3>().transpose() << " vs "
+             << "h_1s != h_a/N - sum h_r: " << h_s.head(b).transpose() << " vs "
              << (h_a / n - sum_h_r).transpose();
     }
     for (int k = 0; k + 1 < n; ++k) {
-      const Vector3 expected = h_a / n + h_o.segment<3>(3 * (k + 1));
-      if ((h_s.segment<3>(3 * (k + 1)) - expected).cwiseAbs().maxCoeff() > tol) {
+      const Eigen::VectorXd expected = h_a / n + h_o.segment(b * (k + 1), b);
+      if ((h_s.segment(b * (k + 1), b) - expected).cwiseAbs().maxCoeff() > tol) {
         return ::testing::AssertionFailure() << "h_" << k + 2 << "s != h_a/N + h_r," << k + 1;
       }
     }
     const Eigen::VectorXd v_s = random_vec(rng, m);
     const Eigen::VectorXd v_o = U.transpose() * v_s;
-    Vector3 mean = Vector3::Zero();
-    for (int i = 0; i < n; ++i) mean += v_s.segment<3>(3 * i);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(b);
+    for (int i = 0; i < n; ++i) mean += v_s.segment(b * i, b);
     mean /= n;
-    if ((v_o.head<3>() - mean).cwiseAbs().maxCoeff() > tol) {
+    if ((v_o.head(b) - mean).cwiseAbs().maxCoeff() > tol) {
       return ::testing::AssertionFailure() << "v_a != mean of v_is";
     }
     for (int k = 0; k + 1 < n; ++k) {
-      const Vector3 expected = v_s.segment<3>(3 * (k + 1)) - v_s.head<3>();
-      if ((v_o.segment<3>(3 * (k + 1)) - expected).cwiseAbs().maxCoeff() > tol) {
+      const Eigen::VectorXd expected = v_s.segment(b * (k + 1), b) - v_s.head(b);
+      if ((v_o.segment(b * (k + 1), b) - expected).cwiseAbs().maxCoeff() > tol) {
         return ::testing::AssertionFailure() << "v_r," << k + 1 << " != v_" << k + 2
                                              << "s - v_1s";
       }
@@ -193,6 +194,25 @@ TEST(Grasp, TwoArmExplicitForm) {
 TEST(Grasp, DecompositionMatchesIndependentFormulasForOneToEightArms) {
   for (int n = 1; n <= kMaxArms; ++n) {
     EXPECT_TRUE(decomposition_matches_formulas(decomposition_matrix(n), n, 22u + n)) << "N=" << n;
+    // SE(3): the same blocks, 6 × 6 (every stick tip at the object centre: no moment arms).
+    EXPECT_TRUE(decomposition_matches_formulas(decomposition_matrix<Spatial>(n), n, 52u + n, 6))
+        << "spatial, N=" << n;
+  }
+}
+
+TEST(Grasp, SpatialDecompositionIsThePlanarOneOnTheEmbeddedComponents) {
+  // Planar (f_x, f_y, m_z) are the spatial components (0, 1, 5): U_planar is U_spatial restricted
+  // to them, so a planar system and its spatial embedding split wrenches identically.
+  const int sel[3] = {0, 1, 5};
+  for (int n = 1; n <= kMaxArms; ++n) {
+    const Eigen::MatrixXd Us = decomposition_matrix<Spatial>(n);
+    const Eigen::MatrixXd Up = decomposition_matrix(n);
+    for (int r = 0; r < 3 * n; ++r) {
+      for (int c = 0; c < 3 * n; ++c) {
+        EXPECT_EQ(Up(r, c), Us(6 * (r / 3) + sel[r % 3], 6 * (c / 3) + sel[c % 3]))
+            << "N=" << n << " (" << r << ", " << c << ")";
+      }
+    }
   }
 }
 
