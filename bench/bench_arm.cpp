@@ -54,14 +54,14 @@ void coop_jacobian(benchmark::State& st) {
 void coop_stick(benchmark::State& st) {
   SystemModel one;
   one.arms = {paper_chain()};
-  one.sticks = {kStick};
+  one.sticks = {planar_pose(kStick.x(), kStick.y(), 0.0)};
   one.finalize();
   const ArmStates& s = paper_states();
   SystemData data(one);
   std::size_t i = 0;
   for (auto _ : st) {
     compute_stick_kinematics(one, data, s.q[i++ & kMask]);
-    benchmark::DoNotOptimize(data.x_s.data());
+    benchmark::DoNotOptimize(data.X_s[0].p.data());
     benchmark::DoNotOptimize(data.J_s[0].data());
     benchmark::ClobberMemory();
   }

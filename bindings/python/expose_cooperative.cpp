@@ -5,6 +5,7 @@
 
 #include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/grasp.hpp"
+#include "coop/cooperative/object_variables.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "expose.hpp"
 
@@ -37,22 +38,32 @@ void expose_cooperative(py::module_& m) {
                           "system as it is) and the controllers' model (as they believe it) are "
                           "two SystemModels (docs/design.md).")
       .def(py::init([](std::vector<ChainModel<Planar>> arms, const ElasticObjectModel& object,
-                       const Vector2& gravity, std::vector<Vector2> sticks) {
+                       const Vector2& gravity, const std::vector<Vector3>& sticks) {
              SystemModel s;
              s.arms = std::move(arms);
              s.object = object;
              s.gravity = gravity;
-             s.sticks = std::move(sticks);
+             for (const Vector3& x : sticks) s.sticks.push_back(planar_pose(x.x(), x.y(), x.z()));
              s.finalize();
              return s;
            }),
            py::arg("arms"), py::arg("object"), py::arg("gravity") = Vector2(0.0, -9.81),
-           py::arg("sticks") = std::vector<Vector2>(),
-           "arms: PlanarArm or ArmModel; sticks: one (2,) offset per arm in the hand frame [m], "
-           "default (L/2, 0) with L the object's length (docs/model.md §4)")
+           py::arg("sticks") = std::vector<Vector3>(),
+           "arms: PlanarArm or ArmModel; sticks: one (x, y, θ) per arm, the object frame in the "
+           "hand frame [m, rad]; default (L/2, 0, 0) for hand 1 and (L/2, 0, π) for the others, "
+           "L the object's length (docs/model.md §4)")
       .def_readonly("arms", &SystemModel::arms)
       .def_readonly("object", &SystemModel::object)
-      .def_readonly("sticks", &SystemModel::sticks)
+      .def_property_readonly(
+          "sticks",
+          [](const SystemModel& c) {
+            std::vector<Vector3> out;
+            for (const Pose<Planar>& x : c.sticks) {
+              out.emplace_back(x.p.x(), x.p.y(), Planar::rotation_log(x.R)[0]);
+            }
+            return out;
+          },
+          "one (x, y, θ) per arm: the object frame in the hand frame")
       .def_readonly("gravity", &SystemModel::gravity)
       .def_property_readonly("U", [](const SystemModel& c) { return dyn(c.U); })
       .def_property_readonly("n_arms", &SystemModel::n_arms)
@@ -66,22 +77,36 @@ void expose_cooperative(py::module_& m) {
         check_size(model, q);
         SystemData d(model);
         compute_stick_kinematics(model, d, q);
+        Eigen::VectorXd x_s(3 * model.n_arms());
         std::vector<Eigen::MatrixXd> J;
-        for (const PlanarJacobian& J_i : d.J_s) J.emplace_back(J_i);
-        return py::make_tuple(Eigen::VectorXd(d.x_s), J);
+        for (int i = 0; i < model.n_arms(); ++i) {
+          const auto iu = static_cast<std::size_t>(i);
+          x_s.segment<3>(3 * i) << d.X_s[iu].p, Planar::rotation_log(d.X_s[iu].R);
+          J.emplace_back(d.J_s[iu]);
+        }
+        return py::make_tuple(x_s, J);
       },
       py::arg("model"), py::arg("q"),
-      "(x_s, [J_1s, …]): stacked stick-tip poses, shape (3N,), and each stick Jacobian, "
-      "shape (3, nq_i) (docs/model.md §4).");
+      "(x_s, [J_1s, …]): stacked stick-tip poses (p_x, p_y, θ), θ in (−π, π], shape (3N,), and "
+      "each stick Jacobian, shape (3, nq_i) (docs/model.md §4).");
   m.def(
       "object_variables",
       [](const SystemModel& model, const Eigen::VectorXd& q) {
         check_size(model, q);
         SystemData d(model);
         compute_stick_kinematics(model, d, q);
-        return Eigen::VectorXd(compute_object_variables(model, d));
+        Eigen::VectorXd x_o(3 * model.n_arms());
+        const Pose<Planar> X_a = absolute_pose<Planar>(d.X_s);
+        x_o.head<3>() << X_a.p, Planar::rotation_log(X_a.R);
+        for (int k = 1; k < model.n_arms(); ++k) {
+          const Pose<Planar> X_r = relative_pose<Planar>(d.X_s[0], d.X_s[static_cast<std::size_t>(k)]);
+          x_o.segment<3>(3 * k) << X_r.p, Planar::rotation_log(X_r.R);
+        }
+        return x_o;
       },
-      py::arg("model"), py::arg("q"), "x_o = (x_a, x_r), shape (3N,), Eqs. (6)–(7).");
+      py::arg("model"), py::arg("q"),
+      "x_o = (x_a, x_r,1, …), shape (3N,): the absolute and relative stick-tip poses (p, θ), "
+      "Eqs. (6)–(7) (docs/model.md §4.1).");
   m.def("task_variables", &task_variables, py::arg("x_1"), py::arg("x_2"),
         "(p_a,x, p_a,y, φ_a, p_r, φ_r1, φ_r2), shape (6,), from the tip poses, Eqs. (10)–(14).");
   m.def(

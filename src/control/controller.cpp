@@ -5,6 +5,7 @@
 #include <string>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/cooperative/object_variables.hpp"
 
 namespace coop {
 
@@ -125,7 +126,7 @@ class ObjectSpaceController final : public ControllerBase {
     }
     kp_ = p.kp;
     kd_ = p.kd;
-    x_s_ref_.setZero(m);
+    X_s_ref_.assign(2, Pose<Planar>::identity());
     v_s_ref_.setZero(m);
     e_o_.setZero(m);
   }
@@ -136,7 +137,7 @@ class ObjectSpaceController final : public ControllerBase {
     const SystemModel& model = setup_.model;
     SystemData& d = *data_;
     // x̄_o, ẋ̄_o: the reference tip poses of the task (Eqs. (10)–(14) inverted), carried to the
-    // stick tips; on the paper's task x̄_a = (p̄_a, π/2), x̄_r = (0, 0, π) (docs/model.md §6).
+    // stick tips (docs/model.md §6).
     TaskVector x_task;
     TaskVector dx_task;
     evaluate_task_reference(setup_.reference.task, t, x_task, dx_task);
@@ -144,16 +145,16 @@ class ObjectSpaceController final : public ControllerBase {
     Vector3 dx_tip[2];
     tip_poses_from_task(x_task, dx_task, x_tip[0], dx_tip[0], x_tip[1], dx_tip[1]);
     for (int i = 0; i < 2; ++i) {
-      const Vector2& s = model.sticks[static_cast<std::size_t>(i)];
-      // x̄_is = (p̄_i + R(φ̄_i) s_i, φ̄_i),  ẋ̄_is = (ṗ̄_i + R'(φ̄_i) s_i φ̄̇_i, φ̄̇_i)
-      x_s_ref_.segment<2>(3 * i) = x_tip[i].head<2>() + rotation(x_tip[i].z()) * s;
-      x_s_ref_[3 * i + 2] = x_tip[i].z();
-      v_s_ref_.segment<2>(3 * i) =
-          dx_tip[i].head<2>() + rotation_derivative(x_tip[i].z()) * s * dx_tip[i].z();
-      v_s_ref_[3 * i + 2] = dx_tip[i].z();
+      const auto iu = static_cast<std::size_t>(i);
+      // X̄_is = X̄_i stick_i, v̄_is = v̄_i + ω̄_i × (p̄_is − p̄_i)
+      Planar::Motion v_s_ref;
+      stick_tip_motion<Planar>(planar_pose(x_tip[i].x(), x_tip[i].y(), x_tip[i].z()), dx_tip[i],
+                               model.sticks[iu], X_s_ref_[iu], v_s_ref);
+      v_s_ref_.segment<3>(3 * i) = v_s_ref;
     }
-    // x̄_o − x_o = Uᵀ (x̄_s ⊖ x_s) (Eqs. (6), (7), angles wrapped); ẋ̄_o = Uᵀ ẋ̄_s
-    object_error(model, x_s_ref_, d.x_s, e_o_);
+    // x̄_o − x_o: absolute and relative pose errors (Eqs. (6), (7), docs/model.md §4.1);
+    // ẋ̄_o = Uᵀ ẋ̄_s
+    object_pose_error<Planar>(X_s_ref_, d.X_s, e_o_);
     const StackedTaskVector dx_o_ref = model.U.transpose() * v_s_ref_;
     // ẋ_o = Uᵀ J_s q̇ (Eq. (4))
     stick_velocities(model, d, dq, d.v_s);
@@ -167,7 +168,8 @@ class ObjectSpaceController final : public ControllerBase {
   }
 
  private:
-  StackedTaskVector x_s_ref_, v_s_ref_, e_o_;
+  std::vector<Pose<Planar>> X_s_ref_;
+  StackedTaskVector v_s_ref_, e_o_;
   StackedTaskVector kp_, kd_;
 };
 

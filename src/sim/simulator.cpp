@@ -362,9 +362,9 @@ class Recorder {
     rec_.values.push_back(x_ref[1]);
     // docs/model.md §8: contact wrenches moved to the actual object centre, the plant's sticks
     // (L/2, 0) in each hand; h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
-    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, x_1, plant.sticks[0]);
+    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, x_1, plant.sticks[0].p);
     const Vector3 h_2s =
-        shift_wrench(data_.wrenches.h_2, x_2, plant.sticks[plant.n_arms() > 1 ? 1 : 0]);
+        shift_wrench(data_.wrenches.h_2, x_2, plant.sticks[plant.n_arms() > 1 ? 1 : 0].p);
     const Vector3 h_r = 0.5 * (h_2s - h_1s);
     const Vector3 h_a = h_1s + h_2s;
     rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);

@@ -163,7 +163,7 @@ ControllerSetup other_setup(InversionMethod inversion = InversionMethod::kClosed
   ArmModel a2 = test::paper_arm(1);
   a2.base = Vector3(0.62, 0.03, 0.1);
   s.model.arms = {test::paper_arm(0), a2};
-  s.model.sticks = {Vector2(0.125, 0.0), Vector2(0.125, 0.0)};
+  s.model.sticks = {planar_pose(0.125, 0.0, 0.0), planar_pose(0.125, 0.0, kPi)};
   s.model.gravity = kOtherGravity;
   s.model.finalize();
   s.reference.task.absolute_position = {Vector2(0.32, 0.45), Vector2(0.25, 0.5), 1.5};
@@ -276,7 +276,7 @@ OtherReference other_reference(const ControllerSetup& s, double t) {
     r.dx_tip[i] << dp_a, 0.0;
     const double phi = r.x_tip[i].z();
     r.x_stick[i] << r.x_tip[i].head<2>() +
-                        rotation(phi) * s.model.sticks[static_cast<std::size_t>(i)],
+                        rotation(phi) * s.model.sticks[static_cast<std::size_t>(i)].p,
         phi;
     r.dx_stick[i] << dp_a, 0.0;  // φ̄_i is constant
     const ArmModel arm = to_arm_model(s.model.arms[static_cast<std::size_t>(i)]);
@@ -293,7 +293,7 @@ Matrix6 other_stick_jacobian(const ControllerSetup& s, const Vector6& q, Vector6
   Matrix6 J = Matrix6::Zero();
   for (int i = 0; i < 2; ++i) {
     const Chain3 ch = chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), q.segment<3>(3 * i));
-    const Vector2& st = s.model.sticks[static_cast<std::size_t>(i)];
+    const Vector2& st = s.model.sticks[static_cast<std::size_t>(i)].p;
     const double phi = ch.x.z();
     x_s.segment<2>(3 * i) = ch.x.head<2>() + rotation(phi) * st;
     x_s[3 * i + 2] = phi;

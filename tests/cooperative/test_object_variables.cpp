@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -240,8 +241,8 @@ TEST(ObjectVariables, PoseErrorIsUTransposeOfTheStickDisplacementToFirstOrder) {
 }
 
 // The planar two-arm case is the paper's: object_pose_error() on the stick-tip frames equals
-// SystemModel's object_error() (x̄_o − x_o = Uᵀ(x̄_s ⊖ x_s), Eqs. (6), (7)), whose stick tips carry
-// the hand angles, 2 facing 1 (φ_2s = φ_1s + π). As transforms, stick 2 turns by π so that the
+// x̄_o − x_o = Uᵀ(x̄_s ⊖ x_s) (Eqs. (6), (7), coop 0.1's formula), whose stick tips carry the hand
+// angles, 2 facing 1 (φ_2s = φ_1s + π). As transforms, stick 2 turns by π so that the
 // two frames coincide; the errors are differences, so the constant turn drops out. Measured
 // angles are given with arbitrary multiples of 2π, as unwrapped joint angles produce them.
 TEST(ObjectVariables, PlanarTwoArmErrorIsThePapersObjectError) {
@@ -256,8 +257,14 @@ TEST(ObjectVariables, PlanarTwoArmErrorIsThePapersObjectError) {
     StackedTaskVector x_s_measured = x_s;
     x_s_measured[2] += 2.0 * kPi * std::round(uniform(-3, 3));
     x_s_measured[5] += 2.0 * kPi * std::round(uniform(-3, 3));
-    StackedTaskVector e_paper;
-    object_error(model, x_s_ref, x_s_measured, e_paper);
+    // The paper's error, coop 0.1's formula: Uᵀ(x̄_s ⊖ x_s), each measured angle taken as its
+    // 2π-equivalent nearest the reference.
+    StackedTaskVector x_s_near = x_s_measured;
+    for (int i = 0; i < 2; ++i) {
+      x_s_near[3 * i + 2] += 2.0 * kPi * std::round((x_s_ref[3 * i + 2] - x_s_near[3 * i + 2]) /
+                                                    (2.0 * kPi));
+    }
+    const StackedTaskVector e_paper = model.U.transpose() * (x_s_ref - x_s_near);
 
     const Pose<Planar> turn = planar_pose(0.0, 0.0, kPi);  // stick 2's rotation
     const std::vector<Pose<Planar>> X = {

@@ -217,13 +217,15 @@ TEST(Scenario, ControllersModelUsesModelledSticks) {
   const Scenario sc = load_scenario(kPaperPath);
   const SystemModel& model = sc.model;
   ASSERT_EQ(model.n_arms(), 2);
-  // docs/model.md §4: s_i = (L_model/2, 0) = (0.1, 0) in both hand frames.
-  for (const Vector2& s : model.sticks) EXPECT_EQ(s, Vector2(0.1, 0.0));
+  // docs/model.md §4: s_i = (L_model/2, 0) = (0.1, 0) in both hand frames, stick 2 a half turn.
+  for (const Pose<Planar>& s : model.sticks) EXPECT_EQ(s.p, Vector2(0.1, 0.0));
+  EXPECT_EQ(model.sticks[0].R, Matrix2::Identity());
+  EXPECT_NEAR(Planar::rotation_log(model.sticks[1].R)[0], kPi, 1e-15);
   EXPECT_EQ(model.gravity, Vector2(0.0, -9.81));
   EXPECT_EQ(model.U.rows(), 6);
   EXPECT_EQ(to_arm_model(model.arms[1]).base, Vector3(0.6, 0.0, 0.0));
   const ControllerSetup setup = sc.controller_setup();
-  EXPECT_EQ(setup.model.sticks[0], Vector2(0.1, 0.0));
+  EXPECT_EQ(setup.model.sticks[0].p, Vector2(0.1, 0.0));
   EXPECT_EQ(setup.reference.elbows, sc.reference.elbows);
   EXPECT_EQ(setup.reference.task.relative_distance, 0.2);
 }

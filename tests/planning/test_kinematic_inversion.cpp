@@ -54,7 +54,7 @@ using test::four_link_arm;
 SystemModel four_link_pair() {
   SystemModel m;
   m.arms = {four_link_arm(Vector3(0.0, 0.0, 0.0)), four_link_arm(Vector3(0.6, 0.0, 0.0))};
-  m.sticks = {Vector2(0.1, 0.0), Vector2(0.1, 0.0)};
+  m.sticks = {planar_pose(0.1, 0.0, 0.0), planar_pose(0.1, 0.0, kPi)};
   m.finalize();
   return m;
 }

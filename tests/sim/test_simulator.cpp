@@ -81,7 +81,7 @@ SimulationSetup pendulum(IntegratorType integrator, double step, double tol) {
   s.plant.object.type = ObjectType::kNone;
   s.plant.finalize();
   s.controller.model.arms = {arm};
-  s.controller.model.sticks = {Vector2::Zero()};
+  s.controller.model.sticks = {Pose<Planar>::identity()};
   s.controller.model.finalize();
   s.options.integrator = integrator;
   s.options.step = step;

@@ -110,9 +110,11 @@ def test_cooperative_formulation_shapes(paper):
     model = paper.controller_setup().model
     q0, dq0 = coop.joint_reference(model, paper.reference, 0.0)
     x_s, J_s = coop.stick_kinematics(model, q0)
-    np.testing.assert_allclose(x_s, [0.3, 0.5, 0.0, 0.3, 0.5, np.pi], rtol=0, atol=1e-12)
+    # docs/model.md §4: the stick tips meet, stick 2 a half turn, so both frames are the object's
+    np.testing.assert_allclose(x_s, [0.3, 0.5, 0.0, 0.3, 0.5, 0.0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(model.sticks, [[0.1, 0, 0], [0.1, 0, np.pi]], atol=1e-15)
     assert [J.shape for J in J_s] == [(3, 3), (3, 3)]
-    np.testing.assert_allclose(coop.object_variables(model, q0), [0.3, 0.5, np.pi / 2, 0, 0, np.pi],
+    np.testing.assert_allclose(coop.object_variables(model, q0), [0.3, 0.5, 0, 0, 0, 0],
                                atol=1e-12)
     assert coop.task_jacobian(model, q0).shape == (6, 6)
 

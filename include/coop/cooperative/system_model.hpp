@@ -1,37 +1,51 @@
 #pragma once
 /// @file
 /// N arms holding one object through virtual sticks: the one description of a cooperative
-/// system (Section 2 of [Chiacchio et al. 1992]). The plant and the controllers use the same
-/// type: "what the plant is" and "what the controllers believe" are two parameter sets of it
-/// (docs/design.md), e.g. the paper's object is 0.201 m long in the first and 0.200 m in the
-/// second.
+/// system (Section 2 of [Chiacchio et al. 1992]), written once for the plane (S = Planar) and for
+/// space (S = Spatial). The plant and the controllers use the same type: "what the plant is" and
+/// "what the controllers believe" are two parameter sets of it (docs/design.md), e.g. the
+/// paper's object is 0.201 m long in the first and 0.200 m in the second.
 ///
 /// Stacked joint vectors are q = (q_1; …; q_N), arm i's joints starting at joint_offset(i);
-/// stacked task vectors are (x_1s; …; x_Ns). Planar tip and stick poses are x = (p_x, p_y, φ)
-/// with φ unwrapped: φ = θ_0 + Σ_k q_k over the revolute joints (docs/model.md §1), θ_0 the
-/// constant angle of the base, the joint placements and the tip.
+/// stacked twists and wrenches are (v_1s; …; v_Ns), S::kDim entries per arm, linear first.
+/// Stick i is a fixed transform X_is = X_i · stick_i from arm i's tip (grasp) frame to the
+/// object frame as modelled, so that in the nominal grasp every stick-tip frame is the object
+/// frame (docs/model.md §4, §4.1).
 
+#include <type_traits>
 #include <vector>
 
 #include "coop/arm/chain_model.hpp"
+#include "coop/cooperative/grasp.hpp"
 #include "coop/object/elastic_object.hpp"
+#include "coop/spatial/pose.hpp"
 
 namespace coop {
 
-struct SystemModel {
-  std::vector<ChainModel<Planar>> arms;
-  Vector2 gravity = Vector2(0.0, -9.81);  ///< [m/s²], world frame
-  /// The object (the elastic object needs two arms); none by default.
+/// Gravity by default: −9.81 m/s² along y in the plane (the paper's vertical), along z in space.
+template <class S>
+typename S::Vector default_gravity() {
+  typename S::Vector g = S::Vector::Zero();
+  g[S::kLinear - 1] = -9.81;
+  return g;
+}
+
+template <class S>
+struct SystemModelTpl {
+  std::vector<ChainModel<S>> arms;
+  typename S::Vector gravity = default_gravity<S>();  ///< [m/s²], world frame
+  /// The object (the elastic object: two planar arms); none by default.
   ElasticObjectModel object = {ObjectType::kNone};
-  /// s_i: stick from contact i to the object centre, in hand frame i [m] (docs/model.md §4).
-  /// Empty: finalize() applies the rule of docs/model.md §4, s_i = (L/2, 0) with L the object's
-  /// length.
-  std::vector<Vector2> sticks;
+  /// stick_i: the object frame in arm i's tip frame (docs/model.md §4). Empty: finalize()
+  /// applies the rule of docs/model.md §4 for a bar held at its ends, stick_i = (R_i, (L/2, 0…))
+  /// with L the object's length, R_1 = I and R_i a half turn about z for i ≥ 2 (the other hands
+  /// face hand 1).
+  std::vector<Pose<S>> sticks;
 
   // --- derived by finalize() ---
   std::vector<int> q_offsets;           ///< arm i's first joint in stacked joint vectors
-  std::vector<double> tip_angle_offsets;  ///< θ_0 of each arm [rad]
-  StackedTaskMatrix U;                  ///< U = (W† V), 3N × 3N (Eq. (3))
+  std::vector<double> tip_angle_offsets;  ///< planar: θ_0 of each arm [rad]; empty in space
+  StackedMotionMatrix<S> U;             ///< U = (W† V), kDim·N square (Eq. (3))
   int nq_total = 0;                     ///< Σ nq_i
 
   int n_arms() const { return static_cast<int>(arms.size()); }
@@ -45,67 +59,75 @@ struct SystemModel {
   void finalize();
 };
 
+/// The planar system of the paper's case study.
+using SystemModel = SystemModelTpl<Planar>;
+using SpatialSystemModel = SystemModelTpl<Spatial>;
+
 /// Workspace of the system's algorithms, sized from a finalize()d model. Every field names the
 /// function that writes it.
-struct SystemData {
-  explicit SystemData(const SystemModel& model);
+template <class S>
+struct SystemDataTpl {
+  using MotionColumns = typename ChainData<S>::MotionColumns;
+  explicit SystemDataTpl(const SystemModelTpl<S>& model);
 
-  std::vector<ChainData<Planar>> arms;
+  std::vector<ChainData<S>> arms;
   // --- compute_tip_kinematics() ---
-  std::vector<Vector3> x_tip;  ///< tip poses (p, φ), world frame
+  /// Planar: the tip poses (p, φ), φ unwrapped (θ_0 + Σ q, docs/model.md §1), world frame;
+  /// empty in space (the tip frames are arms[i].X_W_tip).
+  std::vector<Vector3> x_tip;
   // --- compute_contact_wrenches() ---
   ObjectWrenches wrenches;     ///< the hands' wrenches on the object and its energy
   // --- compute_stick_kinematics() ---
-  StackedTaskVector x_s;            ///< (x_1s; …; x_Ns), world frame
-  std::vector<PlanarJacobian> J_s;  ///< J_is, 3 × nq_i each
-  // --- compute_object_variables() ---
-  StackedTaskVector x_o;            ///< (x_a; x_r)
+  std::vector<Pose<S>> X_s;         ///< stick-tip frames X_is = X_i stick_i, world
+  std::vector<MotionColumns> J_s;   ///< J_is: kDim × nq_i, world-aligned, at the stick tip
   // scratch of the controllers
-  StackedTaskVector v_s, h_s, h_o;
+  StackedMotion<S> v_s, h_s, h_o;
 };
 
-/// Forward kinematics of every arm (data.arms[i]) and its tip pose x_i = (p_i, φ_i)
+using SystemData = SystemDataTpl<Planar>;
+using SpatialSystemData = SystemDataTpl<Spatial>;
+
+/// Forward kinematics of every arm (data.arms[i]) and, planar, the tip poses x_i = (p_i, φ_i)
 /// (data.x_tip). @param[in] q stacked joints, size model.nq()
 /// @note Real-time safe.
-void compute_tip_kinematics(const SystemModel& model, SystemData& data,
+template <class S>
+void compute_tip_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                             const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// The hands' wrenches on the object at the tip poses of the last compute_tip_kinematics()
 /// (data.wrenches; zero without an elastic object). @note Real-time safe.
-void compute_contact_wrenches(const SystemModel& model, SystemData& data);
+template <class S>
+void compute_contact_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& data);
 
-/// compute_tip_kinematics() and the tip Jacobians (data.arms[i].J), then the stick tips x_is = (p_i + R(φ_i) s_i, φ_i) and their
-/// Jacobians J_is = [J_pi + R'(φ_i) s_i J_φi ; J_φi] (docs/model.md §4).
+/// compute_tip_kinematics() and the tip Jacobians (data.arms[i].J), then the stick tips
+/// X_is = X_i stick_i and their Jacobians, the tip Jacobian referred to the stick tip:
+/// J_is = [J_pi + J_ωi × r_i ; J_ωi] column by column, r_i = p_is − p_i (docs/model.md §4).
 /// @note Real-time safe.
-void compute_stick_kinematics(const SystemModel& model, SystemData& data,
+template <class S>
+void compute_stick_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q);
 
-/// Absolute and relative object-space variables from the stick tips (Eqs. (6), (7), N arms):
-///   x_a = (1/N) Σ x_is,   x_r,k = x_{k+1,s} − x_{1,s}   (k = 1 … N−1)
-/// @pre compute_stick_kinematics() was called. @return data.x_o
-const StackedTaskVector& compute_object_variables(const SystemModel& model, SystemData& data);
-
-/// Object-space error x̄_o − x_o = Uᵀ (x̄_s ⊖ x_s) (Eqs. (6), (7) are linear in the stick tips):
-/// x̄_s ⊖ x_s is the stacked stick-tip pose difference, positions subtracted and each measured
-/// angle taken as its 2π-equivalent nearest the reference, so that hand angles differing by 2π
-/// give the same error (docs/model.md §10).
-/// @param[in] x_s_ref, x_s stacked stick-tip poses, size 3N
-/// @param[out] e_o size 3N
-/// @note Real-time safe.
-void object_error(const SystemModel& model, const StackedTaskVector& x_s_ref,
-                  const StackedTaskVector& x_s, StackedTaskVector& e_o);
+/// The stick-tip frame and twist of a tip frame X moving with twist V (world-aligned, at the
+/// tip): (X stick, V shifted to the stick tip, v + ω × (R s)). The reference stick tips of the
+/// controllers come from the reference tip poses this way.
+template <class S>
+void stick_tip_motion(const Pose<S>& X, const typename S::Motion& V, const Pose<S>& stick,
+                      Pose<S>& X_s, typename S::Motion& V_s);
 
 /// Joint error q̄ − q, the revolute joints' entries wrapped to (−π, π] (q and q + 2π are one
 /// pose), the prismatic joints' as they are. @note Real-time safe.
-void joint_error(const SystemModel& model, const Eigen::Ref<const Eigen::VectorXd>& q_ref,
+template <class S>
+void joint_error(const SystemModelTpl<S>& model, const Eigen::Ref<const Eigen::VectorXd>& q_ref,
                  const Eigen::Ref<const Eigen::VectorXd>& q, StackedJointVector& e);
 
 /// v_s = J_s q̇ stacked (J_s = diag(J_1s, …, J_Ns)). @pre compute_stick_kinematics().
-void stick_velocities(const SystemModel& model, const SystemData& data,
-                      const Eigen::Ref<const Eigen::VectorXd>& dq, StackedTaskVector& v_s);
+template <class S>
+void stick_velocities(const SystemModelTpl<S>& model, const SystemDataTpl<S>& data,
+                      const Eigen::Ref<const Eigen::VectorXd>& dq, StackedMotion<S>& v_s);
 
 /// τ += J_sᵀ h_s (Eq. (9) without gravity). @pre compute_stick_kinematics().
-void add_stick_wrench_torques(const SystemModel& model, const SystemData& data,
-                              const StackedTaskVector& h_s, Eigen::Ref<Eigen::VectorXd> tau);
+template <class S>
+void add_stick_wrench_torques(const SystemModelTpl<S>& model, const SystemDataTpl<S>& data,
+                              const StackedMotion<S>& h_s, Eigen::Ref<Eigen::VectorXd> tau);
 
 }  // namespace coop
