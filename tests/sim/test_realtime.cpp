@@ -50,6 +50,9 @@ inline void eigen_assert_failed(const char* expr, const char* file, int line) {
 #include <vector>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/urdf.hpp"
+#include "coop/cooperative/object_variables.hpp"
+#include "coop/planning/object_trajectory.hpp"
 #include "coop/sim/plant.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/paper_fixture.hpp"
@@ -339,6 +342,51 @@ TEST(RealTime, ChainAlgorithmsDoNotAllocate) {
   }
   chain.validate();
   expect_chain_algorithms_do_not_allocate(chain, Spatial::Vector(0.0, 0.0, -9.81));
+}
+
+// The cooperative layer in space, N = 3: stick kinematics, J_sᵀ h_s, the Karcher mean (SVD and
+// iteration) and the log-map object error; and the object-pose reference.
+TEST(RealTime, SpatialCooperativeKinematicsDoNotAllocate) {
+  const std::string robots = std::string(COOP_SOURCE_DIR) + "/robots/";
+  SpatialSystemModel m;
+  UrdfOptions panda;
+  panda.tip = "panda_link8";
+  for (int i = 0; i < 3; ++i) {
+    panda.placement = pose_from_xyz_rpy({0.8 * i, 0.3 * i, 0.0}, {0.0, 0.0, 2.0 * i});
+    m.arms.push_back(load_urdf(robots + "panda.urdf", panda));
+  }
+  m.sticks = {pose_from_xyz_rpy({0, 0, 0.1}, {0.1, 0.2, 0.3}),
+              pose_from_xyz_rpy({0, 0.02, 0.1}, {-0.1, 0.2, 2.3}),
+              pose_from_xyz_rpy({0.01, 0, 0.1}, {0.4, -0.2, 0.3})};
+  m.finalize();
+  SpatialSystemData d(m);
+  ObjectTrajectory<Spatial> trajectory;
+  trajectory.start = pose_from_xyz_rpy({0.4, 0.2, 0.5}, {0.0, 0.0, 0.0});
+  trajectory.waypoints = {{pose_from_xyz_rpy({0.4, 0.2, 0.8}, {0.5, 0.0, 0.2}), 3.0}};
+  trajectory.validate();
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(m.nq(), -1.0, 1.0);
+  const Eigen::VectorXd dq = Eigen::VectorXd::Constant(m.nq(), 0.3);
+  const StackedMotion<Spatial> h_s = StackedMotion<Spatial>::Constant(6 * 3, 2.0);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.nq());
+  StackedMotion<Spatial> e_o(6 * 3);
+  std::vector<Pose<Spatial>> X_ref(3);
+  double sink = 0.0;
+  AllocationGuard g;
+  for (int k = 0; k < 200; ++k) {
+    q[k % m.nq()] += 1e-3;
+    compute_stick_kinematics(m, d, q);
+    stick_velocities(m, d, dq, d.v_s);
+    add_stick_wrench_torques(m, d, h_s, tau);
+    const ObjectSample<Spatial> x = evaluate(trajectory, 0.015 * k);
+    for (Pose<Spatial>& X : X_ref) X = x.X;
+    object_pose_error<Spatial>(X_ref, d.X_s, e_o);
+    sink += e_o.sum() + d.v_s.sum() + tau.sum() + x.V.sum();
+  }
+  g.stop();
+  EXPECT_EQ(g.allocations(), 0);
+  EXPECT_EQ(g.frees(), 0);
+  EXPECT_EQ(g.eigen_violations(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(RealTime, SimulatorStepDoesNotAllocate) {

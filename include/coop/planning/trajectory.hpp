@@ -9,6 +9,13 @@
 
 namespace coop {
 
+/// The time law s(t) ∈ [0, 1] and its derivatives ṡ, s̈ for a motion of duration t_f > 0.
+struct QuinticLaw {
+  double s, ds, dds;
+};
+/// @note Real-time safe.
+QuinticLaw quintic_law(double t, double duration);
+
 struct QuinticSegment {
   Vector2 start = Vector2::Zero();  ///< p_0 [m]
   Vector2 goal = Vector2::Zero();   ///< p_f [m]
