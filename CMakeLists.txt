@@ -62,6 +62,12 @@ add_library(coop
   src/sweep/sweep_spec.cpp
   src/sweep/sweep_metrics.cpp
   src/sweep/sweep_runner.cpp
+  src/analysis/linearization.cpp
+  src/analysis/equilibrium.cpp
+  src/analysis/spectrum.cpp
+  src/analysis/sampled_data.cpp
+  src/analysis/manipulability.cpp
+  src/analysis/scenario_analysis.cpp
 )
 add_library(coop::coop ALIAS coop)
 set_target_properties(coop PROPERTIES EXPORT_NAME coop POSITION_INDEPENDENT_CODE ON)

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "coop/analysis/scenario_analysis.hpp"
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
 #include "coop/io/results.hpp"
@@ -249,6 +250,67 @@ int plot_command(const std::string& dir, bool animation) {
   return python_command("plot", dir,
                         animation ? std::vector<std::string>{}
                                   : std::vector<std::string>{"--no-animation"});
+}
+
+// --- coop analyze ----------------------------------------------------------------------------
+
+// "0,1.5,4" -> {0, 1.5, 4}.
+std::vector<double> parse_instants(const std::string& text) {
+  std::vector<double> out;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v)) {
+      throw BadInput(fmt::format("--at: expected comma-separated times in seconds, got '{}'",
+                                 text));
+    }
+    out.push_back(v);
+    begin = end + 1;
+  }
+  return out;
+}
+
+int analyze_command(const std::string& file, const std::vector<std::string>& run_names,
+                    const std::string& at, double period, const std::string& out_dir,
+                    const std::vector<std::string>& overrides) {
+  const coop::Scenario sc = coop::load_scenario(file, overrides);
+  std::vector<coop::RunSpec> runs;
+  for (const coop::RunSpec* r : select_runs(sc, run_names)) runs.push_back(*r);
+  coop::AnalysisOptions options;
+  if (!at.empty()) options.instants = parse_instants(at);
+  options.period = period;
+  try {
+    coop::validate_analysis_options(sc, options);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    throw BadInput(fmt::format("{}: {}: {}", sc.source,
+                               what.rfind("period", 0) == 0 ? "--period" : "--at", what));
+  }
+  const std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  if (std::filesystem::equivalent(file, dir / "analysis.json", ec)) {
+    throw BadInput(fmt::format("{}: --out: writing analysis.json would overwrite the scenario "
+                               "file being read; choose another output folder",
+                               out_dir));
+  }
+  const coop::ScenarioAnalysis analysis = coop::analyze_scenario(sc, runs, options);
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw BadInput(fmt::format("{}: --out: cannot create output folder: {}", out_dir,
+                               ec ? ec.message() : "not a directory"));
+  }
+  coop::write_file_atomically(dir / "analysis.json", coop::to_analysis_json(analysis));
+  fmt::print("{}", coop::to_analysis_table(analysis));
+  fmt::print("wrote analysis.json to {} ({:.3f} s)\n", dir.string(), analysis.wall_time_s);
+  return kExitOk;
 }
 
 // --- coop inspect ----------------------------------------------------------------------------
@@ -541,6 +603,21 @@ int main(int argc, char** argv) {
   std::string merge_dir;
   merge->add_option("dir", merge_dir, "sweep folder (--out of the shards)")->required();
 
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "predict steady state, stability, stable steps and periods (docs/analysis.md)");
+  std::string analyze_at;
+  double analyze_period = 1e-3;
+  bool analyze_plot = false;
+  analyze->add_option("scenario", file, "scenario file (YAML)")->required();
+  analyze->add_option("--run", run_names, "run to analyse (repeatable; default: all)");
+  analyze->add_option("--at", analyze_at,
+                      "linearization instants t1,t2,... [s] (default: 0, mid-motion, horizon)");
+  analyze->add_option("--period", analyze_period,
+                      "zero-order-hold period to find gains for [s] (default: 1e-3)");
+  analyze->add_option("--out", out_dir, "output folder (default: results/<scenario name>)");
+  analyze->add_option("--set", overrides, "override a value: key.path=value (repeatable)");
+  analyze->add_flag("--plot", analyze_plot, "also draw the analysis figures (Python)");
+
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> known;
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
@@ -573,6 +650,16 @@ int main(int argc, char** argv) {
                        "or coop sweep merge DIR)");
       }
       return sweep_command(sweep_args);
+    }
+    if (*analyze) {
+      if (out_dir.empty()) out_dir = "results/" + std::filesystem::path(file).stem().string();
+      const int code =
+          analyze_command(file, run_names, analyze_at, analyze_period, out_dir, overrides);
+      if (analyze_plot && code == kExitOk) {
+        const int plot_code = python_command("analysis_figures", out_dir, {});
+        if (plot_code != 0) return plot_code == 2 ? kExitBadInput : kExitOther;
+      }
+      return code;
     }
     if (*plot_cmd) {
       const int code = plot_command(results_dir, !no_animation);

@@ -14,5 +14,6 @@ void expose_control(pybind11::module_& m);
 void expose_sim(pybind11::module_& m);
 void expose_io(pybind11::module_& m);
 void expose_sweep(pybind11::module_& m);
+void expose_analysis(pybind11::module_& m);
 
 }  // namespace coop::python

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_coop, m) {
   coop::python::expose_sim(m);
   coop::python::expose_io(m);
   coop::python::expose_sweep(m);
+  coop::python::expose_analysis(m);
 }

@@ -149,7 +149,7 @@ TEST(Inspect, BadFilesExitWithTwoAndTheLoadersMessageOnly) {
 TEST(Inspect, IsAListedCommandAndNeedsAFile) {
   const Result unknown = run("inspekt x.urdf");
   EXPECT_EQ(unknown.code, 2);
-  EXPECT_TRUE(has(unknown, "commands: run, plot, view, validate, inspect, sweep (coop --help)")) << unknown.out;
+  EXPECT_TRUE(has(unknown, "commands: run, plot, view, validate, inspect, sweep, analyze (coop --help)")) << unknown.out;
   EXPECT_EQ(run("inspect").code, 2);
   const Result help = run("inspect --help");
   EXPECT_EQ(help.code, 0);

@@ -246,6 +246,9 @@ def main(argv=None):
                 print(f"coop.plot: no interactive view in the report: {e}", file=sys.stderr)
                 viewer = report.ViewMissing(str(e))
                 status = EXIT_FAILURE
+        if (results_dir / "analysis.json").is_file():  # `coop analyze --out` the same folder
+            from . import analysis_figures
+            analysis_figures.write_figures(results_dir)
         path = report.write_report(results_dir, summary, images, gif, runs, mp4, viewer)
         say(f"report: {path} (total {time.perf_counter() - start:.1f} s)")
         return status

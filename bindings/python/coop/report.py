@@ -233,6 +233,8 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         else:
             caption = CAPTIONS.get(stem, stem)
         parts.append(_figure(path, caption, stem))
+    from . import analysis_figures
+    parts.extend(analysis_figures.report_section(results_dir))
     text, name = _scenario_text(results_dir, summary)
     parts.append("<h2>Scenario</h2>")
     if text is None:
