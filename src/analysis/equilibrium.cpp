@@ -19,8 +19,8 @@ ObjectWrenchReport object_wrench_report(const SystemModel& plant, SystemData& da
   const Vector3& x_2 = data.x_tip[1];
   // docs/model.md §8: h_is = the contact wrench moved along the plant's stick (L/2, 0);
   // h_r = ½(h_2s − h_1s), h_a = h_1s + h_2s.
-  const Vector3 h_1s = shift_wrench(data.wrenches.h_1, x_1, plant.sticks[0]);
-  const Vector3 h_2s = shift_wrench(data.wrenches.h_2, x_2, plant.sticks[1]);
+  const Vector3 h_1s = shift_wrench(data.wrenches.h_1, x_1, plant.sticks[0].p);
+  const Vector3 h_2s = shift_wrench(data.wrenches.h_2, x_2, plant.sticks[1].p);
   out.h_r = 0.5 * (h_2s - h_1s);
   out.h_a = h_1s + h_2s;
   const double phi_o = object_orientation(plant.object, x_1, x_2);
