@@ -280,7 +280,10 @@ Eigen::VectorXd initial_state(const SimulationSetup& setup) {
   return x;
 }
 
-std::vector<std::string> recording_columns(const SystemModel& plant) {
+std::vector<std::string> recording_columns(const SystemModel& plant, RecordingContent content) {
+  if (content == RecordingContent::kMetrics) {
+    return {"t", "p_a_x", "p_a_y", "p_a_ref_x", "p_a_ref_y", "h_r_fx", "h_r_fy", "h_r_m"};
+  }
   std::vector<std::string> columns{"t"};
   for (const char* prefix : {"q", "dq", "tau"}) {
     for (const ChainModel<Planar>& arm : plant.arms) {
@@ -331,10 +334,14 @@ class Recorder {
  public:
   Recorder(const SimulationSetup& setup, Recording& rec)
       : setup_(setup), rec_(rec), data_(setup.plant) {
-    rec.columns = recording_columns(setup.plant);
+    rec.columns = recording_columns(setup.plant, setup.options.recording);
   }
 
   void record(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
+    if (setup_.options.recording == RecordingContent::kMetrics) {
+      record_metrics(t, x);
+      return;
+    }
     const SystemModel& plant = setup_.plant;
     const Eigen::Index nq = tau.size();
     rec_.values.push_back(t);
@@ -355,18 +362,9 @@ class Recorder {
           std::min(rec_.min_task_singular_value, std::sqrt(std::max(0.0, lambda_min)));
     }
     rec_.values.insert(rec_.values.end(), task.data(), task.data() + 6);
-    TaskVector x_ref;
-    TaskVector dx_ref;
-    evaluate_task_reference(setup_.controller.reference.task, t, x_ref, dx_ref);
-    rec_.values.push_back(x_ref[0]);
-    rec_.values.push_back(x_ref[1]);
-    // docs/model.md §8: contact wrenches moved to the actual object centre, the plant's sticks
-    // (L/2, 0) in each hand; h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
-    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, x_1, plant.sticks[0].p);
-    const Vector3 h_2s =
-        shift_wrench(data_.wrenches.h_2, x_2, plant.sticks[plant.n_arms() > 1 ? 1 : 0].p);
-    const Vector3 h_r = 0.5 * (h_2s - h_1s);
-    const Vector3 h_a = h_1s + h_2s;
+    push_reference(t);
+    Vector3 h_a;
+    const Vector3 h_r = internal_wrench(h_a);
     rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
     rec_.values.insert(rec_.values.end(), h_a.data(), h_a.data() + 3);
     rec_.values.push_back(energy);
@@ -379,13 +377,49 @@ class Recorder {
   }
 
  private:
+  // The metrics subset: the same arithmetic as the full row, without q, τ, energy, the other
+  // task variables and the singular-value diagnostic.
+  void record_metrics(double t, const Eigen::VectorXd& x) {
+    plant_kinematics(setup_.plant, data_, x);
+    const TaskVector task = task_variables(data_.x_tip[0], data_.x_tip[tip_2()]);
+    rec_.values.push_back(t);
+    rec_.values.push_back(task[0]);
+    rec_.values.push_back(task[1]);
+    push_reference(t);
+    Vector3 h_a;
+    const Vector3 h_r = internal_wrench(h_a);
+    rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
+  }
+
+  std::size_t tip_2() const { return setup_.plant.n_arms() > 1 ? 1 : 0; }
+
+  void push_reference(double t) {
+    TaskVector x_ref;
+    TaskVector dx_ref;
+    evaluate_task_reference(setup_.controller.reference.task, t, x_ref, dx_ref);
+    rec_.values.push_back(x_ref[0]);
+    rec_.values.push_back(x_ref[1]);
+  }
+
+  // docs/model.md §8: contact wrenches moved to the actual object centre, the plant's sticks
+  // (L/2, 0) in each hand; h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
+  // @pre plant_kinematics() at the recorded state.
+  Vector3 internal_wrench(Vector3& h_a) const {
+    const SystemModel& plant = setup_.plant;
+    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, data_.x_tip[0], plant.sticks[0].p);
+    const Vector3 h_2s =
+        shift_wrench(data_.wrenches.h_2, data_.x_tip[tip_2()], plant.sticks[tip_2()].p);
+    h_a = h_1s + h_2s;
+    return 0.5 * (h_2s - h_1s);
+  }
+
   const SimulationSetup& setup_;
   Recording& rec_;
   SystemData data_;
   TaskJacobian J_task_;
 };
 
-std::string describe_divergence(const Simulator& sim, const Recording& rec,
+std::string describe_divergence(const Simulator& sim, const SystemModel& plant,
                                 const SimulationOptions& options) {
   const int i = sim.failed_index();
   if (i == Simulator::kForceIndex) {
@@ -394,9 +428,10 @@ std::string describe_divergence(const Simulator& sim, const Recording& rec,
         "max_force = {} N",
         sim.time(), sim.contact_force(), options.max_force);
   }
-  // Columns 1 … 2nq of the recording are q then dq, as x.
-  const std::string signal = i >= 0 && static_cast<std::size_t>(i + 1) < rec.columns.size()
-                                 ? rec.columns[static_cast<std::size_t>(i + 1)]
+  // Columns 1 … 2nq of the full recording are q then dq, as x.
+  const std::vector<std::string> columns = recording_columns(plant);
+  const std::string signal = i >= 0 && static_cast<std::size_t>(i + 1) < columns.size()
+                                 ? columns[static_cast<std::size_t>(i + 1)]
                                  : "state";
   const double v = sim.state()[i];
   if (!std::isfinite(v)) {
@@ -407,11 +442,11 @@ std::string describe_divergence(const Simulator& sim, const Recording& rec,
       sim.time(), signal, std::abs(v), options.max_joint_speed);
 }
 
-std::string describe_failure(const Simulator& sim, const Recording& rec, StepStatus status,
+std::string describe_failure(const Simulator& sim, const SystemModel& plant, StepStatus status,
                              const SimulationOptions& options) {
   switch (status) {
     case StepStatus::kDiverged: {
-      std::string what = describe_divergence(sim, rec, options);
+      std::string what = describe_divergence(sim, plant, options);
       if (options.control_period > 0.0) {
         what += fmt::format(
             "; with zero-order-hold control, the control period {:g} s is likely above the "
@@ -459,7 +494,7 @@ Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
     const StepStatus status = sim.advance_to(t_k);
     if (status != StepStatus::kOk) {
       if (stats != nullptr) *stats = sim.stats();
-      const std::string what = describe_failure(sim, rec, status, opt);
+      const std::string what = describe_failure(sim, setup.plant, status, opt);
       throw SimulationError(what, sim.time(), std::move(rec), sim.stats());
     }
     recorder.record(t_k, sim.state(), sim.torque());

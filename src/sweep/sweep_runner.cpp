@@ -94,6 +94,9 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, std::size_t index
   try {
     sc = parse_scenario(spec.scenario_text, spec.scenario_path, point.overrides);
     setup = sc.simulation_setup();
+    // Without --keep-runs only the metrics are kept: record nothing else (docs/sweep.md).
+    setup.options.recording =
+        keep_dir.empty() ? RecordingContent::kMetrics : RecordingContent::kFull;
   } catch (const ScenarioError& e) {
     return invalid(e.what(), seconds(t0));
   } catch (const std::invalid_argument& e) {

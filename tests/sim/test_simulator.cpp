@@ -182,6 +182,43 @@ TEST(Simulator, DivergenceStopsWithTimeSignalAndPartialRecording) {
   }
 }
 
+// RecordingContent::kMetrics records the columns the metrics read, with the full recording's
+// values bit for bit (the same arithmetic at the same states), and fails with the same message.
+TEST(Simulator, MetricsRecordingIsTheFullRecordingsSubset) {
+  SimulationSetup s = test::paper_setup();
+  s.options.duration = 0.5;
+  for (ControllerType type : {ControllerType::kObjectSpace, ControllerType::kJointSpace,
+                              ControllerType::kObjectSpaceTaskSpec}) {
+    const Recording full = simulate(s, test::paper_params(type));
+    SimulationSetup m = s;
+    m.options.recording = RecordingContent::kMetrics;
+    const Recording metrics = simulate(m, test::paper_params(type));
+    ASSERT_EQ(metrics.columns, recording_columns(s.plant, RecordingContent::kMetrics));
+    ASSERT_EQ(metrics.rows(), full.rows());
+    for (std::size_t c = 0; c < metrics.columns.size(); ++c) {
+      const std::size_t f = full.column(metrics.columns[c]);
+      for (std::size_t r = 0; r < full.rows(); ++r) {
+        ASSERT_EQ(metrics.at(r, c), full.at(r, f)) << metrics.columns[c] << " row " << r;
+      }
+    }
+    EXPECT_LT(metrics.values.size() * 4, full.values.size());
+  }
+  SimulationSetup diverging = s;
+  diverging.options.integrator = IntegratorType::kRk4;
+  diverging.options.step = 1e-3;
+  std::string messages[2];
+  for (int k = 0; k < 2; ++k) {
+    diverging.options.recording = k == 0 ? RecordingContent::kFull : RecordingContent::kMetrics;
+    try {
+      simulate(diverging, test::paper_params(ControllerType::kJointSpace));
+    } catch (const SimulationError& e) {
+      messages[k] = e.what();
+    }
+  }
+  EXPECT_NE(messages[0].find("dq_arm"), std::string::npos) << messages[0];
+  EXPECT_EQ(messages[1], messages[0]);
+}
+
 TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {
   SimulationSetup s = test::paper_setup();
   s.options.max_force = 150.0;

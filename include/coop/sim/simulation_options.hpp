@@ -10,6 +10,12 @@ enum class IntegratorType {
   kRadau,     ///< implicit Radau IIA order 5, error-controlled, for stiff closed loops (radau5.hpp)
 };
 
+/// What simulate() records at each output step.
+enum class RecordingContent {
+  kFull,     ///< every column of recording_columns() (docs/output.md)
+  kMetrics,  ///< t, p_a, p̄_a and h_r only: what sweep_metrics() and summarize() read
+};
+
 struct SimulationOptions {
   double duration = 4.0;          ///< horizon [s]
   IntegratorType integrator = IntegratorType::kRadau;
@@ -24,6 +30,8 @@ struct SimulationOptions {
   /// Largest recording, rows × columns (duration/output_step + 1 rows); the scenario loader
   /// refuses a run above it (scenario key simulation.max_recorded_values).
   double max_recorded_values = 2e7;
+  /// Not a scenario key: coop sweep records metrics only unless --keep-runs.
+  RecordingContent recording = RecordingContent::kFull;
 };
 
 }  // namespace coop

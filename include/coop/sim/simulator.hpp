@@ -134,8 +134,11 @@ struct SimulationSetup {
   Eigen::VectorXd q0, dq0;
 };
 
-/// The columns simulate() records for this plant, in order (docs/output.md).
-std::vector<std::string> recording_columns(const SystemModel& plant);
+/// The columns simulate() records for this plant, in order (docs/output.md); with kMetrics the
+/// subset t, p_a_x, p_a_y, p_a_ref_x, p_a_ref_y, h_r_fx, h_r_fy, h_r_m, whose values are those
+/// of the full recording.
+std::vector<std::string> recording_columns(const SystemModel& plant,
+                                           RecordingContent content = RecordingContent::kFull);
 
 /// Largest contact force |f_i| (over the contacts) at x(0), and the force the modelling error
 /// alone implies: the actual object's stiffness times the difference between the actual and
