@@ -150,6 +150,8 @@ void print_start_warnings(const coop::Scenario& sc, const coop::SimulationSetup&
 
 int run_command(const std::string& file, const std::vector<std::string>& run_names,
                 std::string out_dir, const std::vector<std::string>& overrides) {
+  // First: a SIGINT/SIGTERM while the scenario loads stops before the first run, cleanly.
+  install_signal_handlers();
   const coop::Scenario sc = coop::load_scenario(file, overrides);
   const std::vector<const coop::RunSpec*> runs = select_runs(sc, run_names);
   check_output_paths(file, out_dir, runs);
@@ -166,7 +168,6 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;
   std::string interrupted;
-  install_signal_handlers();
   for (const coop::RunSpec* run : runs) {
     coop::SimulationStats stats;
     if (g_stop.load()) {

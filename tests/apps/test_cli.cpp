@@ -220,7 +220,13 @@ TEST(Cli, SigtermDuringTheFirstRunLeavesOnlyAnEmptySummary) {
   const fs::path out = fresh_dir("sigterm");
   const pid_t pid = spawn_run(out, {"--run", "object_space", "--set", "simulation.duration=8",
                                     "--set", "simulation.integrator=adaptive"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The output folder appears after the handlers are installed (main.cpp, run_command): a
+  // fixed delay instead raced the process start under AddressSanitizer on a loaded machine.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(fs::exists(out));
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit_code(pid), 130);
   EXPECT_FALSE(fs::exists(out / "object_space.csv"));
