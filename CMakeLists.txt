@@ -50,6 +50,7 @@ add_library(coop
   src/cooperative/task_space.cpp
   src/planning/trajectory.cpp
   src/planning/object_trajectory.cpp
+  src/planning/object_task.cpp
   src/planning/task_reference.cpp
   src/planning/kinematic_inversion.cpp
   src/planning/reference_check.cpp

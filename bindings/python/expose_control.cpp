@@ -42,7 +42,10 @@ void expose_control(py::module_& m) {
 
   py::class_<ControllerSetup>(m, "ControllerSetup", "The controllers' model and task reference.")
       .def(py::init([](const SystemModel& model, const JointReferenceModel& reference) {
-             return ControllerSetup{model, reference};
+             ControllerSetup setup;
+             setup.model = model;
+             setup.reference = reference;
+             return setup;
            }),
            py::arg("model"), py::arg("reference"))
       .def_readwrite("model", &ControllerSetup::model)

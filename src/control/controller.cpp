@@ -3,6 +3,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/cooperative/object_variables.hpp"
@@ -34,15 +35,24 @@ void check_gains(const Eigen::VectorXd& k, Eigen::Index size, const char* name,
   }
 }
 
-// Common part of every controller: the modelled system, its workspace and gravity compensation.
-class ControllerBase : public Controller {
+// Common part of every controller: the modelled system, its workspace, the object task and
+// gravity compensation.
+template <class S>
+class ControllerBase : public ControllerTpl<S> {
  public:
   explicit ControllerBase(ControllerType type) : type_(type) {}
 
-  void configure(const ControllerSetup& setup, const ControllerParams& params) override {
+  void configure(const ControllerSetupTpl<S>& setup, const ControllerParams& params) override {
     if (params.type != type_) throw std::invalid_argument("controller type mismatch");
     setup_ = setup;
     setup_.model.finalize();
+    if (!setup_.task) {
+      if constexpr (std::is_same_v<S, Planar>) {
+        if (setup_.model.n_arms() == 2)
+          setup_.task = object_task_from(setup_.reference.task, setup_.model);
+      }
+    }
+    if (setup_.task) setup_.task->validate(setup_.model.n_arms());
     data_.emplace(setup_.model);
     configure_gains(params);
   }
@@ -50,7 +60,7 @@ class ControllerBase : public Controller {
   Status update(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& dq,
                 Eigen::Ref<Eigen::VectorXd> tau) noexcept final {
-    const SystemModel& model = setup_.model;
+    const SystemModelTpl<S>& model = setup_.model;
     // Kinematics, stick tips and their Jacobians at q, shared by g(q) and the schemes.
     compute_stick_kinematics(model, *data_, q);
     // g(q), exact arm model (docs/model.md §6)
@@ -72,13 +82,14 @@ class ControllerBase : public Controller {
                              Eigen::Ref<Eigen::VectorXd> tau) noexcept = 0;
 
   ControllerType type_;
-  ControllerSetup setup_;
-  std::optional<SystemData> data_;
+  ControllerSetupTpl<S> setup_;
+  std::optional<SystemDataTpl<S>> data_;
 };
 
-class NoneController final : public ControllerBase {
+template <class S>
+class NoneController final : public ControllerBase<S> {
  public:
-  NoneController() : ControllerBase(ControllerType::kNone) {}
+  NoneController() : ControllerBase<S>(ControllerType::kNone) {}
 
  protected:
   void configure_gains(const ControllerParams& p) override {
@@ -94,9 +105,10 @@ class NoneController final : public ControllerBase {
   }
 };
 
-class GravityController final : public ControllerBase {
+template <class S>
+class GravityController final : public ControllerBase<S> {
  public:
-  GravityController() : ControllerBase(ControllerType::kGravity) {}
+  GravityController() : ControllerBase<S>(ControllerType::kGravity) {}
 
  protected:
   void configure_gains(const ControllerParams& p) override {
@@ -112,55 +124,51 @@ class GravityController final : public ControllerBase {
 };
 
 // Scheme 1, Eqs. (6)–(9): h_o = K_P(x̄_o − x_o) + K_D(ẋ̄_o − ẋ_o), h_s = U h_o, τ = J_sᵀ h_s + g.
-class ObjectSpaceController final : public ControllerBase {
+template <class S>
+class ObjectSpaceController final : public ControllerBase<S> {
+  using Base = ControllerBase<S>;
+
  public:
-  ObjectSpaceController() : ControllerBase(ControllerType::kObjectSpace) {}
+  ObjectSpaceController() : Base(ControllerType::kObjectSpace) {}
 
  protected:
   void configure_gains(const ControllerParams& p) override {
-    const Eigen::Index m = 3 * setup_.model.n_arms();
-    check_gains(p.kp, m, "kp", type_);
-    check_gains(p.kd, m, "kd", type_);
-    if (setup_.model.n_arms() != 2) {
-      throw std::invalid_argument("object_space: the task reference needs two arms");
+    const int n = this->setup_.model.n_arms();
+    const Eigen::Index m = S::kDim * n;
+    check_gains(p.kp, m, "kp", this->type_);
+    check_gains(p.kd, m, "kd", this->type_);
+    if (!this->setup_.task) {
+      throw std::invalid_argument("object_space: needs the task in object space");
     }
     kp_ = p.kp;
     kd_ = p.kd;
-    X_s_ref_.assign(2, Pose<Planar>::identity());
+    X_s_ref_.assign(static_cast<std::size_t>(n), Pose<S>::identity());
+    V_s_ref_.assign(static_cast<std::size_t>(n), S::Motion::Zero());
     v_s_ref_.setZero(m);
     e_o_.setZero(m);
+    dx_o_ref_.setZero(m);
+    dx_o_.setZero(m);
   }
 
   Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& /*q*/,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
-    const SystemModel& model = setup_.model;
-    SystemData& d = *data_;
-    // x̄_o, ẋ̄_o: the reference tip poses of the task (Eqs. (10)–(14) inverted), carried to the
-    // stick tips (docs/model.md §6).
-    TaskVector x_task;
-    TaskVector dx_task;
-    evaluate_task_reference(setup_.reference.task, t, x_task, dx_task);
-    Vector3 x_tip[2];
-    Vector3 dx_tip[2];
-    tip_poses_from_task(x_task, dx_task, x_tip[0], dx_tip[0], x_tip[1], dx_tip[1]);
-    for (int i = 0; i < 2; ++i) {
-      const auto iu = static_cast<std::size_t>(i);
-      // X̄_is = X̄_i stick_i, v̄_is = v̄_i + ω̄_i × (p̄_is − p̄_i)
-      Planar::Motion v_s_ref;
-      stick_tip_motion<Planar>(planar_pose(x_tip[i].x(), x_tip[i].y(), x_tip[i].z()), dx_tip[i],
-                               model.sticks[iu], X_s_ref_[iu], v_s_ref);
-      v_s_ref_.segment<3>(3 * i) = v_s_ref;
+    const SystemModelTpl<S>& model = this->setup_.model;
+    SystemDataTpl<S>& d = *this->data_;
+    // x̄_o, ẋ̄_o: the reference stick tips X̄_is = X̄_o G_i and their twists (docs/model.md
+    // §5.2); ẋ̄_o = Uᵀ ẋ̄_s
+    stick_tip_references<S>(*this->setup_.task, t, X_s_ref_, V_s_ref_);
+    for (std::size_t i = 0; i < V_s_ref_.size(); ++i) {
+      v_s_ref_.template segment<S::kDim>(S::kDim * static_cast<Eigen::Index>(i)) = V_s_ref_[i];
     }
-    // x̄_o − x_o: absolute and relative pose errors (Eqs. (6), (7), docs/model.md §4.1);
-    // ẋ̄_o = Uᵀ ẋ̄_s
-    object_pose_error<Planar>(X_s_ref_, d.X_s, e_o_);
-    const StackedTaskVector dx_o_ref = model.U.transpose() * v_s_ref_;
+    // x̄_o − x_o: absolute and relative pose errors (Eqs. (6), (7), docs/model.md §4.1)
+    object_pose_error<S>(X_s_ref_, d.X_s, e_o_);
+    dx_o_ref_.noalias() = model.U.transpose() * v_s_ref_;
     // ẋ_o = Uᵀ J_s q̇ (Eq. (4))
     stick_velocities(model, d, dq, d.v_s);
-    const StackedTaskVector dx_o = model.U.transpose() * d.v_s;
+    dx_o_.noalias() = model.U.transpose() * d.v_s;
     // Eq. (8): h_o = K_P(x̄_o − x_o) + K_D(ẋ̄_o − ẋ_o)
-    d.h_o = kp_.cwiseProduct(e_o_) + kd_.cwiseProduct(dx_o_ref - dx_o);
+    d.h_o = kp_.cwiseProduct(e_o_) + kd_.cwiseProduct(dx_o_ref_ - dx_o_);
     // Eq. (3): h_s = U h_o ; Eq. (9): τ = J_sᵀ h_s + g(q)
     d.h_s.noalias() = model.U * d.h_o;
     add_stick_wrench_torques(model, d, d.h_s, tau);
@@ -168,40 +176,60 @@ class ObjectSpaceController final : public ControllerBase {
   }
 
  private:
-  std::vector<Pose<Planar>> X_s_ref_;
-  StackedTaskVector v_s_ref_, e_o_;
-  StackedTaskVector kp_, kd_;
+  std::vector<Pose<S>> X_s_ref_;
+  std::vector<typename S::Motion> V_s_ref_;
+  StackedMotion<S> v_s_ref_, e_o_, dx_o_ref_, dx_o_;
+  StackedMotion<S> kp_, kd_;
 };
 
-// Joint references from the kinematic inversion, shared by schemes 2 and 3.
-class JointReferenceController : public ControllerBase {
+// Joint references from the kinematic inversion, shared by schemes 2 and 3. Planar two-arm
+// (docs/model.md §5) until the spatial kinematic inversion lands.
+template <class S>
+class JointReferenceController : public ControllerBase<S> {
  public:
-  using ControllerBase::ControllerBase;
+  using ControllerBase<S>::ControllerBase;
 
  protected:
   void configure_reference() {
-    if (setup_.model.n_arms() != 2) {
-      throw std::invalid_argument(std::string(to_string(type_)) +
-                                  ": the task reference needs two arms");
+    const std::string name(to_string(this->type_));
+    if constexpr (!std::is_same_v<S, Planar>) {
+      throw std::invalid_argument(name +
+                                  ": the joint reference of schemes 2 and 3 is planar for now "
+                                  "(no spatial kinematic inversion yet)");
+    } else {
+      if (this->setup_.model.n_arms() != 2) {
+        throw std::invalid_argument(name + ": the task reference needs two arms");
+      }
+      if (this->setup_.reference.elbows.size() != 2) {
+        throw std::invalid_argument(name + ": one elbow per arm needed");
+      }
+      reference_.emplace(this->setup_.model);
     }
-    if (setup_.reference.elbows.size() != 2) {
-      throw std::invalid_argument(std::string(to_string(type_)) + ": one elbow per arm needed");
-    }
-    reference_.emplace(setup_.model);
   }
+
+  /// q̄(t), q̄̇(t) into reference_->q_bar, dq_bar.
+  Status joint_reference(double t) noexcept {
+    if constexpr (std::is_same_v<S, Planar>) {
+      return compute_joint_reference(this->setup_.model, this->setup_.reference, *reference_, t);
+    } else {
+      return Status::kSingular;
+    }
+  }
+
   std::optional<JointReferenceData> reference_;
 };
 
 // Scheme 2, Eq. (15): τ = K_P(q̄ − q) + K_D(q̄̇ − q̇) + g(q).
-class JointSpaceController final : public JointReferenceController {
+template <class S>
+class JointSpaceController final : public JointReferenceController<S> {
  public:
-  JointSpaceController() : JointReferenceController(ControllerType::kJointSpace) {}
+  JointSpaceController() : JointReferenceController<S>(ControllerType::kJointSpace) {}
 
  protected:
   void configure_gains(const ControllerParams& p) override {
-    configure_reference();
-    check_gains(p.kp, setup_.model.nq(), "kp", type_);
-    check_gains(p.kd, setup_.model.nq(), "kd", type_);
+    this->configure_reference();
+    check_gains(p.kp, this->setup_.model.nq(), "kp", this->type_);
+    check_gains(p.kd, this->setup_.model.nq(), "kd", this->type_);
     kp_ = p.kp;
     kd_ = p.kd;
   }
@@ -209,11 +237,11 @@ class JointSpaceController final : public JointReferenceController {
   Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
-    JointReferenceData& r = *reference_;
-    const Status s = compute_joint_reference(setup_.model, setup_.reference, r, t);
+    const Status s = this->joint_reference(t);
     if (!ok(s)) return s;
+    const JointReferenceData& r = *this->reference_;
     // Eq. (15), with q̄ − q wrapped per joint (q and q + 2π are one pose)
-    joint_error(setup_.model, r.q_bar, q, e_);
+    joint_error(this->setup_.model, r.q_bar, q, e_);
     tau += kp_.cwiseProduct(e_) + kd_.cwiseProduct(r.dq_bar - dq);
     return s;
   }
@@ -225,38 +253,41 @@ class JointSpaceController final : public JointReferenceController {
 
 // Scheme 3, Eq. (16): h_o = K_P Uᵀ J_s(q)(q̄ − q) + K_D Uᵀ J_s(q)(q̄̇ − q̇), h_s = U h_o,
 // τ = J_sᵀ h_s + g(q).
-class ObjectSpaceTaskSpecController final : public JointReferenceController {
+template <class S>
+class ObjectSpaceTaskSpecController final : public JointReferenceController<S> {
  public:
-  ObjectSpaceTaskSpecController() : JointReferenceController(ControllerType::kObjectSpaceTaskSpec) {}
+  ObjectSpaceTaskSpecController()
+      : JointReferenceController<S>(ControllerType::kObjectSpaceTaskSpec) {}
 
  protected:
   void configure_gains(const ControllerParams& p) override {
-    configure_reference();
-    const Eigen::Index m = 3 * setup_.model.n_arms();
-    check_gains(p.kp, m, "kp", type_);
-    check_gains(p.kd, m, "kd", type_);
+    this->configure_reference();
+    const Eigen::Index m = S::kDim * this->setup_.model.n_arms();
+    check_gains(p.kp, m, "kp", this->type_);
+    check_gains(p.kd, m, "kd", this->type_);
     kp_ = p.kp;
     kd_ = p.kd;
+    e_o_.setZero(m);
+    de_o_.setZero(m);
   }
 
   Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
-    const SystemModel& model = setup_.model;
-    SystemData& d = *data_;
-    JointReferenceData& r = *reference_;
-    const Status s = compute_joint_reference(model, setup_.reference, r, t);
+    const SystemModelTpl<S>& model = this->setup_.model;
+    SystemDataTpl<S>& d = *this->data_;
+    const Status s = this->joint_reference(t);
     if (!ok(s)) return s;
+    const JointReferenceData& r = *this->reference_;
     // Uᵀ J_s (q̄ − q) and Uᵀ J_s (q̄̇ − q̇), q̄ − q wrapped per joint
-    StackedJointVector e;
-    joint_error(setup_.model, r.q_bar, q, e);
-    const StackedJointVector de = r.dq_bar - dq;
-    stick_velocities(model, d, e, d.v_s);
-    const StackedTaskVector e_o = model.U.transpose() * d.v_s;
-    stick_velocities(model, d, de, d.v_s);
-    const StackedTaskVector de_o = model.U.transpose() * d.v_s;
+    joint_error(model, r.q_bar, q, e_);
+    de_ = r.dq_bar - dq;
+    stick_velocities(model, d, e_, d.v_s);
+    e_o_.noalias() = model.U.transpose() * d.v_s;
+    stick_velocities(model, d, de_, d.v_s);
+    de_o_.noalias() = model.U.transpose() * d.v_s;
     // Eq. (16)
-    d.h_o = kp_.cwiseProduct(e_o) + kd_.cwiseProduct(de_o);
+    d.h_o = kp_.cwiseProduct(e_o_) + kd_.cwiseProduct(de_o_);
     // Eq. (3), Eq. (9)
     d.h_s.noalias() = model.U * d.h_o;
     add_stick_wrench_torques(model, d, d.h_s, tau);
@@ -264,28 +295,38 @@ class ObjectSpaceTaskSpecController final : public JointReferenceController {
   }
 
  private:
-  StackedTaskVector kp_, kd_;
+  StackedMotion<S> kp_, kd_, e_o_, de_o_;
+  StackedJointVector e_, de_;
 };
 
 }  // namespace
 
-std::unique_ptr<Controller> make_controller(ControllerType type) {
+template <class S>
+std::unique_ptr<ControllerTpl<S>> make_controller(ControllerType type) {
   switch (type) {
-    case ControllerType::kNone: return std::make_unique<NoneController>();
-    case ControllerType::kGravity: return std::make_unique<GravityController>();
-    case ControllerType::kObjectSpace: return std::make_unique<ObjectSpaceController>();
-    case ControllerType::kJointSpace: return std::make_unique<JointSpaceController>();
+    case ControllerType::kNone: return std::make_unique<NoneController<S>>();
+    case ControllerType::kGravity: return std::make_unique<GravityController<S>>();
+    case ControllerType::kObjectSpace: return std::make_unique<ObjectSpaceController<S>>();
+    case ControllerType::kJointSpace: return std::make_unique<JointSpaceController<S>>();
     case ControllerType::kObjectSpaceTaskSpec:
-      return std::make_unique<ObjectSpaceTaskSpecController>();
+      return std::make_unique<ObjectSpaceTaskSpecController<S>>();
   }
   throw std::invalid_argument("unknown controller type");
 }
 
-std::unique_ptr<Controller> make_configured_controller(const ControllerSetup& setup,
-                                                       const ControllerParams& params) {
-  std::unique_ptr<Controller> c = make_controller(params.type);
+template <class S>
+std::unique_ptr<ControllerTpl<S>> make_configured_controller(const ControllerSetupTpl<S>& setup,
+                                                             const ControllerParams& params) {
+  std::unique_ptr<ControllerTpl<S>> c = make_controller<S>(params.type);
   c->configure(setup, params);
   return c;
 }
+
+template std::unique_ptr<ControllerTpl<Planar>> make_controller<Planar>(ControllerType);
+template std::unique_ptr<ControllerTpl<Spatial>> make_controller<Spatial>(ControllerType);
+template std::unique_ptr<ControllerTpl<Planar>> make_configured_controller<Planar>(
+    const ControllerSetupTpl<Planar>&, const ControllerParams&);
+template std::unique_ptr<ControllerTpl<Spatial>> make_configured_controller<Spatial>(
+    const ControllerSetupTpl<Spatial>&, const ControllerParams&);
 
 }  // namespace coop

@@ -19,11 +19,11 @@
 
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
-#include <cerrno>
 #include <cstring>
 
 namespace coop_rt {
@@ -56,6 +56,7 @@ inline void eigen_assert_failed(const char* expr, const char* file, int line) {
 #include "coop/sim/plant.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/paper_fixture.hpp"
+#include "support/spatial_fixture.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define COOP_RT_ASAN 1
@@ -83,9 +84,9 @@ inline void count_free(const void* p) {
 
 #ifdef COOP_RT_ASAN
 // From <sanitizer/allocator_interface.h> (not shipped with Debian's gcc; the runtime has it).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 namespace {
 void asan_malloc_hook(const volatile void*, std::size_t) { coop_rt::count_allocation(); }
 void asan_free_hook(const volatile void* p) { coop_rt::count_free(const_cast<const void*>(p)); }
@@ -324,8 +325,7 @@ void expect_chain_algorithms_do_not_allocate(const ChainModel<S>& chain,
 
 TEST(RealTime, ChainAlgorithmsDoNotAllocate) {
   // The paper's 3R arm as a planar chain.
-  expect_chain_algorithms_do_not_allocate(to_chain(test::paper_arm(0)),
-                                          Planar::Vector(0.0, -9.81));
+  expect_chain_algorithms_do_not_allocate(to_chain(test::paper_arm(0)), Planar::Vector(0.0, -9.81));
   // A 7-joint spatial chain with a prismatic joint and tilted axes.
   ChainModel<Spatial> chain;
   for (int k = 0; k < 7; ++k) {
@@ -387,6 +387,34 @@ TEST(RealTime, SpatialCooperativeKinematicsDoNotAllocate) {
   EXPECT_EQ(g.frees(), 0);
   EXPECT_EQ(g.eigen_violations(), 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// The controllers over SE(3): two Pandas, every controller configured for space, from the first
+// update on.
+TEST(RealTime, SpatialControllerUpdateDoesNotAllocate) {
+  const SpatialControllerSetup setup = test::two_pandas_setup();
+  const Eigen::VectorXd q0 = test::two_pandas().q_nominal;
+  for (const ControllerParams& params :
+       {ControllerParams{ControllerType::kNone, {}, {}},
+        ControllerParams{ControllerType::kGravity, {}, {}}, test::spatial_object_space_params()}) {
+    auto c = make_configured_controller(setup, params);
+    Eigen::VectorXd q = q0;
+    const Eigen::VectorXd dq = Eigen::VectorXd::Constant(14, 0.1);
+    Eigen::VectorXd tau(14);
+    Status worst = Status::kOk;
+    AllocationGuard g;
+    for (int k = 0; k < 500; ++k) {
+      q[k % 14] += 1e-4;
+      const Status s = c->update(5e-3 * k, q, dq, tau);
+      if (!ok(s)) worst = s;
+    }
+    g.stop();
+    EXPECT_EQ(worst, Status::kOk) << to_string(params.type);
+    EXPECT_EQ(g.allocations(), 0) << to_string(params.type);
+    EXPECT_EQ(g.frees(), 0) << to_string(params.type);
+    EXPECT_EQ(g.eigen_violations(), 0) << to_string(params.type);
+    EXPECT_TRUE(tau.allFinite());
+  }
 }
 
 TEST(RealTime, SimulatorStepDoesNotAllocate) {

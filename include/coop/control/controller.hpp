@@ -4,15 +4,19 @@
 ///
 /// Lifecycle (as ros2_control): configure() validates the parameters, sizes every buffer and may
 /// allocate and throw; update() is the real-time path: no allocation, no throw, no parameter
-/// lookup. Stacked vectors follow SystemModel: q = (q_1; …; q_N).
+/// lookup. Stacked vectors follow SystemModel: q = (q_1; …; q_N). Written once for the plane
+/// and for space (S = Planar, Spatial); schemes 2 and 3 are planar until the spatial kinematic
+/// inversion lands (docs/design.md).
 
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
-#include "coop/core/status.hpp"
 #include "coop/cooperative/system_model.hpp"
+#include "coop/core/status.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
+#include "coop/planning/object_task.hpp"
 
 namespace coop {
 
@@ -26,8 +30,9 @@ enum class ControllerType {
 
 std::string_view to_string(ControllerType type);
 
-/// Gains: schemes 1 and 3 take 3N-vectors (diagonals of K_P, K_D on x_o = (x_a, x_r)), scheme 2
-/// nq-vectors (joint space); `none` and `gravity` take none.
+/// Gains: schemes 1 and 3 take (kDim·N)-vectors (diagonals of K_P, K_D on the object-space
+/// error and twist: 3N planar, 6N spatial), scheme 2 nq-vectors (joint space); `none` and
+/// `gravity` take none.
 struct ControllerParams {
   ControllerType type = ControllerType::kGravity;
   Eigen::VectorXd kp;
@@ -36,18 +41,29 @@ struct ControllerParams {
 
 /// Everything a controller knows about the system: the system as the controllers believe it is,
 /// the task and how to invert it.
-struct ControllerSetup {
-  SystemModel model;                ///< arms, modelled object and sticks, gravity
-  JointReferenceModel reference;    ///< task reference, elbows, CLIK options
+template <class S>
+struct ControllerSetupTpl {
+  SystemModelTpl<S> model;  ///< arms, modelled object and sticks, gravity
+  /// The task in object space (docs/model.md §5.2). Planar two-arm systems may leave it empty
+  /// and give the paper's task of Eqs. (10)–(14) in `reference.task` instead; configure() then
+  /// converts it (object_task_from()).
+  std::optional<ObjectTask<S>> task;
+  /// Planar two arms: the task of Eqs. (10)–(14), elbows and CLIK options, the joint reference
+  /// of schemes 2 and 3 (docs/model.md §5).
+  JointReferenceModel reference;
 };
 
-class Controller {
+using ControllerSetup = ControllerSetupTpl<Planar>;
+using SpatialControllerSetup = ControllerSetupTpl<Spatial>;
+
+template <class S>
+class ControllerTpl {
  public:
-  virtual ~Controller() = default;
+  virtual ~ControllerTpl() = default;
 
   /// Validates `params` against `setup` and allocates all workspaces.
   /// @throws std::invalid_argument naming the wrong parameter.
-  virtual void configure(const ControllerSetup& setup, const ControllerParams& params) = 0;
+  virtual void configure(const ControllerSetupTpl<S>& setup, const ControllerParams& params) = 0;
 
   /// Joint torques at time t for the state (q, q̇).
   /// @param[out] tau size nq
@@ -60,11 +76,16 @@ class Controller {
   virtual ControllerType type() const = 0;
 };
 
-/// A new, unconfigured controller of the given type.
-std::unique_ptr<Controller> make_controller(ControllerType type);
+using Controller = ControllerTpl<Planar>;
+using SpatialController = ControllerTpl<Spatial>;
+
+/// A new, unconfigured controller of the given type (planar by default).
+template <class S = Planar>
+std::unique_ptr<ControllerTpl<S>> make_controller(ControllerType type);
 
 /// make_controller() followed by configure().
-std::unique_ptr<Controller> make_configured_controller(const ControllerSetup& setup,
-                                                       const ControllerParams& params);
+template <class S>
+std::unique_ptr<ControllerTpl<S>> make_configured_controller(const ControllerSetupTpl<S>& setup,
+                                                             const ControllerParams& params);
 
 }  // namespace coop

@@ -1,0 +1,87 @@
+#pragma once
+// Spatial cooperative systems for tests: two Panda arms from robots/ facing each other across a
+// table, holding an object frame between their hands (not a scenario shipped with coop).
+
+#include <string>
+
+#include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/urdf.hpp"
+#include "coop/control/controller.hpp"
+
+namespace coop::test {
+
+inline std::string robots_dir() { return std::string(COOP_SOURCE_DIR) + "/robots/"; }
+
+// A Panda configuration with the hand in front of the base, pointing down and forward.
+inline JointVector panda_posture() {
+  JointVector q(7);
+  q << 0.1, 0.3, -0.1, -2.0, 0.05, 2.3, 0.7;
+  return q;
+}
+
+// Two Pandas, bases 1 m apart along y, the second turned by π about z. The sticks put the
+// object frame X_o (midway between the hands at the nominal posture, tilted) at both stick tips,
+// so at q_nominal the grasp is nominal: every stick-tip frame is X_o.
+struct TwoPandas {
+  SpatialSystemModel model;
+  Eigen::VectorXd q_nominal;
+  Pose<Spatial> X_o;
+};
+
+inline TwoPandas two_pandas() {
+  TwoPandas out;
+  UrdfOptions a;
+  a.tip = "panda_link8";
+  UrdfOptions b = a;
+  b.placement = pose_from_xyz_rpy({0.0, 1.0, 0.0}, {0.0, 0.0, kPi});
+  out.model.arms = {load_urdf(robots_dir() + "panda.urdf", a),
+                    load_urdf(robots_dir() + "panda.urdf", b)};
+  out.model.gravity = Spatial::Vector(0.0, 0.0, -9.81);
+  out.q_nominal.resize(14);
+  out.q_nominal << panda_posture(), panda_posture();
+  Pose<Spatial> tips[2];
+  for (int i = 0; i < 2; ++i) {
+    ChainData<Spatial> d(out.model.arms[static_cast<std::size_t>(i)]);
+    forward_kinematics(out.model.arms[static_cast<std::size_t>(i)], d,
+                       out.q_nominal.segment(7 * i, 7));
+    tips[i] = d.X_W_tip;
+  }
+  out.X_o = pose_from_xyz_rpy(0.5 * (tips[0].p + tips[1].p), {0.2, -0.1, 0.3});
+  out.model.sticks = {tips[0].inverse() * out.X_o, tips[1].inverse() * out.X_o};
+  out.model.finalize();
+  return out;
+}
+
+// The object task: from X_o, 0.1 m up and forward while turning 0.4 rad about a tilted axis in
+// 2 s, then held.
+inline ObjectTask<Spatial> two_pandas_task(const Pose<Spatial>& X_o) {
+  ObjectTask<Spatial> task;
+  task.trajectory.start = X_o;
+  Pose<Spatial> goal = X_o;
+  goal.p += Spatial::Vector(0.05, 0.0, 0.1);
+  goal.R = Spatial::rotation_exp(Spatial::Angular(0.1, 0.3, 0.2).normalized() * 0.4) * X_o.R;
+  task.trajectory.waypoints = {{goal, 2.0}};
+  return task;
+}
+
+inline SpatialControllerSetup two_pandas_setup() {
+  const TwoPandas p = two_pandas();
+  SpatialControllerSetup s;
+  s.model = p.model;
+  s.task = two_pandas_task(p.X_o);
+  return s;
+}
+
+// Scheme 1 gains for two spatial arms, 6N = 12 entries: (f, n) of the absolute pose, then the
+// relative one.
+inline ControllerParams spatial_object_space_params() {
+  ControllerParams p;
+  p.type = ControllerType::kObjectSpace;
+  p.kp.resize(12);
+  p.kd.resize(12);
+  p.kp << 3000, 3000, 3000, 300, 300, 300, 800, 800, 800, 80, 80, 80;
+  p.kd << 400, 400, 400, 40, 40, 40, 100, 100, 100, 10, 10, 10;
+  return p;
+}
+
+}  // namespace coop::test
