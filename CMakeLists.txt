@@ -52,6 +52,7 @@ add_library(coop
   src/planning/object_trajectory.cpp
   src/planning/task_reference.cpp
   src/planning/kinematic_inversion.cpp
+  src/planning/chain_inverse_kinematics.cpp
   src/planning/reference_check.cpp
   src/control/controller.cpp
   src/sim/plant.cpp

@@ -52,6 +52,7 @@ inline void eigen_assert_failed(const char* expr, const char* file, int line) {
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
 #include "coop/cooperative/object_variables.hpp"
+#include "coop/planning/chain_inverse_kinematics.hpp"
 #include "coop/planning/object_trajectory.hpp"
 #include "coop/sim/plant.hpp"
 #include "coop/sim/simulator.hpp"
@@ -387,6 +388,52 @@ TEST(RealTime, SpatialCooperativeKinematicsDoNotAllocate) {
   EXPECT_EQ(g.frees(), 0);
   EXPECT_EQ(g.eigen_violations(), 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// Per-arm inverse kinematics (coop/planning/chain_inverse_kinematics.hpp): the pose solver with
+// each objective and the limits, and the velocity inversion, after ChainIkData's construction.
+template <class S>
+void expect_chain_ik_does_not_allocate(const ChainModel<S>& chain, const JointVector& q_true) {
+  ChainIkData<S> data(chain);
+  ChainData<S> fk(chain);
+  const int n = chain.nq();
+  forward_kinematics(chain, fk, q_true);
+  const Pose<S> X_ref = fk.X_W_tip;
+  JointVector q(n);
+  JointVector dq(n);
+  const typename S::Motion V = S::Motion::Constant(0.5);
+  ChainIkOptions options;
+  options.max_iterations = 50;
+  double sink = 0.0;
+  int solved = 0;
+  AllocationGuard g;
+  for (const NullSpaceObjective o : {NullSpaceObjective::kNone, NullSpaceObjective::kManipulability,
+                                     NullSpaceObjective::kJointCentring}) {
+    options.objective = o;
+    q = q_true + JointVector::Constant(n, 0.2);
+    const ClikResult r = solve_chain_ik(chain, data, X_ref, q, options);
+    solved += r.error_norm <= options.tolerance ? 1 : 0;
+    double sigma = 0.0;
+    sink += static_cast<double>(chain_inverse_velocity(chain, data, q, V, dq, options, &sigma));
+    sink += dq.sum() + sigma + r.min_singular_value;
+  }
+  g.stop();
+  EXPECT_EQ(g.allocations(), 0);
+  EXPECT_EQ(g.frees(), 0);
+  EXPECT_EQ(g.eigen_violations(), 0);
+  EXPECT_EQ(solved, 3);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(RealTime, ChainIkDoesNotAllocate) {
+  expect_chain_ik_does_not_allocate(to_chain(test::four_link_arm(Vector3(0.0, 0.0, 0.0))),
+                                    JointVector::LinSpaced(4, -1.0, -0.5));
+  UrdfOptions panda;
+  panda.tip = "panda_link8";
+  JointVector q_panda(7);
+  q_panda << 0.1, -0.3, 0.2, -1.8, 0.1, 1.5, 0.4;  // inside the limits
+  expect_chain_ik_does_not_allocate(
+      load_urdf(std::string(COOP_SOURCE_DIR) + "/robots/panda.urdf", panda), q_panda);
 }
 
 TEST(RealTime, SimulatorStepDoesNotAllocate) {
