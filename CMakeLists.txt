@@ -51,6 +51,7 @@ add_library(coop
   src/planning/trajectory.cpp
   src/planning/object_trajectory.cpp
   src/planning/object_task.cpp
+  src/planning/joint_reference.cpp
   src/planning/task_reference.cpp
   src/planning/kinematic_inversion.cpp
   src/planning/chain_inverse_kinematics.cpp

@@ -46,6 +46,7 @@ class ControllerBase : public ControllerTpl<S> {
     if (params.type != type_) throw std::invalid_argument("controller type mismatch");
     setup_ = setup;
     setup_.model.finalize();
+    task_from_reference_ = !setup_.task.has_value();
     if (!setup_.task) {
       if constexpr (std::is_same_v<S, Planar>) {
         if (setup_.model.n_arms() == 2)
@@ -83,6 +84,7 @@ class ControllerBase : public ControllerTpl<S> {
 
   ControllerType type_;
   ControllerSetupTpl<S> setup_;
+  bool task_from_reference_ = false;  ///< the task is the paper's of setup_.reference
   std::optional<SystemDataTpl<S>> data_;
 };
 
@@ -182,8 +184,9 @@ class ObjectSpaceController final : public ControllerBase<S> {
   StackedMotion<S> kp_, kd_;
 };
 
-// Joint references from the kinematic inversion, shared by schemes 2 and 3. Planar two-arm
-// (docs/model.md §5) until the spatial kinematic inversion lands.
+// Joint references from the kinematic inversion, shared by schemes 2 and 3: the paper's
+// two-arm task of Eqs. (10)–(14) by its closed form or CLIK (docs/model.md §5), or the object
+// task arm by arm (§5.4).
 template <class S>
 class JointReferenceController : public ControllerBase<S> {
  public:
@@ -192,31 +195,48 @@ class JointReferenceController : public ControllerBase<S> {
  protected:
   void configure_reference() {
     const std::string name(to_string(this->type_));
-    if constexpr (!std::is_same_v<S, Planar>) {
-      throw std::invalid_argument(name +
-                                  ": the joint reference of schemes 2 and 3 is planar for now "
-                                  "(no spatial kinematic inversion yet)");
-    } else {
-      if (this->setup_.model.n_arms() != 2) {
-        throw std::invalid_argument(name + ": the task reference needs two arms");
+    if constexpr (std::is_same_v<S, Planar>) {
+      if (this->task_from_reference_) {
+        if (this->setup_.model.n_arms() != 2) {
+          throw std::invalid_argument(name + ": the task reference needs two arms");
+        }
+        if (this->setup_.reference.elbows.size() != 2) {
+          throw std::invalid_argument(name + ": one elbow per arm needed");
+        }
+        reference_.emplace(this->setup_.model);
+        return;
       }
-      if (this->setup_.reference.elbows.size() != 2) {
-        throw std::invalid_argument(name + ": one elbow per arm needed");
-      }
-      reference_.emplace(this->setup_.model);
     }
+    if (!this->setup_.task) {
+      throw std::invalid_argument(name + ": needs the task in object space");
+    }
+    try {
+      this->setup_.inversion.validate(this->setup_.model);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(name + ": " + e.what());
+    }
+    object_reference_.emplace(this->setup_.model);
   }
 
-  /// q̄(t), q̄̇(t) into reference_->q_bar, dq_bar.
+  /// q̄(t), q̄̇(t) into q_bar(), dq_bar().
   Status joint_reference(double t) noexcept {
     if constexpr (std::is_same_v<S, Planar>) {
-      return compute_joint_reference(this->setup_.model, this->setup_.reference, *reference_, t);
-    } else {
-      return Status::kSingular;
+      if (reference_) {
+        return compute_joint_reference(this->setup_.model, this->setup_.reference, *reference_, t);
+      }
     }
+    return compute_object_joint_reference(this->setup_.model, *this->setup_.task,
+                                          this->setup_.inversion, *object_reference_, t);
+  }
+  const StackedJointVector& q_bar() const {
+    return reference_ ? reference_->q_bar : object_reference_->q_bar;
+  }
+  const StackedJointVector& dq_bar() const {
+    return reference_ ? reference_->dq_bar : object_reference_->dq_bar;
   }
 
   std::optional<JointReferenceData> reference_;
+  std::optional<ObjectJointReferenceData<S>> object_reference_;
 };
 
 // Scheme 2, Eq. (15): τ = K_P(q̄ − q) + K_D(q̄̇ − q̇) + g(q).
@@ -239,10 +259,9 @@ class JointSpaceController final : public JointReferenceController<S> {
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
     const Status s = this->joint_reference(t);
     if (!ok(s)) return s;
-    const JointReferenceData& r = *this->reference_;
     // Eq. (15), with q̄ − q wrapped per joint (q and q + 2π are one pose)
-    joint_error(this->setup_.model, r.q_bar, q, e_);
-    tau += kp_.cwiseProduct(e_) + kd_.cwiseProduct(r.dq_bar - dq);
+    joint_error(this->setup_.model, this->q_bar(), q, e_);
+    tau += kp_.cwiseProduct(e_) + kd_.cwiseProduct(this->dq_bar() - dq);
     return s;
   }
 
@@ -278,10 +297,9 @@ class ObjectSpaceTaskSpecController final : public JointReferenceController<S> {
     SystemDataTpl<S>& d = *this->data_;
     const Status s = this->joint_reference(t);
     if (!ok(s)) return s;
-    const JointReferenceData& r = *this->reference_;
     // Uᵀ J_s (q̄ − q) and Uᵀ J_s (q̄̇ − q̇), q̄ − q wrapped per joint
-    joint_error(model, r.q_bar, q, e_);
-    de_ = r.dq_bar - dq;
+    joint_error(model, this->q_bar(), q, e_);
+    de_ = this->dq_bar() - dq;
     stick_velocities(model, d, e_, d.v_s);
     e_o_.noalias() = model.U.transpose() * d.v_s;
     stick_velocities(model, d, de_, d.v_s);

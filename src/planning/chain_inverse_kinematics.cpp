@@ -58,6 +58,27 @@ double smallest_singular_value(const Jacobian& J) {
   return std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
 }
 
+// q̇ = (JᵀJ + λ² I)⁻¹ Jᵀ V with the variable damping of Eq. (V) on the nq × nq normal matrix.
+template <class Jacobian, class Motion>
+Status joint_space_inverse(const Jacobian& J, const Motion& V, const VelocityInversionOptions& opt,
+                           Eigen::Ref<Eigen::VectorXd> dq, double* sigma_min) noexcept {
+  JointMatrix A = J.transpose() * J;
+  const Eigen::SelfAdjointEigenSolver<JointMatrix> eig(A, Eigen::EigenvaluesOnly);
+  const double sigma = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
+  if (sigma_min != nullptr) *sigma_min = sigma;
+  Status status = Status::kOk;
+  if (sigma < opt.singular_threshold) {
+    const double r = sigma / opt.singular_threshold;
+    A.diagonal().array() += (1.0 - r * r) * opt.max_damping * opt.max_damping;
+    status = Status::kDamped;
+  }
+  const Eigen::LDLT<JointMatrix> ldlt(A);
+  const JointVector JtV = J.transpose() * V;
+  dq = ldlt.solve(JtV);
+  if (ldlt.info() != Eigen::Success || !dq.allFinite()) return Status::kSingular;
+  return status;
+}
+
 bool uses_null_space(const ChainIkOptions& options, int nq, int task_dim) {
   return options.objective != NullSpaceObjective::kNone && nq > task_dim;
 }
@@ -133,6 +154,12 @@ Status chain_inverse_velocity(const ChainModel<S>& model, ChainIkData<S>& data,
   const VelocityInversionOptions& opt = options.velocity;
   forward_kinematics(model, data.chain, q);
   const typename ChainIkData<S>::Jacobian& J = compute_tip_jacobian(model, data.chain);
+  if (model.nq() < kRows) {
+    // Fewer joints than task dimensions (a planar arm in space): the same damped least squares
+    // in its joint-space form q̇ = (JᵀJ + λ² I)⁻¹ Jᵀ V (= Jᵀ (J Jᵀ + λ² I)⁻¹ V), σ_min the
+    // smallest of the nq singular values of J; no null space.
+    return joint_space_inverse(J, V_tip, opt, dq, sigma_min);
+  }
   // docs/model.md §5.3, Eq. (V): q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ V + (I − J# J) k ∇w,
   // λ² = (1 − (σ_min/ε)²) λ_max² if σ_min < ε, else 0 [Chiaverini 1997]
   Square A = J * J.transpose();
@@ -187,22 +214,32 @@ void chain_ik_step(const ChainModel<S>& model, ChainIkData<S>& data,
     for (int i = 0; i < n; ++i) {
       if (data.active[i] == 0.0) data.J_active.col(i).setZero();
     }
-    Square A = data.J_active * data.J_active.transpose();
-    A.diagonal().array() += options.damping * options.damping;
-    const Eigen::LLT<Square> llt(A);
-    const Motion y = llt.solve(e);
-    // J_a# e
-    data.dq.noalias() = data.J_active.transpose() * y;
-    if (null_space) {
-      // (I − J_a# J_a) z
-      data.z = options.objective_gain * data.gradient.cwiseProduct(data.active);
-      const Motion Jz = data.J_active * data.z;
-      const Motion u = llt.solve(Jz);
-      data.null_step = data.z;
-      data.null_step.noalias() -= data.J_active.transpose() * u;
-      data.dq += data.null_step;
-    } else {
+    if (n < S::kDim) {
+      // Fewer joints than task dimensions: J_a# e in its joint-space form (J_aᵀJ_a + λ² I)⁻¹ J_aᵀ e
+      JointMatrix B = data.J_active.transpose() * data.J_active;
+      B.diagonal().array() += options.damping * options.damping;
+      const Eigen::LLT<JointMatrix> llt_q(B);
+      const JointVector Jte = data.J_active.transpose() * e;
+      data.dq = llt_q.solve(Jte);
       data.null_step.setZero(n);
+    } else {
+      Square A = data.J_active * data.J_active.transpose();
+      A.diagonal().array() += options.damping * options.damping;
+      const Eigen::LLT<Square> llt(A);
+      const Motion y = llt.solve(e);
+      // J_a# e
+      data.dq.noalias() = data.J_active.transpose() * y;
+      if (null_space) {
+        // (I − J_a# J_a) z
+        data.z = options.objective_gain * data.gradient.cwiseProduct(data.active);
+        const Motion Jz = data.J_active * data.z;
+        const Motion u = llt.solve(Jz);
+        data.null_step = data.z;
+        data.null_step.noalias() -= data.J_active.transpose() * u;
+        data.dq += data.null_step;
+      } else {
+        data.null_step.setZero(n);
+      }
     }
     if (!options.respect_limits) return;
     // Eq. (L): hold a joint at a limit whose step leaves [lower, upper]

@@ -37,6 +37,9 @@ SpatialControllerSetup paper_in_space(const ControllerSetup& planar) {
   }
   for (const Pose<Planar>& G : task.grasps) spatial.grasps.push_back(embed(G));
   s.task = spatial;
+  // Seeds of the inverse kinematics: q̄(0) of the closed form (the paper's elbows).
+  const Eigen::VectorXd q0 = test::paper_q0();
+  s.inversion.seeds = {q0.head<3>(), q0.tail<3>()};
   return s;
 }
 
@@ -58,16 +61,18 @@ TEST(SpatialController, PlanarArmsInSpaceGiveThePlanarTorques) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (ControllerType type :
-       {ControllerType::kNone, ControllerType::kGravity, ControllerType::kObjectSpace}) {
+       {ControllerType::kNone, ControllerType::kGravity, ControllerType::kObjectSpace,
+        ControllerType::kJointSpace, ControllerType::kObjectSpaceTaskSpec}) {
     ControllerParams p = test::paper_params(type);
     ControllerParams ps = p;
-    if (type == ControllerType::kObjectSpace) {
+    if (type == ControllerType::kObjectSpace || type == ControllerType::kObjectSpaceTaskSpec) {
       ps.kp = embed_gains(p.kp);
       ps.kd = embed_gains(p.kd);
     }
     auto c = make_configured_controller(planar, p);
     auto cs = make_configured_controller(spatial, ps);
     double worst = 0.0;
+    double worst_abs = 0.0;
     for (int k = 0; k < 200; ++k) {
       Eigen::VectorXd q = test::paper_q0();
       Eigen::VectorXd dq(6);
@@ -81,10 +86,19 @@ TEST(SpatialController, PlanarArmsInSpaceGiveThePlanarTorques) {
       ASSERT_EQ(c->update(t, q, dq, tau), Status::kOk);
       ASSERT_EQ(cs->update(t, q, dq, tau_s), Status::kOk);
       worst = std::max(worst, (tau_s - tau).cwiseAbs().maxCoeff() / (1.0 + tau.norm()));
+      worst_abs = std::max(worst_abs, (tau_s - tau).cwiseAbs().maxCoeff());
     }
-    // Measured: 0 (none, gravity) and 1.9e-16 relative (object_space: round-off of the log
-    // maps and 6-D products); a wrong sign or frame anywhere is O(1).
-    EXPECT_LT(worst, 1e-14) << to_string(type);
+    if (type == ControllerType::kJointSpace || type == ControllerType::kObjectSpaceTaskSpec) {
+      // q̄ from the spatial inverse kinematics against the planar closed form: equal to the
+      // solver's tolerance on the pose, 1e-12, times |J⁻¹| ≤ 10 on these postures, which K_P
+      // turns into ≤ K_P · 1e-11. Measured 9.6e-8 N·m (joint_space, bound 2.5e-7) and 8.1e-8
+      // (object_space_task_spec); a wrong stick or branch is O(10) N·m.
+      EXPECT_LT(worst_abs, p.kp.maxCoeff() * 1e-11) << to_string(type);
+    } else {
+      // Measured: 0 (none, gravity) and 1.9e-16 relative (object_space: round-off of the log
+      // maps and 6-D products); a wrong sign or frame anywhere is O(1).
+      EXPECT_LT(worst, 1e-14) << to_string(type);
+    }
   }
 }
 
@@ -274,11 +288,23 @@ TEST(SpatialController, BadSetupsSayWhatIsExpected) {
     j.type = type;
     j.kp = Eigen::VectorXd::Constant(type == ControllerType::kJointSpace ? 14 : 12, 1.0);
     j.kd = j.kp;
+    s.inversion.seeds.clear();
     try {
-      make_configured_controller(s, j);
+      make_configured_controller(s, j);  // no seed postures
       FAIL() << to_string(type);
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("planar for now"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("0 seed postures for 2 arms"), std::string::npos)
+          << e.what();
+    }
+    SpatialControllerSetup seeded = s;
+    seeded.inversion.seeds = {test::panda_posture(), JointVector::Zero(6)};
+    try {
+      make_configured_controller(seeded, j);
+      FAIL() << to_string(type);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("arm 2"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("needs 7 finite values, got 6"), std::string::npos)
+          << e.what();
     }
   }
 }

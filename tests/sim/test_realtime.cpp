@@ -390,14 +390,15 @@ TEST(RealTime, SpatialCooperativeKinematicsDoNotAllocate) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
-// The controllers over SE(3): two Pandas, every controller configured for space, from the first
-// update on.
+// The controllers over SE(3): two Pandas, every controller configured for space (schemes 2 and 3
+// with the per-arm inverse kinematics), from the first update on.
 TEST(RealTime, SpatialControllerUpdateDoesNotAllocate) {
   const SpatialControllerSetup setup = test::two_pandas_setup();
   const Eigen::VectorXd q0 = test::two_pandas().q_nominal;
   for (const ControllerParams& params :
        {ControllerParams{ControllerType::kNone, {}, {}},
-        ControllerParams{ControllerType::kGravity, {}, {}}, test::spatial_object_space_params()}) {
+        ControllerParams{ControllerType::kGravity, {}, {}}, test::spatial_object_space_params(),
+        test::spatial_joint_space_params(), test::spatial_task_spec_params()}) {
     auto c = make_configured_controller(setup, params);
     Eigen::VectorXd q = q0;
     const Eigen::VectorXd dq = Eigen::VectorXd::Constant(14, 0.1);

@@ -69,6 +69,7 @@ inline SpatialControllerSetup two_pandas_setup() {
   SpatialControllerSetup s;
   s.model = p.model;
   s.task = two_pandas_task(p.X_o);
+  s.inversion.seeds = {panda_posture(), panda_posture()};
   return s;
 }
 
@@ -81,6 +82,20 @@ inline ControllerParams spatial_object_space_params() {
   p.kd.resize(12);
   p.kp << 3000, 3000, 3000, 300, 300, 300, 800, 800, 800, 80, 80, 80;
   p.kd << 400, 400, 400, 40, 40, 40, 100, 100, 100, 10, 10, 10;
+  return p;
+}
+
+// Scheme 2 gains for two Pandas (14 joints) and scheme 3 gains (12 object-space entries).
+inline ControllerParams spatial_joint_space_params() {
+  ControllerParams p;
+  p.type = ControllerType::kJointSpace;
+  p.kp = Eigen::VectorXd::Constant(14, 400.0);
+  p.kd = Eigen::VectorXd::Constant(14, 40.0);
+  return p;
+}
+inline ControllerParams spatial_task_spec_params() {
+  ControllerParams p = spatial_object_space_params();
+  p.type = ControllerType::kObjectSpaceTaskSpec;
   return p;
 }
 

@@ -15,6 +15,7 @@
 
 #include "coop/cooperative/system_model.hpp"
 #include "coop/core/status.hpp"
+#include "coop/planning/joint_reference.hpp"
 #include "coop/planning/kinematic_inversion.hpp"
 #include "coop/planning/object_task.hpp"
 
@@ -48,9 +49,12 @@ struct ControllerSetupTpl {
   /// and give the paper's task of Eqs. (10)–(14) in `reference.task` instead; configure() then
   /// converts it (object_task_from()).
   std::optional<ObjectTask<S>> task;
-  /// Planar two arms: the task of Eqs. (10)–(14), elbows and CLIK options, the joint reference
-  /// of schemes 2 and 3 (docs/model.md §5).
+  /// Planar two arms without `task`: the task of Eqs. (10)–(14), elbows and CLIK options, the
+  /// joint reference of schemes 2 and 3 (docs/model.md §5).
   JointReferenceModel reference;
+  /// With `task`: the per-arm inverse kinematics of schemes 2 and 3 (seed postures, solver,
+  /// null-space objective, joint limits; docs/model.md §5.4).
+  ObjectJointReferenceModel<S> inversion;
 };
 
 using ControllerSetup = ControllerSetupTpl<Planar>;

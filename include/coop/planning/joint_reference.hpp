@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Joint references q̄(t), q̄̇(t) of N arms for a task in object space, planar or spatial (the k⁻¹
+/// block of the paper's Fig. 2, docs/model.md §5.4). Per arm, the reference hand pose and twist
+/// follow from the reference stick tip (object_task.hpp) and the stick:
+///   X̄_i = X̄_is stick_i⁻¹,   V̄_i = (v̄_is + ω̄_is × (p̄_i − p̄_is), ω̄_is),
+/// q̄_i(t) = solve_chain_ik(X̄_i(t)) warm-started from the last solution (from the seed at the
+/// first call), and q̄̇_i = J_i# V̄_i (chain_inverse_velocity() without the null-space term: the
+/// task-consistent joint rate, minimum-norm on a redundant arm).
+
+#include <limits>
+#include <vector>
+
+#include "coop/planning/chain_inverse_kinematics.hpp"
+#include "coop/planning/object_task.hpp"
+
+namespace coop {
+
+template <class S>
+struct ObjectJointReferenceModel {
+  /// q̄_i at the start of the task, per arm: the warm start of the first solve (the branch of
+  /// the inverse kinematics: elbow up or down, wrist flipped or not).
+  std::vector<JointVector> seeds;
+  ChainIkOptions ik;  ///< solver, damping, null-space objective, joint limits
+
+  /// @throws std::invalid_argument unless there is one seed per arm of the right size, naming
+  /// the arm.
+  void validate(const SystemModelTpl<S>& model) const;
+};
+
+template <class S>
+struct ObjectJointReferenceData {
+  explicit ObjectJointReferenceData(const SystemModelTpl<S>& model);
+  std::vector<ChainIkData<S>> arms;
+  std::vector<Pose<S>> X_s_ref;             ///< X̄_is(t)
+  std::vector<typename S::Motion> V_s_ref;  ///< v̄_is(t)
+  StackedJointVector q_bar, dq_bar;         ///< written by compute_object_joint_reference()
+  StackedJointVector q_warm;                ///< warm start (last solution)
+  bool warm = false;
+  ClikResult last;  ///< the last solve of the arm that did worst
+  /// The last few (t, q̄, q̄̇, status): integrators evaluate the right-hand side several times at
+  /// the same t.
+  struct CacheEntry {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    StackedJointVector q_bar, dq_bar;
+    Status status = Status::kOk;
+  };
+  static constexpr int kCacheSize = 4;
+  CacheEntry cache[kCacheSize];
+  int cache_next = 0;
+};
+
+/// Writes data.q_bar, data.dq_bar for time t (the file comment); cached for the last
+/// kCacheSize distinct times. @return kOk, kDamped (a velocity inversion was damped), or the
+/// failed status of an arm's solve or velocity inversion. @pre reference.validate(model),
+/// task.validate(model.n_arms()). @note Real-time safe.
+template <class S>
+Status compute_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                                      const ObjectJointReferenceModel<S>& reference,
+                                      ObjectJointReferenceData<S>& data, double t) noexcept;
+
+}  // namespace coop
