@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "damped_least_squares.hpp"
+
 namespace coop {
 
 namespace {
@@ -162,26 +164,9 @@ Status chain_inverse_velocity(const ChainModel<S>& model, ChainIkData<S>& data,
   }
   // docs/model.md §5.3, Eq. (V): q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ V + (I − J# J) k ∇w,
   // λ² = (1 − (σ_min/ε)²) λ_max² if σ_min < ε, else 0 [Chiaverini 1997]
-  Square A = J * J.transpose();
-  Eigen::LDLT<Square> ldlt(A);
-  // σ_min² = λ_min(J Jᵀ) ≥ det / trace^(m−1): when that bound clears ε², no eigenvalue solve.
-  const double det = ldlt.vectorD().prod();
-  const double trace = A.trace();
-  const double eps2 = opt.singular_threshold * opt.singular_threshold;
-  const bool clearly_regular = det >= eps2 * std::pow(trace, kRows - 1);
-  double sigma = opt.singular_threshold;
-  if (!clearly_regular || sigma_min != nullptr) {
-    const Eigen::SelfAdjointEigenSolver<Square> eig(A, Eigen::EigenvaluesOnly);
-    sigma = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
-    if (sigma_min != nullptr) *sigma_min = sigma;
-  }
-  Status status = Status::kOk;
-  if (!clearly_regular && sigma < opt.singular_threshold) {
-    const double r = sigma / opt.singular_threshold;
-    A.diagonal().array() += (1.0 - r * r) * opt.max_damping * opt.max_damping;
-    ldlt.compute(A);
-    status = Status::kDamped;
-  }
+  detail::DampedNormalMatrix<kRows> normal;
+  const Status status = normal.compute(J, opt, sigma_min);
+  const Eigen::LDLT<Square>& ldlt = normal.ldlt;
   dq.noalias() = J.transpose() * ldlt.solve(V_tip);
   if (uses_null_space(options, model.nq(), kRows)) {
     // (I − J# J) z = z − Jᵀ (J Jᵀ + λ² I)⁻¹ J z,  z = k ∇w

@@ -33,13 +33,10 @@ ObjectJointReferenceData<S>::ObjectJointReferenceData(const SystemModelTpl<S>& m
       V_s_ref(static_cast<std::size_t>(model.n_arms()), S::Motion::Zero()),
       q_bar(StackedJointVector::Zero(model.nq())),
       dq_bar(StackedJointVector::Zero(model.nq())),
-      q_warm(StackedJointVector::Zero(model.nq())) {
+      q_warm(StackedJointVector::Zero(model.nq())),
+      cache(model.nq()) {
   arms.reserve(model.arms.size());
   for (const ChainModel<S>& arm : model.arms) arms.emplace_back(arm);
-  for (CacheEntry& e : cache) {
-    e.q_bar = q_bar;
-    e.dq_bar = dq_bar;
-  }
 }
 
 namespace {
@@ -92,21 +89,13 @@ template <class S>
 Status compute_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
                                       const ObjectJointReferenceModel<S>& reference,
                                       ObjectJointReferenceData<S>& data, double t) noexcept {
-  using Entry = typename ObjectJointReferenceData<S>::CacheEntry;
-  for (const Entry& e : data.cache) {
-    if (e.t == t) {
-      data.q_bar = e.q_bar;
-      data.dq_bar = e.dq_bar;
-      return e.status;
-    }
+  if (const ReferenceCache::Entry* e = data.cache.find(t)) {
+    data.q_bar = e->q_bar;
+    data.dq_bar = e->dq_bar;
+    return e->status;
   }
   const Status status = solve(model, task, reference, data, t);
-  Entry& e = data.cache[data.cache_next];
-  data.cache_next = (data.cache_next + 1) % ObjectJointReferenceData<S>::kCacheSize;
-  e.t = t;
-  e.q_bar = data.q_bar;
-  e.dq_bar = data.dq_bar;
-  e.status = status;
+  data.cache.store(t, data.q_bar, data.dq_bar, status);
   return status;
 }
 

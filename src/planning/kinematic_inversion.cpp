@@ -1,11 +1,12 @@
 #include "coop/planning/kinematic_inversion.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/planar_chain.hpp"
+#include "damped_least_squares.hpp"
 
 namespace coop {
 
@@ -65,8 +66,8 @@ Status elbow_seed(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow e
   double q1 = 0.0;
   double q2 = 0.0;
   double q3 = 0.0;
-  const Status s = solve_3r(links->lengths[0], l_middle, links->lengths[n - 1], links->base,
-                            x_tip, elbow, q1, q2, q3);
+  const Status s = solve_3r(links->lengths[0], l_middle, links->lengths[n - 1], links->base, x_tip,
+                            elbow, q1, q2, q3);
   if (!ok(s)) return s;
   q.setZero(n);
   q[0] = q1;
@@ -92,33 +93,14 @@ Elbow elbow_branch(const ChainModel<Planar>& model, ChainData<Planar>& data,
 
 namespace {
 
-// Damped least squares with damping that switches on near singularities [Chiaverini 1997]:
-//   q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ,  λ² = (1 − (σ_min/ε)²) λ_max² if σ_min < ε, else 0.
+// q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ with variable damping (damped_least_squares.hpp).
 // Returns kOk (undamped, exact), kDamped, or kSingular (not finite).
 template <int Rows, typename Jacobian, typename Out>
 Status damped_inverse(const Jacobian& J, const Eigen::Matrix<double, Rows, 1>& dx,
                       const VelocityInversionOptions& opt, Out&& dq, double* sigma_min) {
-  using Square = Eigen::Matrix<double, Rows, Rows>;
-  Square A = J * J.transpose();
-  Eigen::LDLT<Square> ldlt(A);
-  // σ_min² = λ_min(J Jᵀ) ≥ det / trace^(m−1): when that bound clears ε², no eigenvalue solve.
-  const double det = ldlt.vectorD().prod();
-  const double trace = A.trace();
-  const double eps2 = opt.singular_threshold * opt.singular_threshold;
-  const bool clearly_regular = det >= eps2 * std::pow(trace, Rows - 1);
-  double sigma = opt.singular_threshold;
-  if (!clearly_regular || sigma_min != nullptr) {
-    const Eigen::SelfAdjointEigenSolver<Square> eig(A, Eigen::EigenvaluesOnly);
-    sigma = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
-    if (sigma_min != nullptr) *sigma_min = sigma;
-  }
-  Status status = Status::kOk;
-  if (!clearly_regular && sigma < opt.singular_threshold) {
-    const double r = sigma / opt.singular_threshold;
-    A.diagonal().array() += (1.0 - r * r) * opt.max_damping * opt.max_damping;
-    ldlt.compute(A);
-    status = Status::kDamped;
-  }
+  detail::DampedNormalMatrix<Rows> normal;
+  const Status status = normal.compute(J, opt, sigma_min);
+  const Eigen::LDLT<typename detail::DampedNormalMatrix<Rows>::Square>& ldlt = normal.ldlt;
   dq.noalias() = J.transpose() * ldlt.solve(dx);
   if (ldlt.info() != Eigen::Success || !dq.allFinite()) return Status::kSingular;
   return status;
@@ -224,12 +206,8 @@ JointReferenceData::JointReferenceData(const SystemModel& model)
     : clik(model),
       q_bar(StackedJointVector::Zero(model.nq())),
       dq_bar(StackedJointVector::Zero(model.nq())),
-      q_warm(StackedJointVector::Zero(model.nq())) {
-  for (CacheEntry& e : cache) {
-    e.q_bar = q_bar;
-    e.dq_bar = dq_bar;
-  }
-}
+      q_warm(StackedJointVector::Zero(model.nq())),
+      cache(model.nq()) {}
 
 namespace {
 
@@ -265,8 +243,8 @@ Status closed_form_reference(const SystemModel& model, const JointReferenceModel
 
 }  // namespace
 
-Status seed_clik(const SystemModel& model, const JointReferenceModel& ref,
-                 JointReferenceData& data, const TaskVector& x, const TaskVector& dx) {
+Status seed_clik(const SystemModel& model, const JointReferenceModel& ref, JointReferenceData& data,
+                 const TaskVector& x, const TaskVector& dx) {
   if (model.n_arms() != 2) return Status::kSingular;  // the task of Eqs. (10)–(14) is two-arm
   Vector3 x_tip[2];
   Vector3 dx_tip[2];
@@ -295,27 +273,18 @@ Status seed_clik(const SystemModel& model, const JointReferenceModel& ref,
 
 Status compute_joint_reference(const SystemModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t) {
-  for (const JointReferenceData::CacheEntry& e : data.cache) {
-    if (e.t == t) {
-      data.q_bar = e.q_bar;
-      data.dq_bar = e.dq_bar;
-      ++data.cache_hits;
-      return e.status;
-    }
+  if (const ReferenceCache::Entry* e = data.cache.find(t)) {
+    data.q_bar = e->q_bar;
+    data.dq_bar = e->dq_bar;
+    return e->status;
   }
   const Status status = compute_joint_reference_uncached(model, ref, data, t);
-  JointReferenceData::CacheEntry& e = data.cache[data.cache_next];
-  data.cache_next = (data.cache_next + 1) % JointReferenceData::kCacheSize;
-  e.t = t;
-  e.q_bar = data.q_bar;
-  e.dq_bar = data.dq_bar;
-  e.status = status;
+  data.cache.store(t, data.q_bar, data.dq_bar, status);
   return status;
 }
 
-Status compute_joint_reference_uncached(const SystemModel& model,
-                                        const JointReferenceModel& ref, JointReferenceData& data,
-                                        double t) {
+Status compute_joint_reference_uncached(const SystemModel& model, const JointReferenceModel& ref,
+                                        JointReferenceData& data, double t) {
   if (model.n_arms() != 2) return Status::kSingular;
   TaskVector x;
   TaskVector dx;

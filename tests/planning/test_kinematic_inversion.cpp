@@ -375,7 +375,7 @@ TEST(KinematicInversion, CachedJointReferenceEqualsTheUncachedOne) {
     EXPECT_EQ(cached.q_bar, fresh.q_bar) << t;
     EXPECT_EQ(cached.dq_bar, fresh.dq_bar) << t;
   }
-  EXPECT_EQ(cached.cache_hits, 2);  // the second 0.5 and the second 2.5
+  EXPECT_EQ(cached.cache.hits, 2);  // the second 0.5 and the second 2.5
 }
 
 }  // namespace

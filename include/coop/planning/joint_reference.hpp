@@ -8,11 +8,11 @@
 /// first call), and q̄̇_i = J_i# V̄_i (chain_inverse_velocity() without the null-space term: the
 /// task-consistent joint rate, minimum-norm on a redundant arm).
 
-#include <limits>
 #include <vector>
 
 #include "coop/planning/chain_inverse_kinematics.hpp"
 #include "coop/planning/object_task.hpp"
+#include "coop/planning/reference_cache.hpp"
 
 namespace coop {
 
@@ -37,22 +37,13 @@ struct ObjectJointReferenceData {
   StackedJointVector q_bar, dq_bar;         ///< written by compute_object_joint_reference()
   StackedJointVector q_warm;                ///< warm start (last solution)
   bool warm = false;
-  ClikResult last;  ///< the last solve of the arm that did worst
-  /// The last few (t, q̄, q̄̇, status): integrators evaluate the right-hand side several times at
-  /// the same t.
-  struct CacheEntry {
-    double t = std::numeric_limits<double>::quiet_NaN();
-    StackedJointVector q_bar, dq_bar;
-    Status status = Status::kOk;
-  };
-  static constexpr int kCacheSize = 4;
-  CacheEntry cache[kCacheSize];
-  int cache_next = 0;
+  ClikResult last;       ///< the last solve of the arm that did worst
+  ReferenceCache cache;  ///< the last few (t, q̄, q̄̇, status)
 };
 
 /// Writes data.q_bar, data.dq_bar for time t (the file comment); cached for the last
-/// kCacheSize distinct times. @return kOk, kDamped (a velocity inversion was damped), or the
-/// failed status of an arm's solve or velocity inversion. @pre reference.validate(model),
+/// ReferenceCache::kSize distinct times. @return kOk, kDamped (a velocity inversion was damped), or
+/// the failed status of an arm's solve or velocity inversion. @pre reference.validate(model),
 /// task.validate(model.n_arms()). @note Real-time safe.
 template <class S>
 Status compute_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,

@@ -6,17 +6,18 @@
 
 #include <limits>
 
-#include "coop/core/status.hpp"
 #include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/task_space.hpp"
+#include "coop/core/status.hpp"
+#include "coop/planning/reference_cache.hpp"
 #include "coop/planning/task_reference.hpp"
 
 namespace coop {
 
 /// Closed-form inverse kinematics of a 3R planar arm for the tip pose x = (p, φ):
 ///   wrist w = p − ℓ_3 (cos φ, sin φ) − base,  c_2 = (|w|² − ℓ_1² − ℓ_2²) / (2 ℓ_1 ℓ_2),
-///   q_2 = ±acos c_2 (sign = elbow),  q_1 = atan2(w_y, w_x) − θ_b − atan2(ℓ_2 sin q_2, ℓ_1 + ℓ_2 c_2),
-///   q_3 = φ − θ_b − q_1 − q_2.
+///   q_2 = ±acos c_2 (sign = elbow),  q_1 = atan2(w_y, w_x) − θ_b − atan2(ℓ_2 sin q_2, ℓ_1 + ℓ_2
+///   c_2), q_3 = φ − θ_b − q_1 − q_2.
 /// q_1 is taken as the 2π-equivalent nearest to q_near(0) when q_near is given (continuity).
 /// @return kOk, kUnreachable (|c_2| > 1: q left untouched), or kSingular (model is not a 3R arm
 /// with straight links, straight_links()).
@@ -30,7 +31,8 @@ Status inverse_kinematics_3r(const ChainModel<Planar>& model, const Vector3& x_t
 /// @return kOk, kUnreachable (the virtual arm cannot reach x_tip), kSingular (n < 3, or links
 /// that are not straight).
 /// @note Real-time safe.
-Status elbow_seed(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow elbow, JointVector& q);
+Status elbow_seed(const ChainModel<Planar>& model, const Vector3& x_tip, Elbow elbow,
+                  JointVector& q);
 
 /// The elbow branch of a planar arm at q: kPositive when the elbow (joint 2) lies right of the
 /// line from the base to the wrist (the last joint), seen along that line; for a 3R arm this is
@@ -109,25 +111,15 @@ struct JointReferenceData {
   StackedJointVector q_bar, dq_bar;  ///< written by compute_joint_reference()
   StackedJointVector q_warm;         ///< CLIK warm start (last solution)
   bool warm = false;
-  ClikResult last;                   ///< diagnostics of the last CLIK solve
-  /// The last few (t, q̄, q̄̇, status): integrators evaluate the right-hand side several times at
-  /// the same t (stages, finite-difference Jacobians); the reference depends on t only.
-  struct CacheEntry {
-    double t = std::numeric_limits<double>::quiet_NaN();
-    StackedJointVector q_bar, dq_bar;
-    Status status = Status::kOk;
-  };
-  static constexpr int kCacheSize = 4;
-  CacheEntry cache[kCacheSize];
-  int cache_next = 0;
-  long cache_hits = 0;
+  ClikResult last;       ///< diagnostics of the last CLIK solve
+  ReferenceCache cache;  ///< the last few (t, q̄, q̄̇, status)
 };
 
 /// Writes the CLIK seed into data.q_bar: per arm ref.seeds[i] if given, else elbow_seed() for
 /// the tip pose of the task reference x (zero where that fails: returns kUnreachable then).
 /// kSingular unless the model has two arms (the task reference is two-arm).
-Status seed_clik(const SystemModel& model, const JointReferenceModel& ref,
-                 JointReferenceData& data, const TaskVector& x, const TaskVector& dx);
+Status seed_clik(const SystemModel& model, const JointReferenceModel& ref, JointReferenceData& data,
+                 const TaskVector& x, const TaskVector& dx);
 
 /// Writes data.q_bar, data.dq_bar for time t.
 /// Closed form: per arm, tip pose from tip_poses_from_task() then inverse_kinematics_3r(), and
@@ -136,14 +128,13 @@ Status seed_clik(const SystemModel& model, const JointReferenceModel& ref,
 /// CLIK measures angle errors wrapped to (−π, π], so q̄ may differ from the closed form by a
 /// multiple of 2π in a hand angle: the same pose, which the object and the schemes treat alike
 /// (they wrap every angle difference).
-/// Results are cached for the last JointReferenceData::kCacheSize distinct times.
+/// Results are cached for the last ReferenceCache::kSize distinct times.
 /// @note Real-time safe.
 Status compute_joint_reference(const SystemModel& model, const JointReferenceModel& ref,
                                JointReferenceData& data, double t);
 
 /// compute_joint_reference() without the cache.
-Status compute_joint_reference_uncached(const SystemModel& model,
-                                        const JointReferenceModel& ref, JointReferenceData& data,
-                                        double t);
+Status compute_joint_reference_uncached(const SystemModel& model, const JointReferenceModel& ref,
+                                        JointReferenceData& data, double t);
 
 }  // namespace coop
