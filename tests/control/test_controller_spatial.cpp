@@ -229,14 +229,8 @@ TEST(SpatialController, NominalGraspAtRestCommandsGravityOnly) {
 
   // Three planar arms (N = 3 takes the Karcher mean of the stick-tip rotations).
   ControllerSetup planar;
-  ArmModel a4;
-  a4.name = "four";
-  a4.base = Vector3(0.3, 1.2, -kPi / 2);
-  a4.links = {{0.3, 0.15, 3.0, 0.05, 0.1},
-              {0.25, 0.1, 2.0, 0.03, 0.1},
-              {0.2, 0.1, 1.5, 0.02, 0.1},
-              {0.15, 0.05, 1.0, 0.01, 0.1}};
-  planar.model.arms = {test::paper_arm(0), test::paper_arm(1), a4};
+  planar.model.arms = {test::paper_arm(0), test::paper_arm(1),
+                       test::four_link_arm(Vector3(0.3, 1.2, -kPi / 2))};
   planar.model.sticks = {planar_pose(0.1, 0.0, 0.0), planar_pose(0.1, 0.02, kPi),
                          planar_pose(-0.05, 0.08, 1.0)};
   planar.model.finalize();
