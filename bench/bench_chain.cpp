@@ -12,6 +12,7 @@
 // BM_Scaling<Quantity>/<library>/<n> for bench/ratios.py.
 
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainfdsolver_recursive_newton_euler.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
@@ -186,6 +187,19 @@ void coop_bias7(benchmark::State& st) {
   }
 }
 
+// Forward kinematics alone (every body frame and the joint subspaces): the part of every
+// figure above that the dynamics cannot avoid; seven sincos calls are most of it.
+void coop_fk7(benchmark::State& st) {
+  const Bench& b = arm7();
+  ChainData<Spatial> data(b.model);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    forward_kinematics(b.model, data, b.states.q[i++ & kMask]);
+    benchmark::DoNotOptimize(data.S_W.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 // --- 7 joints: KDL ------------------------------------------------------------------------------
 
 void kdl_fd7(benchmark::State& st) {
@@ -247,6 +261,19 @@ void kdl_bias_rne7(benchmark::State& st) {
   }
 }
 
+// The tip pose (KDL's recursive position solver walks every segment).
+void kdl_fk7(benchmark::State& st) {
+  const Bench& b = arm7();
+  KDL::ChainFkSolverPos_recursive fk(b.kdl);
+  KDL::Frame tip;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(fk.JntToCart(b.states.kq[i++ & kMask], tip));
+    benchmark::DoNotOptimize(tip.p.data);
+    benchmark::ClobberMemory();
+  }
+}
+
 // --- 7 joints: MuJoCo ---------------------------------------------------------------------------
 
 // The whole forward pipeline, q̈ = M⁻¹ (τ − c − g) with the constraint stages disabled.
@@ -297,6 +324,21 @@ void mj_bias7(benchmark::State& st) {
   }
 }
 
+// Every body frame and axis (mj_kinematics).
+void mj_fk7(benchmark::State& st) {
+  const Bench& b = arm7();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    b.set_mujoco(i++ & kMask);
+    mj_kinematics(b.mj->m(), b.mj->d());
+    benchmark::DoNotOptimize(b.mj->d()->xpos);
+    benchmark::ClobberMemory();
+  }
+}
+
+BENCHMARK(coop_fk7)->Name("BM_Arm7ForwardKinematics/coop");
+BENCHMARK(kdl_fk7)->Name("BM_Arm7ForwardKinematics/kdl");
+BENCHMARK(mj_fk7)->Name("BM_Arm7ForwardKinematics/mujoco");
 BENCHMARK(coop_fd7)->Name("BM_Arm7ForwardDynamics/coop");
 BENCHMARK(coop_aba7)->Name("BM_Arm7ForwardDynamicsABA/coop");
 BENCHMARK(kdl_fd7)->Name("BM_Arm7ForwardDynamics/kdl");
