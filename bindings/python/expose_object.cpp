@@ -18,7 +18,7 @@ void expose_object(py::module_& m) {
   py::class_<ElasticObjectModel>(m, "ElasticObjectModel",
                                  "Massless elastic object between two contacts (docs/model.md §3).")
       .def(py::init([](ObjectType type, const Vector3& stiffness, double length) {
-             ElasticObjectModel o{type, stiffness, length};
+             ElasticObjectModel o{type, stiffness, length, kPi, std::nullopt};
              o.validate();
              return o;
            }),

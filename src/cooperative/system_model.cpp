@@ -33,8 +33,8 @@ void SystemModelTpl<S>::finalize() {
   }
   for (const ChainModel<S>& arm : arms) arm.validate();
   object.validate();
-  if (object.type == ObjectType::kElastic && (n_arms() != 2 || !kPlanar<S>)) {
-    throw std::invalid_argument("the elastic object is held by exactly two planar arms");
+  if (object.type == ObjectType::kElastic && n_arms() != 2) {
+    throw std::invalid_argument("the elastic object is held by exactly two arms");
   }
   if (!gravity.allFinite()) throw std::invalid_argument("gravity must be finite");
   // docs/model.md §4: stick_i = (R_i, (L/2, 0…)), R_1 = I, R_i a half turn for i ≥ 2.
@@ -106,8 +106,11 @@ void compute_contact_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& 
     data.wrenches = model.object.type == ObjectType::kElastic
                         ? compute_object_wrenches(model.object, data.x_tip[0], data.x_tip[1])
                         : ObjectWrenches{};
+  } else if (model.object.type == ObjectType::kElastic) {
+    // docs/model.md §3.1: the contacts are the two tip frames
+    data.wrenches = elastic_wrenches(model.object, data.arms[0].X_W_tip, data.arms[1].X_W_tip);
   } else {
-    data.wrenches = ObjectWrenches{};
+    data.wrenches = ObjectWrenchesTpl<S>{};
   }
 }
 

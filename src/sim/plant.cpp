@@ -1,29 +1,32 @@
 #include "coop/sim/plant.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "coop/arm/chain_algorithms.hpp"
 
 namespace coop {
 
-JointVector joint_friction(const ChainModel<Planar>& arm,
-                           const Eigen::Ref<const Eigen::VectorXd>& dq) {
+template <class S>
+JointVector joint_friction(const ChainModel<S>& arm, const Eigen::Ref<const Eigen::VectorXd>& dq) {
   JointVector tau_f(arm.nq());
   for (int k = 0; k < arm.nq(); ++k) {
-    const ChainJoint<Planar>& j = arm.joints[static_cast<std::size_t>(k)];
+    const ChainJoint<S>& j = arm.joints[static_cast<std::size_t>(k)];
     tau_f[k] = j.damping * dq[k];
     if (j.friction != 0.0) tau_f[k] += j.friction * std::tanh(dq[k] / kCoulombSpeed);
   }
   return tau_f;
 }
 
-void plant_kinematics(const SystemModel& model, SystemData& data,
+template <class S>
+void plant_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x) {
   compute_tip_kinematics(model, data, x.head(model.nq()));
   compute_contact_wrenches(model, data);
 }
 
-void plant_derivative(const SystemModel& model, SystemData& data,
+template <class S>
+void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& tau,
                       Eigen::Ref<Eigen::VectorXd> dx) {
@@ -31,10 +34,10 @@ void plant_derivative(const SystemModel& model, SystemData& data,
   plant_kinematics(model, data, x);
   for (int i = 0; i < model.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const ChainModel<Planar>& arm = model.arms[iu];
+    const ChainModel<S>& arm = model.arms[iu];
     const int offset = model.q_offsets[iu];
     const int n = arm.nq();
-    Vector3 h = Vector3::Zero();
+    typename S::Motion h = S::Motion::Zero();
     if (model.object.type == ObjectType::kElastic) {
       h = i == 0 ? data.wrenches.h_1 : data.wrenches.h_2;
     }
@@ -43,25 +46,47 @@ void plant_derivative(const SystemModel& model, SystemData& data,
     // docs/model.md §2: M q̈ + c + g = τ − τ_f − J_tipᵀ h; the environment's wrench on the tip
     // is −h.
     dx.segment(offset, n) = dq;
-    dx.segment(nq + offset, n) =
-        forward_dynamics(arm, data.arms[iu], dq, tau_net, model.gravity, -h);
+    if constexpr (std::is_same_v<S, Planar>) {
+      dx.segment(nq + offset, n) =
+          forward_dynamics(arm, data.arms[iu], dq, tau_net, model.gravity, -h);
+    } else {
+      dx.segment(nq + offset, n) =
+          forward_dynamics_aba(arm, data.arms[iu], dq, tau_net, model.gravity, -h);
+    }
   }
 }
 
-double plant_energy(const SystemModel& model, SystemData& data,
+template <class S>
+double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                     const Eigen::Ref<const Eigen::VectorXd>& x, bool include_gravity) {
   const int nq = model.nq();
   plant_kinematics(model, data, x);
   double E = data.wrenches.energy;
   for (int i = 0; i < model.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const ChainModel<Planar>& arm = model.arms[iu];
+    const ChainModel<S>& arm = model.arms[iu];
     crba(arm, data.arms[iu]);
-    E += kinetic_energy<Planar>(data.arms[iu],
-                                x.segment(nq + model.q_offsets[iu], arm.nq()));
+    E += kinetic_energy<S>(data.arms[iu], x.segment(nq + model.q_offsets[iu], arm.nq()));
     if (include_gravity) E += potential_energy(arm, data.arms[iu], model.gravity);
   }
   return E;
 }
+
+#define COOP_INSTANTIATE_PLANT(S)                                                             \
+  template JointVector joint_friction<S>(const ChainModel<S>&,                                \
+                                         const Eigen::Ref<const Eigen::VectorXd>&);           \
+  template void plant_derivative<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,              \
+                                    const Eigen::Ref<const Eigen::VectorXd>&,                 \
+                                    const Eigen::Ref<const Eigen::VectorXd>&,                 \
+                                    Eigen::Ref<Eigen::VectorXd>);                             \
+  template void plant_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,              \
+                                    const Eigen::Ref<const Eigen::VectorXd>&);                \
+  template double plant_energy<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,               \
+                                  const Eigen::Ref<const Eigen::VectorXd>&, bool);
+
+COOP_INSTANTIATE_PLANT(Planar)
+COOP_INSTANTIATE_PLANT(Spatial)
+
+#undef COOP_INSTANTIATE_PLANT
 
 }  // namespace coop

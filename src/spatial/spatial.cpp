@@ -35,6 +35,34 @@ Spatial::Angular Spatial::rotation_log(const Rotation& R) {
   return 2.0 * std::atan2(s, q.w()) / s * q.vec();
 }
 
+Eigen::Matrix3d rotation_left_jacobian(const Eigen::Vector3d& theta) {
+  const double t = theta.norm();
+  const Eigen::Matrix3d K = skew(theta);
+  double b = 0.0;  // (1 − cos t) / t²
+  double c = 0.0;  // (t − sin t) / t³
+  if (t < 1e-4) {
+    b = 0.5 - t * t / 24.0;
+    c = 1.0 / 6.0 - t * t / 120.0;
+  } else {
+    b = (1.0 - std::cos(t)) / (t * t);
+    c = (t - std::sin(t)) / (t * t * t);
+  }
+  return Eigen::Matrix3d::Identity() + b * K + c * K * K;
+}
+
+Eigen::Matrix3d rotation_left_jacobian_inverse(const Eigen::Vector3d& theta) {
+  const double t = theta.norm();
+  const Eigen::Matrix3d K = skew(theta);
+  // J_l⁻¹ = I − ½ [θ]× + (1/t² − cot(t/2) / (2t)) [θ]×²
+  double c = 0.0;
+  if (t < 1e-4) {
+    c = 1.0 / 12.0 + t * t / 720.0;
+  } else {
+    c = 1.0 / (t * t) - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
+  }
+  return Eigen::Matrix3d::Identity() - 0.5 * K + c * K * K;
+}
+
 namespace {
 
 // V(θ) of SE(n): p = V(θ) ρ.
@@ -55,18 +83,7 @@ Eigen::Matrix2d left_jacobian(const Planar::Angular& theta) {
 }
 
 Eigen::Matrix3d left_jacobian(const Spatial::Angular& theta) {
-  const double t = theta.norm();
-  const Eigen::Matrix3d K = skew(theta);
-  double b = 0.0;  // (1 − cos t) / t²
-  double c = 0.0;  // (t − sin t) / t³
-  if (t < 1e-4) {
-    b = 0.5 - t * t / 24.0;
-    c = 1.0 / 6.0 - t * t / 120.0;
-  } else {
-    b = (1.0 - std::cos(t)) / (t * t);
-    c = (t - std::sin(t)) / (t * t * t);
-  }
-  return Eigen::Matrix3d::Identity() + b * K + c * K * K;
+  return rotation_left_jacobian(theta);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
 #include <stdexcept>
 
 #include "coop/object/elastic_object.hpp"
@@ -266,6 +267,152 @@ TEST(ElasticObject, ShiftedWrenchesBalanceAtObjectCentreAtRandomPoses) {
     const Vector3 total = shift_wrench(w.h_1, x1, s1) + shift_wrench(w.h_2, x2, s2);
     EXPECT_MATRIX_NEAR(total, Vector3::Zero(), 1e-9);
   }
+}
+
+// --- the form on SE(n), elastic_wrenches() (docs/model.md §3.1) -------------------------------
+
+// The planar contact poses as SE(2) elements.
+Pose<Planar> as_pose(const Vector3& x) { return planar_pose(x.x(), x.y(), x.z()); }
+
+// A 6-D object with different stiffness along every axis, L = 0.25.
+SpatialElasticObjectModel spatial_object() {
+  SpatialElasticObjectModel m;
+  m.stiffness << 1e5, 3e4, 5e4, 2e3, 800.0, 1.5e3;
+  m.length = 0.25;
+  return m;
+}
+
+Pose<Spatial> random_pose(std::mt19937& rng, double pos, double ang) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Spatial::Angular w(u(rng), u(rng), u(rng));
+  return {Spatial::rotation_exp(Spatial::Angular(ang * w)),
+          Spatial::Vector(pos * u(rng), pos * u(rng), pos * u(rng))};
+}
+
+// A pair of contact frames near the rest shape (a few cm, up to 0.35 rad), placed anywhere.
+void random_spatial_contacts(std::mt19937& rng, const SpatialElasticObjectModel& m,
+                             Pose<Spatial>& X_1, Pose<Spatial>& X_2) {
+  X_1 = random_pose(rng, 1.0, kPi);
+  X_2 = X_1 * m.rest_pose() * random_pose(rng, 0.04, 0.2);
+}
+
+// A world-aligned twist d = (dv, dw) applied to a frame for unit time: p + dv, exp([dw]×) R.
+Pose<Spatial> moved(const Pose<Spatial>& X, const Spatial::Motion& d) {
+  return {Spatial::rotation_exp(Spatial::Angular(d.tail<3>())) * X.R,
+          Spatial::Vector(X.p + d.head<3>())};
+}
+
+TEST(ElasticObject, GenericFormEqualsThePlanarFormulasInThePlane) {
+  // elastic_wrenches<Planar> is a second derivation of compute_object_wrenches(): the same V,
+  // f and m to round-off.
+  for (const ElasticObjectModel& model : {isotropic(), anisotropic()}) {
+    std::mt19937 rng(21);
+    for (int trial = 0; trial < 200; ++trial) {
+      Vector3 x1, x2;
+      random_contacts(rng, model.length, x1, x2);
+      const ObjectWrenches a = compute_object_wrenches(model, x1, x2);
+      const ObjectWrenches b = elastic_wrenches(model, as_pose(x1), as_pose(x2));
+      const double scale = a.h_1.cwiseAbs().maxCoeff();
+      EXPECT_MATRIX_NEAR(b.h_1, a.h_1, 1e-13 * scale) << "trial " << trial;
+      EXPECT_MATRIX_NEAR(b.h_2, a.h_2, 1e-13 * scale) << "trial " << trial;
+      EXPECT_NEAR(b.energy, a.energy, 1e-13 * a.energy) << "trial " << trial;
+    }
+  }
+}
+
+TEST(ElasticObject, SpatialWrenchesAreGradientOfEnergy) {
+  // h_i · d = dV for a world-aligned twist d of contact i at its origin, by central differences
+  // along the 6 axes at h = 1e-6: round-off eps·V/h ~ 4e-8 for V ~ 2e2 J, truncation h²/6·V'''
+  // ~ 1e-8. Against wrenches of 1e2–1e4, 2e-6 is a relative check of 1e-8.
+  const SpatialElasticObjectModel model = spatial_object();
+  std::mt19937 rng(22);
+  auto V = [&](const Pose<Spatial>& a, const Pose<Spatial>& b) {
+    return elastic_wrenches(model, a, b).energy;
+  };
+  for (int trial = 0; trial < 100; ++trial) {
+    Pose<Spatial> X_1, X_2;
+    random_spatial_contacts(rng, model, X_1, X_2);
+    const ObjectWrenchesTpl<Spatial> w = elastic_wrenches(model, X_1, X_2);
+    Spatial::Motion g_1, g_2;
+    for (int k = 0; k < 6; ++k) {
+      const Spatial::Motion d = Spatial::Motion::Unit(k) * kFdStep;
+      g_1[k] = (V(moved(X_1, d), X_2) - V(moved(X_1, -d), X_2)) / (2.0 * kFdStep);
+      g_2[k] = (V(X_1, moved(X_2, d)) - V(X_1, moved(X_2, -d))) / (2.0 * kFdStep);
+    }
+    EXPECT_MATRIX_NEAR(w.h_1, g_1, 2e-6) << "trial " << trial;
+    EXPECT_MATRIX_NEAR(w.h_2, g_2, 2e-6) << "trial " << trial;
+    EXPECT_GT(w.h_2.tail<3>().cwiseAbs().maxCoeff(), 1.0);  // the moments were exercised
+  }
+}
+
+TEST(ElasticObject, SpatialObjectInThePlaneIsThePlanarObject) {
+  // The planar contact poses embedded in space (rotations about z, z = 0): (f_x, f_y, m_z) and
+  // V equal the planar object's, the out-of-plane components vanish; k_z, k_ωx and k_ωy act on
+  // nothing.
+  for (const ElasticObjectModel& planar : {isotropic(), anisotropic()}) {
+    SpatialElasticObjectModel model;
+    model.stiffness << planar.stiffness.head<2>(), 7e4, 900.0, 600.0, planar.stiffness.z();
+    model.length = planar.length;
+    std::mt19937 rng(23);
+    for (int trial = 0; trial < 100; ++trial) {
+      Vector3 x1, x2;
+      random_contacts(rng, planar.length, x1, x2);
+      const ObjectWrenches a = compute_object_wrenches(planar, x1, x2);
+      const ObjectWrenchesTpl<Spatial> b =
+          elastic_wrenches(model, embed(as_pose(x1)), embed(as_pose(x2)));
+      const double scale = a.h_1.cwiseAbs().maxCoeff();
+      const std::pair<Spatial::Motion, Vector3> pairs[] = {{b.h_1, a.h_1}, {b.h_2, a.h_2}};
+      for (const auto& [h_s, h_p] : pairs) {
+        EXPECT_MATRIX_NEAR(Vector3(h_s[0], h_s[1], h_s[5]), h_p, 1e-13 * scale);
+        EXPECT_MATRIX_NEAR(Vector3(h_s[2], h_s[3], h_s[4]), Vector3::Zero(), 1e-13 * scale);
+      }
+      EXPECT_NEAR(b.energy, a.energy, 1e-13 * a.energy);
+    }
+  }
+}
+
+TEST(ElasticObject, SpatialWrenchesFollowARigidMotionOfTheWorld) {
+  // V depends on X_1⁻¹ X_2 only: moving both contacts by one rigid transform T = (R, t) keeps V
+  // and turns the wrenches by R (forces, and moments about the moved contact origins). Catches
+  // a gradient taken in the wrong frame.
+  const SpatialElasticObjectModel model = spatial_object();
+  std::mt19937 rng(24);
+  for (int trial = 0; trial < 100; ++trial) {
+    Pose<Spatial> X_1, X_2;
+    random_spatial_contacts(rng, model, X_1, X_2);
+    const Pose<Spatial> T = random_pose(rng, 2.0, kPi);
+    const ObjectWrenchesTpl<Spatial> a = elastic_wrenches(model, X_1, X_2);
+    const ObjectWrenchesTpl<Spatial> b = elastic_wrenches(model, T * X_1, T * X_2);
+    const double scale = a.h_1.cwiseAbs().maxCoeff();
+    EXPECT_NEAR(b.energy, a.energy, 1e-12 * a.energy);
+    const std::pair<Spatial::Motion, Spatial::Motion> pairs[] = {{b.h_1, a.h_1}, {b.h_2, a.h_2}};
+    for (const auto& [h_b, h_a] : pairs) {
+      EXPECT_MATRIX_NEAR(Spatial::Vector(h_b.head<3>()), Spatial::Vector(T.R * h_a.head<3>()),
+                         1e-12 * scale);
+      EXPECT_MATRIX_NEAR(Spatial::Vector(h_b.tail<3>()), Spatial::Vector(T.R * h_a.tail<3>()),
+                         1e-12 * scale);
+    }
+  }
+}
+
+TEST(ElasticObject, SpatialRestShapeAndValidation) {
+  SpatialElasticObjectModel model = spatial_object();
+  std::mt19937 rng(25);
+  const Pose<Spatial> X_1 = random_pose(rng, 1.0, kPi);
+  const ObjectWrenchesTpl<Spatial> w = elastic_wrenches(model, X_1, X_1 * model.rest_pose());
+  EXPECT_LT(w.h_1.cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT(w.h_2.cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT(w.energy, 1e-20);
+  // A rest pose of any geometry, and what validate() refuses.
+  model.rest = random_pose(rng, 0.3, 1.0);
+  EXPECT_NO_THROW(model.validate());
+  const ObjectWrenchesTpl<Spatial> r = elastic_wrenches(model, X_1, X_1 * *model.rest);
+  EXPECT_LT(r.h_2.cwiseAbs().maxCoeff(), 1e-10);
+  model.rest->R(0, 0) += 1e-3;
+  EXPECT_THROW(model.validate(), std::invalid_argument);
+  model.rest.reset();
+  model.stiffness[4] = -1.0;
+  EXPECT_THROW(model.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -292,6 +292,34 @@ TEST(RealTime, PlantDerivativeDoesNotAllocate) {
   EXPECT_TRUE(dx.allFinite());
 }
 
+// The spatial plant: two Pandas holding the 6-D elastic object (elastic_wrenches<Spatial>, ABA).
+TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
+  test::TwoPandas p = test::two_pandas();
+  SpatialSystemModel m = p.model;
+  m.object.type = ObjectType::kElastic;
+  m.object.stiffness = Spatial::Motion::Constant(1e3);
+  m.object.length = 0.3;
+  m.finalize();
+  SpatialSystemData data(m);
+  const int n = m.nq();
+  Eigen::VectorXd x(2 * n), dx(2 * n), tau = Eigen::VectorXd::Ones(n);
+  x << p.q_nominal, Eigen::VectorXd::Constant(n, 0.2);
+  double sink = 0.0;
+  AllocationGuard g;
+  for (int k = 0; k < 500; ++k) {
+    x[k % (2 * n)] += 1e-5;
+    plant_derivative(m, data, x, tau, dx);
+    sink += plant_energy(m, data, x, true);
+  }
+  g.stop();
+  EXPECT_EQ(g.allocations(), 0);
+  EXPECT_EQ(g.frees(), 0);
+  EXPECT_EQ(g.eigen_violations(), 0);
+  EXPECT_TRUE(dx.allFinite());
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GT(data.wrenches.energy, 0.0);
+}
+
 // The chain algorithms of both spaces (issue 9): kinematics, Jacobian, RNEA, gravity, bias,
 // CRBA and forward dynamics (CRBA + Cholesky and ABA), after ChainData's construction.
 template <class S>

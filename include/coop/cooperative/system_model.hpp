@@ -34,8 +34,8 @@ template <class S>
 struct SystemModelTpl {
   std::vector<ChainModel<S>> arms;
   typename S::Vector gravity = default_gravity<S>();  ///< [m/s²], world frame
-  /// The object (the elastic object: two planar arms); none by default.
-  ElasticObjectModel object = {ObjectType::kNone};
+  /// The object (the elastic object: two arms); none by default.
+  ElasticObjectModelTpl<S> object = {ObjectType::kNone, S::Motion::Zero(), 0.0, kPi, std::nullopt};
   /// stick_i: the object frame in arm i's tip frame (docs/model.md §4). Empty: finalize()
   /// applies the rule of docs/model.md §4 for a bar held at its ends, stick_i = (R_i, (L/2, 0…))
   /// with L the object's length, R_1 = I and R_i a half turn about z for i ≥ 2 (the other hands
@@ -76,7 +76,7 @@ struct SystemDataTpl {
   /// empty in space (the tip frames are arms[i].X_W_tip).
   std::vector<Vector3> x_tip;
   // --- compute_contact_wrenches() ---
-  ObjectWrenches wrenches;     ///< the hands' wrenches on the object and its energy
+  ObjectWrenchesTpl<S> wrenches;  ///< the hands' wrenches on the object and its energy
   // --- compute_stick_kinematics() ---
   std::vector<Pose<S>> X_s;         ///< stick-tip frames X_is = X_i stick_i, world
   std::vector<MotionColumns> J_s;   ///< J_is: kDim × nq_i, world-aligned, at the stick tip

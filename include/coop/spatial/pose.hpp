@@ -49,6 +49,13 @@ typename S::Motion pose_difference(const Pose<S>& a, const Pose<S>& b) {
   return d;
 }
 
+/// J_l(θ), the left Jacobian of SO(3): d/dt exp([θ]×) = [J_l(θ) θ̇]× exp([θ]×), and the V(θ) of
+/// pose_exp(): J_l = I + (1 − cos t)/t² [θ]× + (t − sin t)/t³ [θ]×², t = |θ|.
+Eigen::Matrix3d rotation_left_jacobian(const Eigen::Vector3d& theta);
+
+/// J_l(θ)⁻¹ = I − ½ [θ]× + (1/t² − cot(t/2)/(2t)) [θ]×², finite for t ≤ π.
+Eigen::Matrix3d rotation_left_jacobian_inverse(const Eigen::Vector3d& theta);
+
 /// The planar pose (x, y, φ) as an SE(2) element.
 inline Pose<Planar> planar_pose(double x, double y, double phi) {
   return {Planar::rotation_exp(Planar::Angular(phi)), Planar::Vector(x, y)};
