@@ -38,14 +38,18 @@ Spatial::Angular Spatial::rotation_log(const Rotation& R) {
 Eigen::Matrix3d rotation_left_jacobian(const Eigen::Vector3d& theta) {
   const double t = theta.norm();
   const Eigen::Matrix3d K = skew(theta);
-  double b = 0.0;  // (1 − cos t) / t²
-  double c = 0.0;  // (t − sin t) / t³
-  if (t < 1e-4) {
-    b = 0.5 - t * t / 24.0;
-    c = 1.0 / 6.0 - t * t / 120.0;
+  // b = (1 − cos t)/t² = ½ (sin(t/2)/(t/2))², c = (t − sin t)/t³; below t = 1e-2 their series
+  // to t⁴ (truncation < 3e-17), which avoids the cancellation in 1 − cos t and t − sin t.
+  const double t2 = t * t;
+  double b = 0.0;
+  double c = 0.0;
+  if (t < 1e-2) {
+    b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
+    c = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0;
   } else {
-    b = (1.0 - std::cos(t)) / (t * t);
-    c = (t - std::sin(t)) / (t * t * t);
+    const double s = std::sin(0.5 * t) / (0.5 * t);
+    b = 0.5 * s * s;
+    c = (t - std::sin(t)) / (t2 * t);
   }
   return Eigen::Matrix3d::Identity() + b * K + c * K * K;
 }
@@ -55,8 +59,8 @@ Eigen::Matrix3d rotation_left_jacobian_inverse(const Eigen::Vector3d& theta) {
   const Eigen::Matrix3d K = skew(theta);
   // J_l⁻¹ = I − ½ [θ]× + (1/t² − cot(t/2) / (2t)) [θ]×²
   double c = 0.0;
-  if (t < 1e-4) {
-    c = 1.0 / 12.0 + t * t / 720.0;
+  if (t < 1e-2) {
+    c = 1.0 / 12.0 + t * t / 720.0 + t * t * t * t / 30240.0;
   } else {
     c = 1.0 / (t * t) - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
   }
