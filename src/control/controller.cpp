@@ -1,5 +1,6 @@
 #include "coop/control/controller.hpp"
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,11 @@ class ControllerBase : public ControllerTpl<S> {
 
   void configure(const ControllerSetupTpl<S>& setup, const ControllerParams& params) override {
     if (params.type != type_) throw std::invalid_argument("controller type mismatch");
+    const bool null_space = params.null_space_kp != 0.0 || params.null_space_kd != 0.0;
+    if (null_space && type_ != ControllerType::kObjectSpace) {
+      throw std::invalid_argument(std::string(to_string(type_)) +
+                                  ": null_space_kp and null_space_kd are object_space gains");
+    }
     setup_ = setup;
     setup_.model.finalize();
     task_from_reference_ = !setup_.task.has_value();
@@ -144,6 +150,7 @@ class ObjectSpaceController final : public ControllerBase<S> {
     }
     kp_ = p.kp;
     kd_ = p.kd;
+    configure_null_space(p);
     X_s_ref_.assign(static_cast<std::size_t>(n), Pose<S>::identity());
     V_s_ref_.assign(static_cast<std::size_t>(n), S::Motion::Zero());
     v_s_ref_.setZero(m);
@@ -152,7 +159,7 @@ class ObjectSpaceController final : public ControllerBase<S> {
     dx_o_.setZero(m);
   }
 
-  Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& /*q*/,
+  Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& dq,
                      Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
     const SystemModelTpl<S>& model = this->setup_.model;
@@ -174,10 +181,68 @@ class ObjectSpaceController final : public ControllerBase<S> {
     // Eq. (3): h_s = U h_o ; Eq. (9): τ = J_sᵀ h_s + g(q)
     d.h_s.noalias() = model.U * d.h_o;
     add_stick_wrench_torques(model, d, d.h_s, tau);
+    if (null_space_) add_null_space_torques(q, dq, tau);
     return Status::kOk;
   }
 
  private:
+  // docs/model.md §6.1: k_n, d_n ≥ 0; the posture q_n from the inversion seeds when k_n > 0.
+  void configure_null_space(const ControllerParams& p) {
+    const SystemModelTpl<S>& model = this->setup_.model;
+    for (double k : {p.null_space_kp, p.null_space_kd}) {
+      if (!std::isfinite(k) || k < 0.0) {
+        throw std::invalid_argument("object_space: null_space_kp and null_space_kd must be "
+                                    "finite and >= 0");
+      }
+    }
+    kn_ = p.null_space_kp;
+    dn_ = p.null_space_kd;
+    bool redundant = false;
+    for (const ChainModel<S>& arm : model.arms) redundant = redundant || arm.nq() > S::kDim;
+    null_space_ = redundant && (kn_ > 0.0 || dn_ > 0.0);
+    posture_.setZero(model.nq());
+    if (kn_ > 0.0) {
+      const auto& seeds = this->setup_.inversion.seeds;
+      if (seeds.size() != model.arms.size()) {
+        throw std::invalid_argument(
+            "object_space: null_space_kp needs the posture, one inversion seed per arm");
+      }
+      for (int i = 0; i < model.n_arms(); ++i) {
+        const auto iu = static_cast<std::size_t>(i);
+        if (seeds[iu].size() != model.arms[iu].nq() || !seeds[iu].allFinite()) {
+          throw std::invalid_argument("object_space: the posture of arm " + std::to_string(i) +
+                                      " needs " + std::to_string(model.arms[iu].nq()) +
+                                      " finite values");
+        }
+        posture_.segment(model.q_offsets[iu], model.arms[iu].nq()) = seeds[iu];
+      }
+    }
+    e_q_.setZero(model.nq());
+  }
+
+  // τ_i += τ_0 − J_isᵀ (J_is J_isᵀ)⁻¹ J_is τ_0, τ_0 = k_n (q_n − q) − d_n q̇, per redundant arm.
+  void add_null_space_torques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& dq,
+                              Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+    const SystemModelTpl<S>& model = this->setup_.model;
+    const SystemDataTpl<S>& d = *this->data_;
+    joint_error(model, posture_, q, e_q_);
+    for (int i = 0; i < model.n_arms(); ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      const int n = model.arms[iu].nq();
+      if (n <= S::kDim) continue;
+      const int o = model.q_offsets[iu];
+      const auto& J = d.J_s[iu];
+      const JointVector tau_0 = kn_ * e_q_.segment(o, n) - dn_ * dq.segment(o, n);
+      const typename S::MotionMatrix JJt = J * J.transpose();
+      const typename S::Motion y = JJt.ldlt().solve(J * tau_0);
+      tau.segment(o, n) += tau_0 - J.transpose() * y;
+    }
+  }
+
+  bool null_space_ = false;
+  double kn_ = 0.0, dn_ = 0.0;
+  StackedJointVector posture_, e_q_;
   std::vector<Pose<S>> X_s_ref_;
   std::vector<typename S::Motion> V_s_ref_;
   StackedMotion<S> v_s_ref_, e_o_, dx_o_ref_, dx_o_;

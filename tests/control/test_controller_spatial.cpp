@@ -4,12 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
 #include <stdexcept>
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
 #include "coop/control/controller.hpp"
+#include "coop/sim/plant.hpp"
 #include "support/compare.hpp"
 #include "support/paper_fixture.hpp"
 #include "support/spatial_fixture.hpp"
@@ -301,6 +307,169 @@ TEST(SpatialController, BadSetupsSayWhatIsExpected) {
           << e.what();
     }
   }
+}
+
+// --- scheme 1's null-space posture term on redundant arms (docs/model.md §6.1) ----------------
+
+ControllerParams null_space_params(double kn, double dn) {
+  ControllerParams p = test::spatial_object_space_params();
+  p.null_space_kp = kn;
+  p.null_space_kd = dn;
+  return p;
+}
+
+TEST(SpatialController, NullSpaceTermIsTheProjectedPostureTorque) {
+  // Δτ_i = τ(k_n, d_n) − τ(0, 0) equals Nᵢᵀ τ_0 with N_i = I − J_is⁺ J_is from Eigen's
+  // complete orthogonal decomposition (an independent pseudo-inverse), τ_0 = k_n (q_n − q) −
+  // d_n q̇; and J_is Δτ_i = 0: no wrench at the stick tip, so scheme 1's wrenches are untouched.
+  const SpatialControllerSetup s = test::two_pandas_setup();
+  auto plain = make_configured_controller(s, null_space_params(0.0, 0.0));
+  auto with = make_configured_controller(s, null_space_params(30.0, 4.0));
+  SpatialSystemModel m = s.model;
+  m.finalize();
+  SpatialSystemData d(m);
+  std::mt19937 rng(51);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::VectorXd q_n = test::two_pandas().q_nominal;  // = the seeds
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd q = q_n, dq(14), tau(14), tau_n(14);
+    for (int k = 0; k < 14; ++k) {
+      q[k] += 0.2 * u(rng);
+      dq[k] = u(rng);
+    }
+    const double t = 0.04 * trial;
+    ASSERT_EQ(plain->update(t, q, dq, tau), Status::kOk);
+    ASSERT_EQ(with->update(t, q, dq, tau_n), Status::kOk);
+    compute_stick_kinematics(m, d, q);
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::MatrixXd J = d.J_s[static_cast<std::size_t>(i)];
+      const Eigen::VectorXd tau_0 =
+          30.0 * (q_n - q).segment(7 * i, 7) - 4.0 * dq.segment(7 * i, 7);
+      const Eigen::MatrixXd N =
+          Eigen::MatrixXd::Identity(7, 7) -
+          Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(J).pseudoInverse() * J;
+      const Eigen::VectorXd expected = N.transpose() * tau_0;
+      const Eigen::VectorXd delta = (tau_n - tau).segment(7 * i, 7);
+      ASSERT_GT(delta.norm(), 1e-3);  // one-dimensional null space: often small
+      EXPECT_MATRIX_NEAR(delta, expected, 1e-12 * tau_0.norm()) << "trial " << trial;
+      EXPECT_MATRIX_NEAR(Eigen::VectorXd(J * delta), Eigen::VectorXd::Zero(6),
+                         1e-12 * tau_0.norm() * J.norm());
+    }
+  }
+}
+
+TEST(SpatialController, NullSpaceTermLeavesArmsWithoutRedundancyAlone) {
+  // The paper's 3R arms in the plane (nq = kDim = 3) have no self-motion: the gains change
+  // nothing, bit for bit.
+  ControllerSetup s = test::paper_controller_setup();
+  const Eigen::VectorXd q0 = test::paper_q0();
+  s.inversion.seeds = {q0.head<3>(), q0.tail<3>()};
+  ControllerParams p = test::paper_params(ControllerType::kObjectSpace);
+  auto plain = make_configured_controller(s, p);
+  p.null_space_kp = 30.0;
+  p.null_space_kd = 4.0;
+  auto with = make_configured_controller(s, p);
+  const Eigen::VectorXd dq = Eigen::VectorXd::Constant(6, 0.3);
+  Eigen::VectorXd a(6), b(6);
+  ASSERT_EQ(plain->update(0.5, q0, dq, a), Status::kOk);
+  ASSERT_EQ(with->update(0.5, q0, dq, b), Status::kOk);
+  EXPECT_EQ(a, b);
+}
+
+TEST(SpatialController, NullSpaceGainsAreChecked) {
+  SpatialControllerSetup s = test::two_pandas_setup();
+  EXPECT_THROW(make_configured_controller(s, null_space_params(-1.0, 0.0)),
+               std::invalid_argument);
+  ControllerParams j = test::spatial_joint_space_params();
+  j.null_space_kd = 1.0;
+  EXPECT_THROW(make_configured_controller(s, j), std::invalid_argument);
+  s.inversion.seeds.clear();  // k_n needs the posture
+  EXPECT_THROW(make_configured_controller(s, null_space_params(10.0, 1.0)),
+               std::invalid_argument);
+  EXPECT_NO_THROW(make_configured_controller(s, null_space_params(0.0, 1.0)));  // damping only
+}
+
+// Σ_i ‖N_i q̇_i‖ (self-motion speed) after `duration` s of scheme 1 on two Pandas holding an
+// elastic object still, from the nominal grasp with a self-motion of 0.5 rad/s per arm.
+// Joint friction off, classical RK4 at 1e-4 s. Returns (initial, final).
+std::pair<double, double> self_motion(double kn, double dn, double duration) {
+  test::TwoPandas pandas = test::two_pandas();
+  SpatialSystemModel plant = pandas.model;
+  for (ChainModel<Spatial>& arm : plant.arms) {
+    for (ChainJoint<Spatial>& j : arm.joints) j.damping = j.friction = 0.0;
+  }
+  SpatialSystemData pd(plant);
+  compute_stick_kinematics(plant, pd, pandas.q_nominal);
+  plant.object.type = ObjectType::kElastic;
+  plant.object.stiffness << 500.0, 500.0, 500.0, 15.0, 15.0, 15.0;
+  plant.object.length = (pd.arms[1].X_W_tip.p - pd.arms[0].X_W_tip.p).norm();
+  plant.object.rest = pd.arms[0].X_W_tip.inverse() * pd.arms[1].X_W_tip;
+  plant.finalize();
+  SpatialControllerSetup s = test::two_pandas_setup();
+  s.model = plant;
+  s.model.object = {};
+  s.model.object.type = ObjectType::kNone;
+  s.task->trajectory.waypoints = {{pandas.X_o, 1.0}};  // hold the object where it is
+  // Gains an explicit step of 1e-4 s resolves on the Panda's light wrist (link 7: ≈ 1e-3
+  // kg·m²): angular K_D of 1 N·m·s/rad, not the 40 of spatial_object_space_params().
+  ControllerParams p = null_space_params(kn, dn);
+  p.kp << 1000, 1000, 1000, 20, 20, 20, 500, 500, 500, 10, 10, 10;
+  p.kd << 100, 100, 100, 1, 1, 1, 50, 50, 50, 0.5, 0.5, 0.5;
+  auto c = make_configured_controller(s, p);
+  auto speed = [&](const Eigen::VectorXd& x) {
+    compute_stick_kinematics(plant, pd, x.head(14));
+    double v = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::MatrixXd J = pd.J_s[static_cast<std::size_t>(i)];
+      const Eigen::MatrixXd N =
+          Eigen::MatrixXd::Identity(7, 7) -
+          Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(J).pseudoInverse() * J;
+      v += (N * x.segment(14 + 7 * i, 7)).norm();
+    }
+    return v;
+  };
+  Eigen::VectorXd x(28);
+  x.head(14) = pandas.q_nominal;
+  compute_stick_kinematics(plant, pd, pandas.q_nominal);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::MatrixXd J = pd.J_s[static_cast<std::size_t>(i)];
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+    x.segment(14 + 7 * i, 7) = 0.5 * lu.kernel().col(0).normalized();
+  }
+  Eigen::VectorXd tau(14);
+  double t = 0.0;
+  auto f = [&](double time, const Eigen::VectorXd& y) {
+    EXPECT_EQ(c->update(time, y.head(14), y.tail(14), tau), Status::kOk);
+    Eigen::VectorXd dy(28);
+    plant_derivative(plant, pd, y, tau, dy);
+    return dy;
+  };
+  const double v0 = speed(x);
+  const double h = 1e-4;
+  const int steps = static_cast<int>(std::lround(duration / h));
+  for (int k = 0; k < steps; ++k) {
+    const Eigen::VectorXd k1 = f(t, x);
+    const Eigen::VectorXd k2 = f(t + 0.5 * h, x + 0.5 * h * k1);
+    const Eigen::VectorXd k3 = f(t + 0.5 * h, x + 0.5 * h * k2);
+    const Eigen::VectorXd k4 = f(t + h, x + h * k3);
+    x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    t += h;
+  }
+  return {v0, speed(x)};
+}
+
+TEST(SpatialController, NullSpaceTermDampsTheSelfMotion) {
+  // Scheme 1 alone acts on the stick tips only: a Panda pair's self-motion (one dimension per
+  // arm) is left undamped, 97 % of it remains after 1 s. With the posture term (k_n = 20,
+  // d_n = 5) 0.06 % remains (measured).
+  const auto [v0, v_plain] = self_motion(0.0, 0.0, 1.0);
+  const auto [w0, v_damped] = self_motion(20.0, 5.0, 1.0);
+  RecordProperty("self_motion_plain", std::to_string(v_plain / v0));
+  RecordProperty("self_motion_damped", std::to_string(v_damped / w0));
+  std::printf("self-motion after 1 s: %.3g (plain), %.3g (null-space term) of %.3g rad/s\n",
+              v_plain, v_damped, v0);
+  EXPECT_GT(v_plain, 0.9 * v0);
+  EXPECT_LT(v_damped, 2e-3 * w0);
 }
 
 }  // namespace

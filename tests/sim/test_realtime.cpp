@@ -423,10 +423,13 @@ TEST(RealTime, SpatialCooperativeKinematicsDoNotAllocate) {
 TEST(RealTime, SpatialControllerUpdateDoesNotAllocate) {
   const SpatialControllerSetup setup = test::two_pandas_setup();
   const Eigen::VectorXd q0 = test::two_pandas().q_nominal;
+  ControllerParams null_space = test::spatial_object_space_params();  // §6.1 posture term
+  null_space.null_space_kp = 20.0;
+  null_space.null_space_kd = 5.0;
   for (const ControllerParams& params :
        {ControllerParams{ControllerType::kNone, {}, {}},
         ControllerParams{ControllerType::kGravity, {}, {}}, test::spatial_object_space_params(),
-        test::spatial_joint_space_params(), test::spatial_task_spec_params()}) {
+        null_space, test::spatial_joint_space_params(), test::spatial_task_spec_params()}) {
     auto c = make_configured_controller(setup, params);
     Eigen::VectorXd q = q0;
     const Eigen::VectorXd dq = Eigen::VectorXd::Constant(14, 0.1);

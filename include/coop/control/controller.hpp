@@ -38,6 +38,12 @@ struct ControllerParams {
   ControllerType type = ControllerType::kGravity;
   Eigen::VectorXd kp;
   Eigen::VectorXd kd;
+  /// Scheme 1 on redundant arms (nq_i > kDim), docs/model.md §6.1: the posture term
+  /// τ_i += N_iᵀ (k_n (q_n,i − q_i) − d_n q̇_i), N_iᵀ = I − J_isᵀ (J_is J_isᵀ)⁻¹ J_is, which
+  /// damps and holds the self-motion without a wrench at the stick tip. The posture q_n is the
+  /// setup's inversion.seeds. 0 (off) by default; arms without redundancy never get it.
+  double null_space_kp = 0.0;  ///< k_n [N·m/rad]
+  double null_space_kd = 0.0;  ///< d_n [N·m·s/rad]
 };
 
 /// Everything a controller knows about the system: the system as the controllers believe it is,
