@@ -24,7 +24,8 @@ target_include_directories(coop_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} 
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(coop_bench PRIVATE coop coop_planar_reference benchmark::benchmark benchmark::benchmark_main
                       ${orocos_kdl_LIBRARIES} ${MUJOCO_LIB} urdfdom::urdfdom_model coop_warnings)
-target_compile_definitions(coop_bench PRIVATE COOP_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
+target_compile_definitions(coop_bench PRIVATE COOP_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots"
+                           COOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 find_program(COOP_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT COOP_BENCH_PYTHON)

@@ -24,8 +24,10 @@
 #include "coop/arm/chain_algorithms.hpp"
 #include "planar_arm/dynamics.hpp"
 #include "coop/arm/urdf.hpp"
+#include "coop/sim/plant.hpp"
 #include "external/urdf_to_kdl.hpp"
 #include "fixture.hpp"
+#include "support/spatial_fixture.hpp"
 
 namespace coop::bench {
 namespace {
@@ -475,6 +477,49 @@ void chain_aba3(benchmark::State& st) {
 BENCHMARK(planar_fd3)->Name("BM_Paper3RForwardDynamics/planar");
 BENCHMARK(chain_fd3)->Name("BM_Paper3RForwardDynamics/chain");
 BENCHMARK(chain_aba3)->Name("BM_Paper3RForwardDynamics/chain_aba");
+
+
+// --- the plant's right-hand side: two Pandas and the spatial elastic object ----------------------
+
+// ẋ = f(x, τ) of plant_derivative(): both arms' kinematics, the object's wrenches and each arm's
+// forward dynamics (ABA in space), at kStates random states near the nominal posture. The paper's
+// planar plant is BM_PlantDerivative (bench_case_study.cpp).
+template <class S>
+void plant_rhs(benchmark::State& st, const SystemModelTpl<S>& m, const Eigen::VectorXd& q0) {
+  SystemDataTpl<S> d(m);
+  const int n = m.nq();
+  std::mt19937_64 rng(kSeed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::VectorXd> xs;
+  for (std::size_t i = 0; i < kStates; ++i) {
+    Eigen::VectorXd x(2 * n);
+    for (int k = 0; k < n; ++k) {
+      x[k] = q0[k] + 0.02 * u(rng);
+      x[n + k] = u(rng);
+    }
+    xs.push_back(x);
+  }
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 1.0);
+  Eigen::VectorXd dx(2 * n);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    plant_derivative(m, d, xs[i++ & kMask], tau, dx);
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void plant_two_pandas(benchmark::State& st) {
+  const test::TwoPandas p = test::two_pandas();
+  SpatialSystemModel m = p.model;
+  m.object.type = ObjectType::kElastic;
+  m.object.stiffness = Spatial::Motion::Constant(1e3);
+  m.object.length = 0.3;
+  m.finalize();
+  plant_rhs(st, m, p.q_nominal);
+}
+
+BENCHMARK(plant_two_pandas)->Name("BM_PlantDerivative/two_pandas_elastic");
 
 }  // namespace
 }  // namespace coop::bench
