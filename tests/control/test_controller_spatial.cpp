@@ -393,18 +393,9 @@ TEST(SpatialController, NullSpaceGainsAreChecked) {
 // elastic object still, from the nominal grasp with a self-motion of 0.5 rad/s per arm.
 // Joint friction off, classical RK4 at 1e-4 s. Returns (initial, final).
 std::pair<double, double> self_motion(double kn, double dn, double duration) {
-  test::TwoPandas pandas = test::two_pandas();
-  SpatialSystemModel plant = pandas.model;
-  for (ChainModel<Spatial>& arm : plant.arms) {
-    for (ChainJoint<Spatial>& j : arm.joints) j.damping = j.friction = 0.0;
-  }
+  const test::TwoPandas pandas = test::two_pandas();
+  const SpatialSystemModel plant = test::passive_pandas_holding_elastic_object(500.0, 15.0);
   SpatialSystemData pd(plant);
-  compute_stick_kinematics(plant, pd, pandas.q_nominal);
-  plant.object.type = ObjectType::kElastic;
-  plant.object.stiffness << 500.0, 500.0, 500.0, 15.0, 15.0, 15.0;
-  plant.object.length = (pd.arms[1].X_W_tip.p - pd.arms[0].X_W_tip.p).norm();
-  plant.object.rest = pd.arms[0].X_W_tip.inverse() * pd.arms[1].X_W_tip;
-  plant.finalize();
   SpatialControllerSetup s = test::two_pandas_setup();
   s.model = plant;
   s.model.object = {};

@@ -66,24 +66,6 @@ TEST(Plant, PaperArmsInSpaceAreThePlanarPlant) {
   RecordProperty("worst_relative_difference", std::to_string(worst));
 }
 
-// Two Pandas facing each other (tests/support/spatial_fixture.hpp) holding a 6-D elastic object
-// whose rest shape is their tip frames at the nominal posture; no joint friction.
-SpatialSystemModel passive_pandas() {
-  test::TwoPandas p = test::two_pandas();
-  SpatialSystemModel m = p.model;
-  for (ChainModel<Spatial>& arm : m.arms) {
-    for (ChainJoint<Spatial>& j : arm.joints) j.damping = j.friction = 0.0;
-  }
-  SpatialSystemData d(m);
-  compute_tip_kinematics(m, d, p.q_nominal);
-  m.object.type = ObjectType::kElastic;
-  m.object.stiffness << 2e3, 2e3, 2e3, 60.0, 60.0, 60.0;
-  m.object.length = (d.arms[1].X_W_tip.p - d.arms[0].X_W_tip.p).norm();
-  m.object.rest = d.arms[0].X_W_tip.inverse() * d.arms[1].X_W_tip;
-  m.finalize();
-  return m;
-}
-
 // Largest |E(t) − E(0)| over 1 s of classical RK4 at step h from a deformed, moving start (τ = 0),
 // and the largest kinetic + elastic energy met (the scale of the drift).
 struct Drift {
@@ -132,7 +114,8 @@ TEST(Plant, PassivePandasHoldingAnElasticObjectConserveEnergy) {
   // the drift by ≈ 32 (measured 31.7; 7.4e-5, 2.3e-6, 7.4e-8 J at h = 1e-4, 5e-5, 2.5e-5 of
   // ≈ 130 J). A wrench that is not the energy's gradient would leave a drift that does not
   // fall with h: the ratio test catches it, the bound holds the residual to 1e-8 relative.
-  const SpatialSystemModel m = passive_pandas();
+  // Two Pandas holding a 6-D elastic object, undeformed at the nominal posture.
+  const SpatialSystemModel m = test::passive_pandas_holding_elastic_object(2e3, 60.0);
   const Drift coarse = energy_drift(m, 5e-5);
   const Drift fine = energy_drift(m, 2.5e-5);
   RecordProperty("energy_drift_relative", std::to_string(fine.drift / fine.scale));

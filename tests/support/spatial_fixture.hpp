@@ -52,6 +52,26 @@ inline TwoPandas two_pandas() {
   return out;
 }
 
+// The two Pandas as a plant without joint friction, holding a 6-D elastic object (stiffness
+// `k_linear` on each axis, `k_angular` about each) whose rest shape is their tip frames at the
+// nominal posture: at q_nominal it is undeformed.
+inline SpatialSystemModel passive_pandas_holding_elastic_object(double k_linear,
+                                                                double k_angular) {
+  const TwoPandas p = two_pandas();
+  SpatialSystemModel m = p.model;
+  for (ChainModel<Spatial>& arm : m.arms) {
+    for (ChainJoint<Spatial>& j : arm.joints) j.damping = j.friction = 0.0;
+  }
+  SpatialSystemData d(m);
+  compute_tip_kinematics(m, d, p.q_nominal);
+  m.object.type = ObjectType::kElastic;
+  m.object.stiffness << Spatial::Vector::Constant(k_linear), Spatial::Vector::Constant(k_angular);
+  m.object.length = (d.arms[1].X_W_tip.p - d.arms[0].X_W_tip.p).norm();
+  m.object.rest = d.arms[0].X_W_tip.inverse() * d.arms[1].X_W_tip;
+  m.finalize();
+  return m;
+}
+
 // The object task: from X_o, 0.1 m up and forward while turning 0.4 rad about a tilted axis in
 // 2 s, then held.
 inline ObjectTask<Spatial> two_pandas_task(const Pose<Spatial>& X_o) {
