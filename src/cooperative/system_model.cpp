@@ -51,10 +51,7 @@ void SystemModelTpl<S>::finalize() {
                                             arms.size(), sticks.size()));
   }
   for (const Pose<S>& s : sticks) {
-    const bool rotation =
-        (s.R.transpose() * s.R - S::Rotation::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
-        s.R.determinant() > 0.0;
-    if (!s.p.allFinite() || !s.R.allFinite() || !rotation) {
+    if (!is_rigid_transform(s)) {
       throw std::invalid_argument("virtual sticks must be finite rigid transforms");
     }
   }

@@ -14,14 +14,8 @@ void ElasticObjectModelTpl<S>::validate() const {
   if (!std::isfinite(length) || length <= 0.0) {
     throw std::invalid_argument("object length must be > 0");
   }
-  if (rest) {
-    const bool rotation =
-        rest->R.allFinite() &&
-        (rest->R.transpose() * rest->R - S::Rotation::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
-        rest->R.determinant() > 0.0;
-    if (!rest->p.allFinite() || !rotation) {
-      throw std::invalid_argument("the object's rest pose must be a finite rigid transform");
-    }
+  if (rest && !is_rigid_transform(*rest)) {
+    throw std::invalid_argument("the object's rest pose must be a finite rigid transform");
   }
 }
 

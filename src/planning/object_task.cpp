@@ -17,11 +17,7 @@ void ObjectTask<S>::validate(int n_arms) const {
                     grasps.size(), n_arms));
   }
   for (std::size_t i = 0; i < grasps.size(); ++i) {
-    const Pose<S>& G = grasps[i];
-    const bool orthonormal =
-        (G.R.transpose() * G.R - S::Rotation::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
-        G.R.determinant() > 0.0;
-    if (!G.p.allFinite() || !G.R.allFinite() || !orthonormal) {
+    if (!is_rigid_transform(grasps[i])) {
       throw std::invalid_argument(fmt::format(
           "object task: grasp pose of arm {} is not a rigid transform (finite position, "
           "rotation with Rᵀ R = I and det R = 1)",

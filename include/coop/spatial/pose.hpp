@@ -29,6 +29,15 @@ struct Pose {
   Vector act(const Vector& x) const { return R * x + p; }
 };
 
+/// Whether X is a finite rigid transform: finite p and R, Rᵀ R = I to `tolerance` entry by entry,
+/// det R > 0. The check of every user-given pose (sticks, grasps, the object's rest pose).
+template <class S>
+bool is_rigid_transform(const Pose<S>& X, double tolerance = 1e-9) {
+  return X.p.allFinite() && X.R.allFinite() &&
+         (X.R.transpose() * X.R - S::Rotation::Identity()).cwiseAbs().maxCoeff() < tolerance &&
+         X.R.determinant() > 0.0;
+}
+
 /// SE(n) exponential of a twist ξ = (ρ, θ) (linear first) applied for unit time:
 /// exp(ξ) = (exp([θ]), V(θ) ρ), V the left Jacobian of SO(n).
 template <class S>
