@@ -8,6 +8,7 @@
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/cooperative/object_variables.hpp"
+#include "../planning/damped_least_squares.hpp"
 
 namespace coop {
 
@@ -210,7 +211,7 @@ class ObjectSpaceController final : public ControllerBase<S> {
       for (int i = 0; i < model.n_arms(); ++i) {
         const auto iu = static_cast<std::size_t>(i);
         if (seeds[iu].size() != model.arms[iu].nq() || !seeds[iu].allFinite()) {
-          throw std::invalid_argument("object_space: the posture of arm " + std::to_string(i) +
+          throw std::invalid_argument("object_space: the posture of arm " + std::to_string(i + 1) +
                                       " needs " + std::to_string(model.arms[iu].nq()) +
                                       " finite values");
         }
@@ -234,14 +235,16 @@ class ObjectSpaceController final : public ControllerBase<S> {
       const int o = model.q_offsets[iu];
       const auto& J = d.J_s[iu];
       const JointVector tau_0 = kn_ * e_q_.segment(o, n) - dn_ * dq.segment(o, n);
-      const typename S::MotionMatrix JJt = J * J.transpose();
-      const typename S::Motion y = JJt.ldlt().solve(J * tau_0);
+      // (J Jᵀ)⁻¹, damped near singularities as the inverse kinematics is (docs/model.md §5.3)
+      normal_.compute(J, this->setup_.inversion.ik.velocity, nullptr);
+      const typename S::Motion y = normal_.ldlt.solve(J * tau_0);
       tau.segment(o, n) += tau_0 - J.transpose() * y;
     }
   }
 
   bool null_space_ = false;
   double kn_ = 0.0, dn_ = 0.0;
+  detail::DampedNormalMatrix<S::kDim> normal_;
   StackedJointVector posture_, e_q_;
   std::vector<Pose<S>> X_s_ref_;
   std::vector<typename S::Motion> V_s_ref_;
