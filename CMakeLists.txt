@@ -44,6 +44,7 @@ add_library(coop
   src/arm/urdf.cpp
   src/arm/planar_chain.cpp
   src/object/elastic_object.cpp
+  src/object/rigid_object.cpp
   src/cooperative/grasp.cpp
   src/cooperative/object_variables.cpp
   src/cooperative/system_model.cpp

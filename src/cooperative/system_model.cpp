@@ -36,8 +36,12 @@ void SystemModelTpl<S>::finalize() {
   if (object.type == ObjectType::kElastic && n_arms() != 2) {
     throw std::invalid_argument("the elastic object is held by exactly two arms");
   }
+  if (object.type == ObjectType::kRigid) rigid_object.finalize(n_arms());
   if (!gravity.allFinite()) throw std::invalid_argument("gravity must be finite");
   // docs/model.md §4: stick_i = (R_i, (L/2, 0…)), R_1 = I, R_i a half turn for i ≥ 2.
+  if (sticks.empty() && object.type == ObjectType::kRigid) {
+    for (const Pose<S>& g : rigid_object.grasps) sticks.push_back(g.inverse());
+  }
   if (sticks.empty()) {
     typename S::Vector s = S::Vector::Zero();
     s[0] = 0.5 * object.length;
@@ -78,6 +82,9 @@ SystemDataTpl<S>::SystemDataTpl(const SystemModelTpl<S>& model) {
   }
   if constexpr (kPlanar<S>) x_tip.assign(model.arms.size(), Vector3::Zero());
   X_s.assign(model.arms.size(), Pose<S>::identity());
+  hand_wrenches.assign(model.arms.size(), S::Motion::Zero());
+  V_O.setZero();
+  F_O.setZero();
   const int m = S::kDim * model.n_arms();
   v_s.setZero(m);
   h_s.setZero(m);
@@ -108,6 +115,12 @@ void compute_contact_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& 
     data.wrenches = elastic_wrenches(model.object, data.arms[0].X_W_tip, data.arms[1].X_W_tip);
   } else {
     data.wrenches = ObjectWrenchesTpl<S>{};
+  }
+  if (model.object.type == ObjectType::kElastic) {
+    data.hand_wrenches[0] = data.wrenches.h_1;
+    data.hand_wrenches[1] = data.wrenches.h_2;
+  } else {
+    for (auto& h : data.hand_wrenches) h.setZero();
   }
 }
 

@@ -7,7 +7,7 @@ namespace coop {
 
 template <class S>
 void ElasticObjectModelTpl<S>::validate() const {
-  if (type == ObjectType::kNone) return;
+  if (type != ObjectType::kElastic) return;
   if (!stiffness.allFinite() || (stiffness.array() < 0.0).any()) {
     throw std::invalid_argument("object stiffness must be finite and >= 0");
   }
@@ -52,7 +52,7 @@ double object_orientation(const ElasticObjectModel& model, const Vector3& x_1,
 ObjectWrenches compute_object_wrenches(const ElasticObjectModel& model, const Vector3& x_1,
                                        const Vector3& x_2) {
   ObjectWrenches out;
-  if (model.type == ObjectType::kNone) return out;
+  if (model.type != ObjectType::kElastic) return out;
   const Vector2 r_rest(model.length, 0.0);
   const Vector2 w = x_2.head<2>() - x_1.head<2>();
   // docs/model.md §3: φ_o = ½(φ_1 + φ_2 − θ̃), e_φ = θ̃ − (φ_2 − φ_1), with φ_2 within π of
@@ -98,7 +98,7 @@ ObjectWrenchesTpl<S> elastic_wrenches(const ElasticObjectModelTpl<S>& model, con
   using Vec = typename S::Vector;
   using Ang = typename S::Angular;
   ObjectWrenchesTpl<S> out;
-  if (model.type == ObjectType::kNone) return out;
+  if (model.type != ObjectType::kElastic) return out;
   const Pose<S> rest = model.rest_pose();
   // X_12 = X_1⁻¹ X_2 = (R, p), contact-1 coordinates
   const typename S::Rotation R = X_1.R.transpose() * X_2.R;

@@ -18,11 +18,58 @@ JointVector joint_friction(const ChainModel<S>& arm, const Eigen::Ref<const Eige
   return tau_f;
 }
 
+namespace {
+
+// docs/model.md §3.2: the grasp wrenches h_i of the rigid object at state x, and the total
+// wrench F_O on it (object frame, at its origin), gravity included.
+template <class S>
+void compute_grasp_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                            const Eigen::Ref<const Eigen::VectorXd>& x) {
+  using Motion = typename S::Motion;
+  using Vec = typename S::Vector;
+  const RigidObjectModelTpl<S>& body = model.rigid_object;
+  const int nq = model.nq();
+  const int o = model.object_state_offset();
+  data.X_WO = pose_from_coordinates<S>(x.segment(o, kPoseCoordinates<S>));
+  data.V_O = x.template segment<S::kDim>(o + kPoseCoordinates<S>);
+  const Pose<S>& X_WO = data.X_WO;
+  // the body twist world-aligned at the object origin
+  Motion V_W;
+  V_W.template head<S::kLinear>() = X_WO.R * data.V_O.template head<S::kLinear>();
+  V_W.template tail<S::kAngular>() =
+      S::rotate(X_WO.R, typename S::Angular(data.V_O.template tail<S::kAngular>()));
+  // gravity: m g at the centre of mass, referred to the object origin
+  const Vec f_g = body.inertia.mass * model.gravity;
+  Motion F_W;
+  F_W.template head<S::kLinear>() = f_g;
+  F_W.template tail<S::kAngular>() = S::cross(Vec(X_WO.R * body.inertia.com), f_g);
+  data.grasp_energy = 0.0;
+  for (int i = 0; i < model.n_arms(); ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    const ChainData<S>& ad = data.arms[iu];
+    const Pose<S>& X_i = ad.X_W_tip;
+    const auto dq = x.segment(nq + model.q_offsets[iu], model.arms[iu].nq());
+    // V_X: the tip twist (S_W q̇, referred to the world origin) moved to p_i
+    const Motion V_X = shift_twist<S>(ad.S_W * dq, X_i.p);
+    const Motion V_G = shift_twist<S>(V_W, Vec(X_i.p - X_WO.p));
+    double energy = 0.0;
+    data.hand_wrenches[iu] = grasp_wrench(body, X_i, V_X, X_WO * body.grasps[iu], V_G, energy);
+    data.grasp_energy += energy;
+    F_W += shift_wrench<S>(data.hand_wrenches[iu], Vec(X_WO.p - X_i.p));
+  }
+  data.F_O.template head<S::kLinear>() = X_WO.R.transpose() * F_W.template head<S::kLinear>();
+  data.F_O.template tail<S::kAngular>() = S::rotate(
+      X_WO.R.transpose(), typename S::Angular(F_W.template tail<S::kAngular>()));
+}
+
+}  // namespace
+
 template <class S>
 void plant_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x) {
   compute_tip_kinematics(model, data, x.head(model.nq()));
   compute_contact_wrenches(model, data);
+  if (model.object.type == ObjectType::kRigid) compute_grasp_wrenches(model, data, x);
 }
 
 template <class S>
@@ -37,10 +84,7 @@ void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
     const ChainModel<S>& arm = model.arms[iu];
     const int offset = model.q_offsets[iu];
     const int n = arm.nq();
-    typename S::Motion h = S::Motion::Zero();
-    if (model.object.type == ObjectType::kElastic) {
-      h = i == 0 ? data.wrenches.h_1 : data.wrenches.h_2;
-    }
+    const typename S::Motion& h = data.hand_wrenches[iu];
     const auto dq = x.segment(nq + offset, n);
     const JointVector tau_net = tau.segment(offset, n) - joint_friction(arm, dq);
     // docs/model.md §2: M q̈ + c + g = τ − τ_f − J_tipᵀ h; the environment's wrench on the tip
@@ -53,6 +97,14 @@ void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
       dx.segment(nq + offset, n) =
           forward_dynamics_aba(arm, data.arms[iu], dq, tau_net, model.gravity, -h);
     }
+  }
+  if (model.object_has_state()) {
+    // docs/model.md §3.2: ċ_O from V_O; M_O V̇_O = F_O − V_O ×_f (M_O V_O)
+    const int o = model.object_state_offset();
+    pose_coordinates_rate<S>(x.segment(o, kPoseCoordinates<S>), data.V_O,
+                             dx.segment(o, kPoseCoordinates<S>));
+    dx.template segment<S::kDim>(o + kPoseCoordinates<S>) =
+        rigid_body_acceleration(model.rigid_object, data.V_O, data.F_O);
   }
 }
 
@@ -68,6 +120,14 @@ double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
     crba(arm, data.arms[iu]);
     E += kinetic_energy<S>(data.arms[iu], x.segment(nq + model.q_offsets[iu], arm.nq()));
     if (include_gravity) E += potential_energy(arm, data.arms[iu], model.gravity);
+  }
+  if (model.object.type == ObjectType::kRigid) {
+    // docs/model.md §3.2: Σ V_i + ½ V_Oᵀ M_O V_O − m gᵀ (p_O + R c)
+    const RigidObjectModelTpl<S>& body = model.rigid_object;
+    E += data.grasp_energy + 0.5 * data.V_O.dot(body.M_O * data.V_O);
+    if (include_gravity) {
+      E -= body.inertia.mass * model.gravity.dot(data.X_WO.act(body.inertia.com));
+    }
   }
   return E;
 }

@@ -73,6 +73,11 @@ Simulator::Simulator(const SystemModel& plant, Controller& controller,
       impl_(std::make_unique<Impl>(plant, controller, options)),
       x_(Eigen::VectorXd::Zero(2 * plant.nq())),
       tau_(Eigen::VectorXd::Zero(plant.nq())) {
+  if (plant.object_has_state()) {
+    throw std::invalid_argument(
+        "the simulator integrates x = (q; q̇) and does not take an object with its own state "
+        "(the rigid object) yet: use plant_derivative() (docs/design.md)");
+  }
   // Size the steppers' internal buffers now, so that stepping never allocates.
   impl_->rk4.adjust_size(impl_->x);
   impl_->controlled.adjust_size(impl_->x);

@@ -1,12 +1,17 @@
 // The plant over SE(2) and SE(3) (include/coop/sim/plant.hpp): the paper's arms loaded as URDF
 // with the spatial elastic object are the planar plant, and two passive Pandas holding a spatial
-// elastic object conserve energy.
+// elastic object conserve energy; the same for the rigid object with mass (docs/model.md §3.2),
+// in space and, with two and three arms, in the plane, and its grasp dampers dissipate exactly
+// their quadratic form.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "coop/arm/urdf.hpp"
 #include "coop/sim/plant.hpp"
@@ -16,6 +21,12 @@
 
 namespace coop {
 namespace {
+
+std::string sci(double v) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(3) << v;
+  return os.str();
+}
 
 // The paper's plant through the spatial path: robots/paper_3r.urdf (revolute z joints, the
 // paper's damping), the second base 0.6 m along x, gravity along −y, the object 0.201 m long
@@ -63,7 +74,22 @@ TEST(Plant, PaperArmsInSpaceAreThePlanarPlant) {
     // The object's energy too.
     EXPECT_NEAR(sd.wrenches.energy, pd.wrenches.energy, 1e-12 * pd.wrenches.energy);
   }
-  RecordProperty("worst_relative_difference", std::to_string(worst));
+  RecordProperty("worst_relative_difference", sci(worst));
+}
+
+// The Pandas' nominal posture perturbed by up to 0.05 rad, joint rates up to 0.5 rad/s; the rest
+// of the state (the object's) zero.
+Eigen::VectorXd perturbed_pandas_state(const SpatialSystemModel& m) {
+  const int n = m.nq();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(m.state_size());
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  x.head(n) = test::two_pandas().q_nominal;
+  for (int k = 0; k < n; ++k) {
+    x[k] += 0.05 * u(rng);
+    x[n + k] = 0.5 * u(rng);
+  }
+  return x;
 }
 
 // Largest |E(t) − E(0)| over 1 s of classical RK4 at step h from a deformed, moving start (τ = 0),
@@ -73,25 +99,16 @@ struct Drift {
   double scale = 0.0;
 };
 
-Drift energy_drift(const SpatialSystemModel& m, double h) {
-  SpatialSystemData d(m);
-  const int n = m.nq();
-  Eigen::VectorXd x(2 * n);
-  std::mt19937 rng(32);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  x.head(n) = test::two_pandas().q_nominal;
-  for (int k = 0; k < n; ++k) {
-    x[k] += 0.05 * u(rng);
-    x[n + k] = 0.5 * u(rng);
-  }
-  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
+template <class S>
+Drift energy_drift(const SystemModelTpl<S>& m, Eigen::VectorXd x, double h) {
+  SystemDataTpl<S> d(m);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.nq());
   auto f = [&](const Eigen::VectorXd& y) {
-    Eigen::VectorXd dy(2 * n);
+    Eigen::VectorXd dy(m.state_size());
     plant_derivative(m, d, y, tau, dy);
     return dy;
   };
   const double E0 = plant_energy(m, d, x, true);
-  EXPECT_GT(d.wrenches.energy, 1.0);  // the object starts deformed
   Drift out;
   const int steps = static_cast<int>(std::lround(1.0 / h));
   for (int step = 0; step < steps; ++step) {
@@ -116,10 +133,216 @@ TEST(Plant, PassivePandasHoldingAnElasticObjectConserveEnergy) {
   // fall with h: the ratio test catches it, the bound holds the residual to 1e-8 relative.
   // Two Pandas holding a 6-D elastic object, undeformed at the nominal posture.
   const SpatialSystemModel m = test::passive_pandas_holding_elastic_object(2e3, 60.0);
-  const Drift coarse = energy_drift(m, 5e-5);
-  const Drift fine = energy_drift(m, 2.5e-5);
-  RecordProperty("energy_drift_relative", std::to_string(fine.drift / fine.scale));
+  const Eigen::VectorXd x0 = perturbed_pandas_state(m);
+  SpatialSystemData d(m);
+  plant_kinematics(m, d, x0);
+  EXPECT_GT(d.wrenches.energy, 1.0);  // the object starts deformed
+  const Drift coarse = energy_drift(m, x0, 5e-5);
+  const Drift fine = energy_drift(m, x0, 2.5e-5);
+  RecordProperty("energy_drift_relative", sci(fine.drift / fine.scale));
   EXPECT_LT(fine.drift, 1e-8 * fine.scale) << "drift " << fine.drift << " J of " << fine.scale;
+  EXPECT_GT(coarse.drift / fine.drift, 16.0) << coarse.drift << " J, then " << fine.drift;
+}
+
+// x0 for two Pandas holding the box: the Pandas' perturbed state, the box 1 cm and 0.05 rad off
+// its rest pose X_o, moving.
+Eigen::VectorXd perturbed_box_state(const test::PandasHoldingBox& p) {
+  Eigen::VectorXd x = perturbed_pandas_state(p.model);
+  const int o = p.model.object_state_offset();
+  Pose<Spatial> X = p.X_o;
+  X.p += Spatial::Vector(0.01, -0.006, 0.008);
+  X.R = Spatial::rotation_exp(Spatial::Angular(0.03, -0.04, 0.02)) * X.R;
+  pose_to_coordinates(X, x.segment(o, 7));
+  x.segment<6>(o + 7) << 0.1, -0.2, 0.05, 0.3, -0.2, 0.4;
+  return x;
+}
+
+TEST(Plant, PassivePandasHoldingARigidBoxConserveEnergy) {
+  // docs/model.md §3.2 with undamped grasps: kinetic (arms and box) + grasp springs +
+  // gravitational energy is constant. As above, RK4's truncation is all that is left: halving
+  // h divides the drift by more than 16 (measured 31.6), and the residual is 1.4e-12 of the
+  // energy at h = 2.5e-5 (bound 1e-11). A grasp wrench applied to the box at the wrong point, a body
+  // twist in the wrong frame or a quaternion rate off by a sign leave a drift that does not
+  // fall with h.
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0);
+  const Eigen::VectorXd x0 = perturbed_box_state(p);
+  SpatialSystemData d(p.model);
+  plant_kinematics(p.model, d, x0);
+  EXPECT_GT(d.grasp_energy, 0.1);  // the grasps start deformed
+  const Drift coarse = energy_drift(p.model, x0, 5e-5);
+  const Drift fine = energy_drift(p.model, x0, 2.5e-5);
+  RecordProperty("energy_drift_relative", sci(fine.drift / fine.scale));
+  RecordProperty("drift_ratio", sci(coarse.drift / fine.drift));
+  EXPECT_LT(fine.drift, 1e-11 * fine.scale) << "drift " << fine.drift << " J of " << fine.scale;
+  EXPECT_GT(coarse.drift / fine.drift, 16.0) << coarse.drift << " J, then " << fine.drift;
+}
+
+TEST(Plant, GraspDampersDissipateExactlyTheirQuadraticForm) {
+  // dE/dt along ẋ (τ = 0, no joint friction) = −Σ_i ΔV_iᵀ D_W,i ΔV_i, with ΔV_i the grasp
+  // point's twist minus the tip's at the tip, the tip's from its Jacobian (J q̇, not the S_W
+  // path of the plant) and D_W = R_G D R_Gᵀ per block. dE/dt by central differences of the
+  // energy along ẋ: step 1e-7 on E ≈ 1e2 J leaves a round-off of ≈ 1e-7 W against |dE/dt| ≥
+  // 0.1 W, hence the bound 1e-6 relative (measured 3.3e-8). A damper in the world frame instead
+  // of the grasp frame, at another point, or of the wrong sign is off by O(1).
+  const test::PandasHoldingBox p =
+      test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
+  const SpatialSystemModel& m = p.model;
+  SpatialSystemData d(m);
+  const int n = m.nq();
+  const int o = m.object_state_offset();
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::VectorXd x = perturbed_box_state(p);
+    for (int k = 0; k < n; ++k) x[n + k] = 0.5 * u(rng);
+    for (int k = 0; k < 6; ++k) x[o + 7 + k] = 0.3 * u(rng);
+    Eigen::VectorXd dx(m.state_size());
+    plant_derivative(m, d, x, Eigen::VectorXd::Zero(n), dx);
+    const double eps = 1e-7;
+    const double dE =
+        (plant_energy(m, d, x + eps * dx, true) - plant_energy(m, d, x - eps * dx, true)) /
+        (2.0 * eps);
+    // independent: ΔV_i from the tip Jacobians and the box's world twist
+    compute_tip_kinematics(m, d, x.head(n));
+    const Pose<Spatial> X_WO = pose_from_coordinates<Spatial>(x.segment(o, 7));
+    const Eigen::Vector3d v_o = X_WO.R * x.segment<3>(o + 7);
+    const Eigen::Vector3d w_o = X_WO.R * x.segment<3>(o + 10);
+    double expected = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      const auto& J = compute_tip_jacobian(m.arms[iu], d.arms[iu]);
+      const Spatial::Motion V_X = J * x.segment(n + 7 * i, 7);
+      const Eigen::Vector3d p_i = d.arms[iu].X_W_tip.p;
+      Spatial::Motion V_G;
+      V_G << v_o + w_o.cross(p_i - X_WO.p), w_o;
+      const Spatial::Motion dV = V_G - V_X;
+      const Eigen::Matrix3d R_G = (X_WO * m.rigid_object.grasps[iu]).R;
+      Spatial::Motion dV_G;
+      dV_G << R_G.transpose() * dV.head<3>(), R_G.transpose() * dV.tail<3>();
+      expected -= dV_G.cwiseProduct(dV_G).dot(m.rigid_object.grasp_damping);
+    }
+    ASSERT_LT(expected, -0.1);
+    EXPECT_NEAR(dE, expected, 1e-6 * std::abs(expected)) << "trial " << trial;
+    worst = std::max(worst, std::abs(dE - expected) / std::abs(expected));
+  }
+  RecordProperty("worst_relative_difference", sci(worst));
+}
+
+// The paper's arms (planar, and as URDF in space) holding a 2 kg planar body through grasp
+// springs at rest at q̄(0), the body's frame midway between the tips.
+template <class S>
+void hold_rigid_body(SystemModelTpl<S>& m, const Eigen::VectorXd& q) {
+  SystemDataTpl<S> d(m);
+  compute_tip_kinematics(m, d, q);
+  Pose<S> X_o = d.arms[0].X_W_tip;
+  X_o.p = 0.5 * (d.arms[0].X_W_tip.p + d.arms[1].X_W_tip.p);
+  m.object.type = ObjectType::kRigid;
+  m.rigid_object.inertia.mass = 2.0;
+  m.rigid_object.grasps = {X_o.inverse() * d.arms[0].X_W_tip, X_o.inverse() * d.arms[1].X_W_tip};
+  m.sticks.clear();
+}
+
+TEST(Plant, PaperArmsHoldingARigidBodyInSpaceAreThePlanarPlant) {
+  // The generic rigid-object code, planar (x, y, φ) against spatial (p, quaternion), on the
+  // same motion in the plane: ẋ of the arms, ṗ_O and V̇_O agree to round-off (measured 5.3e-15
+  // of the largest entry, bound 1e-13).
+  SystemModel planar = test::paper_plant();
+  SpatialSystemModel spatial = paper_plant_in_space();
+  hold_rigid_body(planar, test::paper_q0());
+  hold_rigid_body(spatial, test::paper_q0());
+  planar.rigid_object.inertia.com = Planar::Vector(0.01, 0.02);
+  planar.rigid_object.inertia.I_c(0, 0) = 0.01;
+  planar.rigid_object.grasp_stiffness << 3e3, 2e3, 40.0;
+  planar.rigid_object.grasp_damping << 30.0, 20.0, 0.5;
+  spatial.rigid_object.inertia.com = Spatial::Vector(0.01, 0.02, 0.0);
+  spatial.rigid_object.inertia.I_c = Eigen::Vector3d(0.006, 0.007, 0.01).asDiagonal();
+  spatial.rigid_object.grasp_stiffness << 3e3, 2e3, 1e3, 10.0, 20.0, 40.0;
+  spatial.rigid_object.grasp_damping << 30.0, 20.0, 10.0, 0.1, 0.2, 0.5;
+  planar.finalize();
+  spatial.finalize();
+  ASSERT_EQ(planar.state_size(), 18);
+  ASSERT_EQ(spatial.state_size(), 25);
+  SystemData pd(planar);
+  SpatialSystemData sd(spatial);
+  std::mt19937 rng(34);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd xp(18), xs(25), tau(6), dxp(18), dxs(25);
+    xp.head<6>() = test::paper_q0();
+    for (int k = 0; k < 6; ++k) {
+      xp[k] += 0.02 * u(rng);
+      xp[6 + k] = u(rng);
+      tau[k] = 20.0 * u(rng);
+    }
+    SystemData tmp(planar);
+    compute_tip_kinematics(planar, tmp, test::paper_q0());
+    const Pose<Planar> X_rest = tmp.arms[0].X_W_tip * planar.rigid_object.grasps[0].inverse();
+    const double phi = Planar::rotation_log(X_rest.R)[0] + 0.02 * u(rng);
+    const Planar::Vector p_o = X_rest.p + Planar::Vector(0.003 * u(rng), 0.003 * u(rng));
+    const Planar::Motion V_o(0.2 * u(rng), 0.2 * u(rng), u(rng));
+    xp.segment<3>(12) << p_o, phi;
+    xp.segment<3>(15) = V_o;
+    xs.head<12>() = xp.head<12>();
+    xs.segment<7>(12) << p_o, 0.0, std::cos(0.5 * phi), 0.0, 0.0, std::sin(0.5 * phi);
+    xs.segment<6>(19) = embed(V_o);
+    plant_derivative(planar, pd, xp, tau, dxp);
+    plant_derivative(spatial, sd, xs, tau, dxs);
+    const double scale = dxp.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 10.0);
+    EXPECT_MATRIX_NEAR(dxs.head<12>(), dxp.head<12>(), 1e-13 * scale) << "trial " << trial;
+    EXPECT_MATRIX_NEAR(dxs.segment<2>(12), dxp.segment<2>(12), 1e-13 * scale);
+    EXPECT_MATRIX_NEAR(dxs.segment<6>(19), embed(Planar::Motion(dxp.segment<3>(15))),
+                       1e-13 * scale);
+    // the quaternion turns about z at φ̇
+    EXPECT_NEAR(dxs[18], 0.5 * std::cos(0.5 * phi) * dxp[14], 1e-15 * scale);
+    worst = std::max(worst, (dxs.head<12>() - dxp.head<12>()).cwiseAbs().maxCoeff() / scale);
+    EXPECT_NEAR(sd.grasp_energy, pd.grasp_energy, 1e-12 * (1.0 + pd.grasp_energy));
+  }
+  RecordProperty("worst_relative_difference", sci(worst));
+}
+
+TEST(Plant, ThreePlanarArmsHoldingARigidPlateConserveEnergy) {
+  // N = 3 in the plane: the paper's two arms and a third from above, no joint damping, holding
+  // a 1.5 kg plate by undamped grasp springs. Same test as for the Pandas, at the larger steps
+  // that the slower planar system allows (at 2.5e-5 the drift, 1e-11 J, is round-off): 2.9e-6,
+  // 9.5e-8 J of 418 J at h = 5e-4, 2.5e-4 (ratio 30.5).
+  SystemModel m;
+  ArmModel third = test::paper_arm(0);
+  third.base = Vector3(0.3, 1.0, -kPi / 2.0);
+  m.arms = {to_chain(test::paper_arm(0)), to_chain(test::paper_arm(1)), to_chain(third)};
+  for (ChainModel<Planar>& arm : m.arms) {
+    for (ChainJoint<Planar>& j : arm.joints) j.damping = 0.0;
+  }
+  Eigen::VectorXd q(9);
+  q << test::paper_q0(), 0.4, 0.8, 0.6;
+  m.finalize();
+  SystemData d(m);
+  compute_tip_kinematics(m, d, q);
+  Pose<Planar> X_o;
+  X_o.p = (d.arms[0].X_W_tip.p + d.arms[1].X_W_tip.p + d.arms[2].X_W_tip.p) / 3.0;
+  m.object.type = ObjectType::kRigid;
+  m.rigid_object.inertia.mass = 1.5;
+  m.rigid_object.inertia.com = Planar::Vector(0.01, -0.02);
+  m.rigid_object.inertia.I_c(0, 0) = 0.02;
+  for (int i = 0; i < 3; ++i) {
+    m.rigid_object.grasps.push_back(X_o.inverse() * d.arms[static_cast<std::size_t>(i)].X_W_tip);
+  }
+  m.rigid_object.grasp_stiffness << 2e3, 2e3, 30.0;
+  m.sticks.clear();
+  m.finalize();
+  ASSERT_EQ(m.state_size(), 24);
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(24);
+  x0.head<9>() = q;
+  x0.segment<9>(9) << 0.3, -0.2, 0.5, -0.4, 0.1, 0.2, 0.6, -0.3, 0.1;
+  x0.segment<3>(18) << X_o.p + Planar::Vector(0.004, -0.003), 0.02;
+  x0.segment<3>(21) << 0.05, -0.1, 0.3;
+  const Drift coarse = energy_drift(m, x0, 5e-4);
+  const Drift fine = energy_drift(m, x0, 2.5e-4);
+  RecordProperty("energy_drift_relative", sci(fine.drift / fine.scale));
+  RecordProperty("drift_ratio", sci(coarse.drift / fine.drift));
+  EXPECT_LT(fine.drift, 1e-9 * fine.scale) << "drift " << fine.drift << " J of " << fine.scale;
   EXPECT_GT(coarse.drift / fine.drift, 16.0) << coarse.drift << " J, then " << fine.drift;
 }
 

@@ -352,6 +352,34 @@ void expect_chain_algorithms_do_not_allocate(const ChainModel<S>& chain,
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+// The rigid object with mass (docs/model.md §3.2): two Pandas holding a box through damped
+// grasp springs; the state carries the box's pose (quaternion) and twist.
+TEST(RealTime, RigidObjectPlantDerivativeDoesNotAllocate) {
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 20.0, 1.0);
+  const SpatialSystemModel& m = p.model;
+  SpatialSystemData data(m);
+  const int n = m.nq();
+  const int nx = m.state_size();
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(nx, 0.2), dx(nx);
+  x.head(n) = p.q_nominal;
+  pose_to_coordinates(p.X_o, x.segment(2 * n, 7));
+  const Eigen::VectorXd tau = Eigen::VectorXd::Ones(n);
+  double sink = 0.0;
+  AllocationGuard g;
+  for (int k = 0; k < 500; ++k) {
+    x[k % nx] += 1e-5;
+    plant_derivative(m, data, x, tau, dx);
+    sink += plant_energy(m, data, x, true);
+  }
+  g.stop();
+  EXPECT_EQ(g.allocations(), 0);
+  EXPECT_EQ(g.frees(), 0);
+  EXPECT_EQ(g.eigen_violations(), 0);
+  EXPECT_TRUE(dx.allFinite());
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GT(data.grasp_energy, 0.0);
+}
+
 TEST(RealTime, ChainAlgorithmsDoNotAllocate) {
   // The paper's 3R arm as a planar chain.
   expect_chain_algorithms_do_not_allocate(to_chain(test::paper_arm(0)), Planar::Vector(0.0, -9.81));

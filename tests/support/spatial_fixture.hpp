@@ -72,6 +72,49 @@ inline SpatialSystemModel passive_pandas_holding_elastic_object(double k_linear,
   return m;
 }
 
+// A solid box of mass m and edges a, b, c (along the object frame's x, y, z), centre of mass at
+// the object origin: I = m/12 diag(b² + c², a² + c², a² + b²).
+inline Inertia<Spatial> box_inertia(double m, double a, double b, double c) {
+  Inertia<Spatial> I;
+  I.mass = m;
+  I.I_c = (m / 12.0 * Eigen::Vector3d(b * b + c * c, a * a + c * c, a * a + b * b)).asDiagonal();
+  return I;
+}
+
+// The two Pandas as a plant without joint friction, holding a 3 kg box (0.3 × 0.2 × 0.1 m, its
+// centre of mass 2 cm off the object origin) at X_o through grasp springs (stiffness `k_linear`,
+// `k_angular` on each axis, damping `d_linear`, `d_angular`) that are at rest at q_nominal.
+struct PandasHoldingBox {
+  SpatialSystemModel model;
+  Eigen::VectorXd q_nominal;
+  Pose<Spatial> X_o;
+};
+
+inline PandasHoldingBox passive_pandas_holding_rigid_box(double k_linear, double k_angular,
+                                                         double d_linear = 0.0,
+                                                         double d_angular = 0.0) {
+  const TwoPandas p = two_pandas();
+  PandasHoldingBox out{p.model, p.q_nominal, p.X_o};
+  SpatialSystemModel& m = out.model;
+  for (ChainModel<Spatial>& arm : m.arms) {
+    for (ChainJoint<Spatial>& j : arm.joints) j.damping = j.friction = 0.0;
+  }
+  SpatialSystemData d(m);
+  compute_tip_kinematics(m, d, p.q_nominal);
+  m.object.type = ObjectType::kRigid;
+  m.rigid_object.inertia = box_inertia(3.0, 0.3, 0.2, 0.1);
+  m.rigid_object.inertia.com = Spatial::Vector(0.02, -0.01, 0.015);
+  m.rigid_object.grasps = {p.X_o.inverse() * d.arms[0].X_W_tip,
+                           p.X_o.inverse() * d.arms[1].X_W_tip};
+  m.rigid_object.grasp_stiffness << Spatial::Vector::Constant(k_linear),
+      Spatial::Vector::Constant(k_angular);
+  m.rigid_object.grasp_damping << Spatial::Vector::Constant(d_linear),
+      Spatial::Vector::Constant(d_angular);
+  m.sticks.clear();
+  m.finalize();
+  return out;
+}
+
 // The object task: from X_o, 0.1 m up and forward while turning 0.4 rad about a tilted axis in
 // 2 s, then held.
 inline ObjectTask<Spatial> two_pandas_task(const Pose<Spatial>& X_o) {

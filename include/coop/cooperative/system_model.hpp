@@ -18,6 +18,7 @@
 #include "coop/arm/chain_model.hpp"
 #include "coop/cooperative/grasp.hpp"
 #include "coop/object/elastic_object.hpp"
+#include "coop/object/rigid_object.hpp"
 #include "coop/spatial/pose.hpp"
 
 namespace coop {
@@ -34,12 +35,16 @@ template <class S>
 struct SystemModelTpl {
   std::vector<ChainModel<S>> arms;
   typename S::Vector gravity = default_gravity<S>();  ///< [m/s²], world frame
-  /// The object (the elastic object: two arms); none by default.
+  /// The object: object.type says which (none by default); for kElastic (two arms) `object`
+  /// holds its parameters, for kRigid `rigid_object` does.
   ElasticObjectModelTpl<S> object = {ObjectType::kNone, S::Motion::Zero(), 0.0, kPi, std::nullopt};
+  /// The rigid object with mass (object.type == ObjectType::kRigid, docs/model.md §3.2).
+  RigidObjectModelTpl<S> rigid_object;
   /// stick_i: the object frame in arm i's tip frame (docs/model.md §4). Empty: finalize()
-  /// applies the rule of docs/model.md §4 for a bar held at its ends, stick_i = (R_i, (L/2, 0…))
-  /// with L the object's length, R_1 = I and R_i a half turn about z for i ≥ 2 (the other hands
-  /// face hand 1).
+  /// applies the rule of docs/model.md §4 — for the rigid object stick_i = X_OG,i⁻¹ (its grasp
+  /// frames); otherwise, for a bar held at its ends, stick_i = (R_i, (L/2, 0…)) with L the
+  /// object's length, R_1 = I and R_i a half turn about z for i ≥ 2 (the other hands face
+  /// hand 1).
   std::vector<Pose<S>> sticks;
 
   // --- derived by finalize() ---
@@ -53,6 +58,16 @@ struct SystemModelTpl {
   int nq() const { return nq_total; }
   /// Index of arm i's first joint in stacked joint vectors. @pre finalize()
   int joint_offset(int arm) const { return q_offsets[static_cast<std::size_t>(arm)]; }
+  /// Whether the object has a state of its own (the rigid object).
+  bool object_has_state() const { return object.type == ObjectType::kRigid; }
+  /// The plant's state x = (q; q̇; c_O; V_O): joints, joint rates, and for the rigid object its
+  /// pose coordinates c_O (kPoseCoordinates<S>) and body twist V_O (kDim), docs/model.md §3.2.
+  /// Size of x. @pre finalize()
+  int state_size() const {
+    return 2 * nq_total + (object_has_state() ? kPoseCoordinates<S> + S::kDim : 0);
+  }
+  /// Index of c_O in x (= 2 nq); V_O follows at object_state_offset() + kPoseCoordinates<S>.
+  int object_state_offset() const { return 2 * nq_total; }
 
   /// Validates the arms, the object, gravity and the sticks, and computes the derived fields.
   /// @throws std::invalid_argument naming what is inconsistent.
@@ -75,8 +90,15 @@ struct SystemDataTpl {
   /// Planar: the tip poses (p, φ), φ unwrapped (θ_0 + Σ q, docs/model.md §1), world frame;
   /// empty in space (the tip frames are arms[i].X_W_tip).
   std::vector<Vector3> x_tip;
-  // --- compute_contact_wrenches() ---
-  ObjectWrenchesTpl<S> wrenches;  ///< the hands' wrenches on the object and its energy
+  // --- compute_contact_wrenches() (elastic object), plant_kinematics() (every object) ---
+  ObjectWrenchesTpl<S> wrenches;  ///< the elastic object's contact wrenches and energy
+  /// h_i: the wrench hand i exerts on the object, world-aligned at its contact (tip) origin
+  std::vector<typename S::Motion> hand_wrenches;
+  // --- plant_kinematics(), rigid object only ---
+  Pose<S> X_WO;                ///< the object's pose
+  typename S::Motion V_O;      ///< its body twist (object frame, at the object origin)
+  typename S::Motion F_O;      ///< the total wrench on it, gravity included (same frame)
+  double grasp_energy = 0.0;   ///< Σ of the grasp springs' energies [J]
   // --- compute_stick_kinematics() ---
   std::vector<Pose<S>> X_s;         ///< stick-tip frames X_is = X_i stick_i, world
   std::vector<MotionColumns> J_s;   ///< J_is: kDim × nq_i, world-aligned, at the stick tip
@@ -94,8 +116,9 @@ template <class S>
 void compute_tip_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                             const Eigen::Ref<const Eigen::VectorXd>& q);
 
-/// The hands' wrenches on the object at the tip poses of the last compute_tip_kinematics()
-/// (data.wrenches; zero without an elastic object). @note Real-time safe.
+/// The hands' wrenches on the elastic object at the tip poses of the last
+/// compute_tip_kinematics() (data.wrenches, data.hand_wrenches; zero for the other objects: the
+/// rigid object's grasp wrenches need its state, plant_kinematics()). @note Real-time safe.
 template <class S>
 void compute_contact_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& data);
 

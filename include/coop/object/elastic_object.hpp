@@ -25,7 +25,9 @@
 
 namespace coop {
 
-enum class ObjectType { kNone, kElastic };
+/// Which object the arms hold: none, the massless elastic object of two contacts (§3, §3.1), or
+/// the rigid body with mass held through compliant grasps (§3.2, rigid_object.hpp).
+enum class ObjectType { kNone, kElastic, kRigid };
 
 /// The elastic object of two contacts, in the plane (the paper's, docs/model.md §3) or in space
 /// (§3.1). At rest, contact 2 sits in contact 1's frame at X̃_12 = rest_pose() = (R_z(θ̃), L e_x):
@@ -47,7 +49,7 @@ struct ElasticObjectModelTpl {
   Pose<S> rest_pose() const;
 
   /// Throws std::invalid_argument unless stiffness ≥ 0, length > 0 and `rest` is a finite rigid
-  /// transform (for kElastic).
+  /// transform (for kElastic; nothing to check otherwise).
   void validate() const;
 };
 

@@ -20,20 +20,24 @@ JointVector joint_friction(const ChainModel<S>& arm, const Eigen::Ref<const Eige
 ///   M q̈ + c + g + D q̇ + F_c tanh(q̇/v_c) = τ − J_tipᵀ h           (docs/model.md §2)
 /// Planar arms by CRBA + Cholesky (forward_dynamics()), spatial arms by the articulated-body
 /// algorithm (forward_dynamics_aba(), faster from about four joints on, docs/performance.md).
-/// @param[in] x size 2·nq; tau size nq; @param[out] dx size 2·nq
+/// The rigid object (§3.2): ċ_O from its body twist, M_O V̇_O = F_O − V_O ×_f (M_O V_O).
+/// @param[in] x, @param[out] dx size model.state_size(); tau size nq
 /// @pre model.finalize(). @note Real-time safe.
 template <class S>
 void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> dx);
 
-/// Tip poses and the object's wrenches (data.wrenches) at x (no dynamics).
+/// Tip poses and the hands' wrenches on the object (data.hand_wrenches; the elastic object's
+/// also in data.wrenches; the rigid object's pose, twist and total wrench in data.X_WO, V_O,
+/// F_O) at x (no dynamics).
 /// @note Real-time safe.
 template <class S>
 void plant_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x);
 
-/// Total mechanical energy: kinetic + elastic (+ gravitational if include_gravity).
+/// Total mechanical energy: kinetic (arms and rigid object) + elastic (object or grasp springs)
+/// (+ gravitational if include_gravity).
 template <class S>
 double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                     const Eigen::Ref<const Eigen::VectorXd>& x, bool include_gravity);
