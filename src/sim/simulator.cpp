@@ -17,19 +17,21 @@ namespace coop {
 namespace odeint = boost::numeric::odeint;
 using OdeState = std::vector<double>;
 
-struct Simulator::Impl final : OdeSystem {
+template <class S>
+struct SimulatorTpl<S>::Impl final : OdeSystem {
   using Rk4 = odeint::runge_kutta4<OdeState>;
   using Dopri5 = odeint::runge_kutta_dopri5<OdeState>;
   using Controlled = odeint::controlled_runge_kutta<Dopri5>;
 
-  Impl(const SystemModel& plant_model, Controller& control, const SimulationOptions& options)
+  Impl(const SystemModelTpl<S>& plant_model, ControllerTpl<S>& control,
+       const SimulationOptions& options)
       : plant(plant_model),
         controller(control),
         data(plant_model),
         controlled(Controlled::error_checker_type(options.tolerance, options.tolerance)),
-        radau(2 * plant_model.nq(), {options.tolerance, options.tolerance, options.step,
+        radau(plant_model.state_size(), {options.tolerance, options.tolerance, options.step,
                                      options.min_step, options.max_step}),
-        x(static_cast<std::size_t>(2 * plant_model.nq()), 0.0),
+        x(static_cast<std::size_t>(plant_model.state_size()), 0.0),
         tau(plant_model.nq()),
         continuous(options.control_period <= 0.0) {}
 
@@ -39,7 +41,7 @@ struct Simulator::Impl final : OdeSystem {
     ++evaluations;
     const Eigen::Index nq = tau.size();
     if (continuous) {
-      const Status s = controller.update(t, xm.head(nq), xm.tail(nq), tau);
+      const Status s = controller.update(t, xm.head(nq), xm.segment(nq, nq), tau);
       if (!ok(s)) controller_status = s;
     }
     plant_derivative(plant, data, xm, tau, dxm);
@@ -51,9 +53,9 @@ struct Simulator::Impl final : OdeSystem {
     rhs(t, xm, dxm);
   }
 
-  const SystemModel& plant;
-  Controller& controller;
-  SystemData data;
+  const SystemModelTpl<S>& plant;
+  ControllerTpl<S>& controller;
+  SystemDataTpl<S> data;
   Rk4 rk4;
   Controlled controlled;
   Radau5 radau;
@@ -65,28 +67,26 @@ struct Simulator::Impl final : OdeSystem {
   Status controller_status = Status::kOk;
 };
 
-Simulator::Simulator(const SystemModel& plant, Controller& controller,
-                     const SimulationOptions& options)
+template <class S>
+SimulatorTpl<S>::SimulatorTpl(const SystemModelTpl<S>& plant, ControllerTpl<S>& controller,
+                              const SimulationOptions& options)
     : plant_(plant),
       controller_(controller),
       options_(options),
       impl_(std::make_unique<Impl>(plant, controller, options)),
-      x_(Eigen::VectorXd::Zero(2 * plant.nq())),
+      x_(Eigen::VectorXd::Zero(plant.state_size())),
       tau_(Eigen::VectorXd::Zero(plant.nq())) {
-  if (plant.object_has_state()) {
-    throw std::invalid_argument(
-        "the simulator integrates x = (q; q̇) and does not take an object with its own state "
-        "(the rigid object) yet: use plant_derivative() (docs/design.md)");
-  }
   // Size the steppers' internal buffers now, so that stepping never allocates.
   impl_->rk4.adjust_size(impl_->x);
   impl_->controlled.adjust_size(impl_->x);
   impl_->controlled.stepper().adjust_size(impl_->x);
 }
 
-Simulator::~Simulator() = default;
+template <class S>
+SimulatorTpl<S>::~SimulatorTpl() = default;
 
-void Simulator::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
+template <class S>
+void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   t_ = t;
   x_ = x;
   std::copy(x.data(), x.data() + x.size(), impl_->x.begin());
@@ -96,6 +96,7 @@ void Simulator::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noex
   impl_->controller_status = Status::kOk;
   controller_status_ = Status::kOk;
   failed_index_ = -1;
+  failure_ = StepStatus::kOk;
   stats_ = {};
   impl_->evaluations = 0;
   sample_index_ = 0;
@@ -104,27 +105,31 @@ void Simulator::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noex
   if (!impl_->continuous) {
     // First zero-order-hold sample at t.
     const Eigen::Index nq = tau_.size();
-    controller_status_ = controller_.update(t, x_.head(nq), x_.tail(nq), impl_->tau);
+    controller_status_ = controller_.update(t, x_.head(nq), x_.segment(nq, nq), impl_->tau);
     sample_index_ = 1;
     next_sample_ = t + options_.control_period;
   }
 }
 
-const Eigen::VectorXd& Simulator::torque() noexcept {
+template <class S>
+const Eigen::VectorXd& SimulatorTpl<S>::torque() noexcept {
   if (impl_->continuous) {
     const Eigen::Index nq = tau_.size();
-    controller_.update(t_, x_.head(nq), x_.tail(nq), tau_);
+    controller_.update(t_, x_.head(nq), x_.segment(nq, nq), tau_);
   } else {
     tau_ = impl_->tau;
   }
   return tau_;
 }
 
-StepStatus Simulator::check_state() noexcept {
+template <class S>
+StepStatus SimulatorTpl<S>::check_state() noexcept {
   const Eigen::Index nq = tau_.size();
   for (Eigen::Index i = 0; i < x_.size(); ++i) {
     const double v = x_[i];
-    if (!std::isfinite(v) || (i >= nq && std::abs(v) > options_.max_joint_speed)) {
+    // docs/model.md §3.2: entries after the joint rates are the object's state
+    const bool joint_rate = i >= nq && i < 2 * nq;
+    if (!std::isfinite(v) || (joint_rate && std::abs(v) > options_.max_joint_speed)) {
       failed_index_ = static_cast<int>(i);
       return StepStatus::kDiverged;
     }
@@ -134,8 +139,10 @@ StepStatus Simulator::check_state() noexcept {
     return StepStatus::kControllerFailed;
   }
   plant_kinematics(plant_, impl_->data, x_);
-  contact_force_ = std::max(impl_->data.wrenches.h_1.head<2>().norm(),
-                            impl_->data.wrenches.h_2.head<2>().norm());
+  contact_force_ = 0.0;
+  for (const typename S::Motion& h : impl_->data.hand_wrenches) {
+    contact_force_ = std::max(contact_force_, h.template head<S::kLinear>().norm());
+  }
   if (!(contact_force_ <= options_.max_force)) {
     failed_index_ = kForceIndex;
     return StepStatus::kDiverged;
@@ -143,7 +150,8 @@ StepStatus Simulator::check_state() noexcept {
   return StepStatus::kOk;
 }
 
-StepStatus Simulator::integrate_segment(double t_end) noexcept {
+template <class S>
+StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
   Impl& im = *impl_;
   auto system = [&im](const OdeState& xs, OdeState& dxs, double t) { im.rhs(xs, dxs, t); };
   const double length = t_end - t_;
@@ -154,6 +162,7 @@ StepStatus Simulator::integrate_segment(double t_end) noexcept {
     const double t_limit =
         im.continuous ? std::max(t_end, options_.duration) : std::min(t_end, next_sample_);
     while (im.radau.time() < t_end) {
+      const double t_before = im.radau.time();
       const Radau5Status r = im.radau.step(im, t_limit);
       stats_.steps = im.radau.stats().steps;
       stats_.rejected_steps = im.radau.stats().rejected;
@@ -169,6 +178,11 @@ StepStatus Simulator::integrate_segment(double t_end) noexcept {
         x_ = im.radau.state();
         const StepStatus s = check_state();
         return s == StepStatus::kOk ? StepStatus::kDiverged : s;
+      }
+      if (!(im.radau.time() > t_before)) {  // no progress: never loop
+        t_ = im.radau.time();
+        x_ = im.radau.state();
+        return StepStatus::kStepTooSmall;
       }
     }
     im.radau.interpolate(t_end, x_);
@@ -219,7 +233,11 @@ StepStatus Simulator::integrate_segment(double t_end) noexcept {
   return check_state();
 }
 
-StepStatus Simulator::advance_to(double t_end) noexcept {
+template <class S>
+StepStatus SimulatorTpl<S>::advance_to(double t_end) noexcept {
+  // A failed state (NaN, beyond the bounds) is not integrated further: the failure stands
+  // until reset().
+  if (failure_ != StepStatus::kOk) return failure_;
   const auto start = std::chrono::steady_clock::now();
   StepStatus status = StepStatus::kOk;
   while (status == StepStatus::kOk && t_ < t_end) {
@@ -235,7 +253,7 @@ StepStatus Simulator::advance_to(double t_end) noexcept {
     if (status == StepStatus::kOk && sample_due && t_ >= next_sample_ - slack) {
       // Zero-order hold: sample the controller at t_k = t_0 + k T, hold until t_{k+1}.
       const Eigen::Index nq = tau_.size();
-      const Status s = controller_.update(t_, x_.head(nq), x_.tail(nq), impl_->tau);
+      const Status s = controller_.update(t_, x_.head(nq), x_.segment(nq, nq), impl_->tau);
       if (!ok(s)) {
         controller_status_ = s;
         status = StepStatus::kControllerFailed;
@@ -249,6 +267,7 @@ StepStatus Simulator::advance_to(double t_end) noexcept {
   stats_.rhs_evaluations = impl_->evaluations;
   stats_.wall_time_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  failure_ = status;
   return status;
 }
 
@@ -475,6 +494,9 @@ std::string describe_failure(const Simulator& sim, const SystemModel& plant, Ste
 }
 
 }  // namespace
+
+template class SimulatorTpl<Planar>;
+template class SimulatorTpl<Spatial>;
 
 Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
                    SimulationStats* stats, const std::atomic<bool>* stop) {

@@ -8,9 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <random>
-#include <sstream>
 #include <string>
 
 #include "coop/arm/urdf.hpp"
@@ -22,11 +20,7 @@
 namespace coop {
 namespace {
 
-std::string sci(double v) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << v;
-  return os.str();
-}
+using test::sci;
 
 // The paper's plant through the spatial path: robots/paper_3r.urdf (revolute z joints, the
 // paper's damping), the second base 0.6 m along x, gravity along −y, the object 0.201 m long

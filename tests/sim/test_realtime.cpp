@@ -570,5 +570,50 @@ TEST(RealTime, SimulatorStepDoesNotAllocate) {
   }
 }
 
+// SpatialSimulator on the rigid object's state (docs/model.md §3.2): two Pandas holding a box,
+// the three schemes continuous and sampled (zero-order hold at 50 kHz: the fixture's wrist
+// damping needs T below ≈ 5e-5 s), Radau and RK4.
+TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
+  SpatialControllerSetup setup;
+  setup.model = p.model;
+  setup.task = ObjectTask<Spatial>{};
+  setup.task->trajectory.start = p.X_o;
+  setup.inversion.seeds = {test::panda_posture(), test::panda_posture()};
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(p.model.state_size());
+  x0.head(p.model.nq()) = p.q_nominal;
+  pose_to_coordinates(p.X_o, x0.segment(p.model.object_state_offset(), 7));
+  for (IntegratorType integrator : {IntegratorType::kRk4, IntegratorType::kRadau}) {
+    for (double period : {0.0, 2e-5}) {
+      for (const ControllerParams& params :
+           {test::spatial_object_space_params(), test::spatial_joint_space_params(),
+            test::spatial_task_spec_params()}) {
+        SimulationOptions opt;
+        opt.integrator = integrator;
+        opt.step = 2e-5;
+        opt.control_period = period;
+        auto c = make_configured_controller(setup, params);
+        SpatialSimulator sim(p.model, *c, opt);
+        AllocationGuard g;
+        sim.reset(0.0, x0);
+        StepStatus worst = StepStatus::kOk;
+        for (int k = 1; k <= 10; ++k) {
+          const StepStatus s = sim.advance_to(2e-3 * k);
+          if (s != StepStatus::kOk) worst = s;
+        }
+        sim.torque();
+        g.stop();
+        const std::string what = std::string(to_string(params.type)) + " period " +
+                                 std::to_string(period);
+        EXPECT_EQ(worst, StepStatus::kOk) << what;
+        EXPECT_EQ(g.allocations(), 0) << what;
+        EXPECT_EQ(g.frees(), 0) << what;
+        EXPECT_EQ(g.eigen_violations(), 0) << what;
+        EXPECT_DOUBLE_EQ(sim.time(), 2e-2);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace coop

@@ -219,6 +219,29 @@ TEST(Simulator, MetricsRecordingIsTheFullRecordingsSubset) {
   EXPECT_EQ(messages[1], messages[0]);
 }
 
+TEST(Simulator, AfterAFailureAdvanceReturnsItWithoutIntegratingUntilReset) {
+  // Zero-order hold at 1 ms is far beyond the paper's stable period (≈ 3e-5 s): the loop
+  // diverges. Asking for more time must not integrate the failed state (Radau would step a NaN
+  // state forever) but return the failure at once; reset() starts afresh.
+  SimulationSetup setup = test::paper_setup();
+  SimulationOptions opt = setup.options;
+  opt.control_period = 1e-3;
+  auto c = make_configured_controller(setup.controller,
+                                      test::paper_params(ControllerType::kObjectSpace));
+  Simulator sim(setup.plant, *c, opt);
+  const Eigen::VectorXd x0 = initial_state(setup);
+  sim.reset(0.0, x0);
+  const StepStatus first = sim.advance_to(1.0);
+  ASSERT_NE(first, StepStatus::kOk);
+  const double t_fail = sim.time();
+  const long steps = sim.stats().steps;
+  EXPECT_EQ(sim.advance_to(2.0), first);
+  EXPECT_EQ(sim.time(), t_fail);
+  EXPECT_EQ(sim.stats().steps, steps);
+  sim.reset(0.0, x0);
+  EXPECT_EQ(sim.advance_to(1e-3), StepStatus::kOk);
+}
+
 TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {
   SimulationSetup s = test::paper_setup();
   s.options.max_force = 150.0;

@@ -4,9 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <iomanip>
 #include <sstream>
+#include <string>
 
 namespace coop::test {
+
+// A measured value for RecordProperty, in scientific notation (std::to_string prints 1e-9 as 0).
+inline std::string sci(double v) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(3) << v;
+  return os.str();
+}
 
 template <typename A, typename B>
 ::testing::AssertionResult matrix_near(const char* a_expr, const char* b_expr, const char*,

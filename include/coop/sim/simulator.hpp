@@ -35,19 +35,24 @@ struct SimulationStats {
   double wall_time_s = 0.0;  ///< wall-clock time of the integration (excludes recording I/O)
 };
 
-/// Steps the closed loop. Construction allocates; reset() and advance_to() do not, and do not
-/// throw (the real-time path).
-class Simulator {
+/// Steps the closed loop of a planar or spatial system, x as plant_derivative() defines it
+/// ((q; q̇), then the rigid object's state). Construction allocates; reset() and advance_to()
+/// do not, and do not throw (the real-time path).
+template <class S>
+class SimulatorTpl {
  public:
-  Simulator(const SystemModel& plant, Controller& controller, const SimulationOptions& options);
-  ~Simulator();
-  Simulator(const Simulator&) = delete;
-  Simulator& operator=(const Simulator&) = delete;
+  SimulatorTpl(const SystemModelTpl<S>& plant, ControllerTpl<S>& controller,
+               const SimulationOptions& options);
+  ~SimulatorTpl();
+  SimulatorTpl(const SimulatorTpl&) = delete;
+  SimulatorTpl& operator=(const SimulatorTpl&) = delete;
 
-  /// Sets x = (q; q̇) at time t (size 2·nq) and, for sampled control, samples the controller.
+  /// Sets x at time t (size plant.state_size()) and, for sampled control, samples the
+  /// controller.
   void reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
 
-  /// Integrates to t_end, stopping at every control sample instant on the way.
+  /// Integrates to t_end, stopping at every control sample instant on the way. After a
+  /// failure it returns that failure again, without integrating, until reset().
   /// @note Real-time safe.
   StepStatus advance_to(double t_end) noexcept;
 
@@ -72,8 +77,8 @@ class Simulator {
   StepStatus check_state() noexcept;
   StepStatus integrate_segment(double t_end) noexcept;
 
-  const SystemModel& plant_;
-  Controller& controller_;
+  const SystemModelTpl<S>& plant_;
+  ControllerTpl<S>& controller_;
   SimulationOptions options_;
   std::unique_ptr<Impl> impl_;
   double t_ = 0.0;
@@ -84,9 +89,13 @@ class Simulator {
   Eigen::VectorXd tau_;
   SimulationStats stats_;
   int failed_index_ = -1;
+  StepStatus failure_ = StepStatus::kOk;  ///< the failure of advance_to(), until reset()
   double contact_force_ = 0.0;
   Status controller_status_ = Status::kOk;
 };
+
+using Simulator = SimulatorTpl<Planar>;
+using SpatialSimulator = SimulatorTpl<Spatial>;
 
 /// Recorded signals, one row per output step from t = 0; columns as in docs/output.md.
 struct Recording {

@@ -1,0 +1,107 @@
+// SpatialSimulator (include/coop/sim/simulator.hpp) on a state with the rigid object's own
+// coordinates (docs/model.md §3.2): energy under Radau, and a box held at rest by two Pandas
+// whose contact wrenches carry its weight.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "coop/sim/simulator.hpp"
+#include "support/compare.hpp"
+#include "support/spatial_fixture.hpp"
+
+namespace coop {
+namespace {
+
+// x(0): the Pandas at q, at rest, the box at X_o, at rest.
+Eigen::VectorXd box_at_rest(const test::PandasHoldingBox& p) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(p.model.state_size());
+  x.head(p.model.nq()) = p.q_nominal;
+  pose_to_coordinates(p.X_o, x.segment(p.model.object_state_offset(), 7));
+  return x;
+}
+
+SpatialControllerSetup holding_setup(const test::PandasHoldingBox& p) {
+  SpatialControllerSetup s;
+  s.model = p.model;
+  s.task = ObjectTask<Spatial>{};
+  s.task->trajectory.start = p.X_o;  // no waypoints: hold X_o
+  s.inversion.seeds = {test::panda_posture(), test::panda_posture()};
+  return s;
+}
+
+TEST(SpatialSimulator, PassiveArmsAndBoxConserveEnergyUnderRadau) {
+  // Controller none, no joint friction, undamped grasps, gravity on: the box falls into the
+  // grasp springs and the arms swing, for 2 s. Radau (tolerance 1e-8) keeps the energy to 1e-7
+  // of its kinetic + elastic scale at every 10 ms, the bound of the issue.
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0);
+  SpatialControllerSetup setup = holding_setup(p);
+  auto controller = make_configured_controller(setup, {ControllerType::kNone, {}, {}});
+  SimulationOptions opt;
+  opt.duration = 2.0;
+  SpatialSimulator sim(p.model, *controller, opt);
+  Eigen::VectorXd x0 = box_at_rest(p);
+  x0.segment(p.model.nq(), 3) << 0.4, -0.3, 0.2;  // and some joint speed
+  sim.reset(0.0, x0);
+  SpatialSystemData d(p.model);
+  const double E0 = plant_energy(p.model, d, x0, true);
+  double drift = 0.0, scale = 0.0, lowest = x0[p.model.object_state_offset() + 2];
+  for (int k = 1; k <= 200; ++k) {
+    ASSERT_EQ(sim.advance_to(0.01 * k), StepStatus::kOk) << "t = " << 0.01 * k;
+    drift = std::max(drift, std::abs(plant_energy(p.model, d, sim.state(), true) - E0));
+    scale = std::max(scale, plant_energy(p.model, d, sim.state(), false));
+    lowest = std::min(lowest, sim.state()[p.model.object_state_offset() + 2]);
+  }
+  RecordProperty("drift_relative", test::sci(drift / scale));
+  EXPECT_LT(drift, 1e-7 * scale) << drift << " J of " << scale << " J";
+  // the box did move under its weight: it sank into the grasps
+  EXPECT_LT(lowest, x0[p.model.object_state_offset() + 2] - 1e-3);
+  // the quaternion stayed a unit quaternion to the integrator's accuracy
+  EXPECT_NEAR(sim.state().segment<4>(p.model.object_state_offset() + 3).norm(), 1.0, 1e-7);
+}
+
+// Σ_i h_i moved to the box's centre of mass, plus its weight: zero when the box is at rest.
+Spatial::Motion wrench_balance(const test::PandasHoldingBox& p, SpatialSystemData& d,
+                               const Eigen::VectorXd& x) {
+  plant_kinematics(p.model, d, x);
+  const Inertia<Spatial>& I = p.model.rigid_object.inertia;
+  const Spatial::Vector c_W = d.X_WO.act(I.com);
+  Spatial::Motion sum;
+  sum << I.mass * p.model.gravity, Spatial::Vector::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const Spatial::Motion& h = d.hand_wrenches[static_cast<std::size_t>(i)];
+    sum += shift_wrench<Spatial>(h, c_W - d.arms[static_cast<std::size_t>(i)].X_W_tip.p);
+  }
+  return sum;
+}
+
+TEST(SpatialSimulator, ABoxHeldAtRestByTwoArmsHangsOnTheirContactWrenches) {
+  // Scheme 2 holds X_o (no weight feed-forward); the box settles lower, the arms give way
+  // until their PD torques carry it (it sags 22 mm). After 5 s, the hands' wrenches moved to
+  // the centre of mass balance the weight (29.4 N) to 1.2e-14 of it, the moments to 3.5e-13
+  // N·m (bounds 1e-9 of the weight and of its moment over 0.1 m; the issue asks 1e-6). The
+  // sum is the body's Newton–Euler residual about its centre of mass: a hand wrench moved to
+  // the wrong point, or gravity acting at the object origin, leave a moment.
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
+  SpatialControllerSetup setup = holding_setup(p);
+  auto controller = make_configured_controller(setup, test::spatial_joint_space_params());
+  SimulationOptions opt;
+  opt.duration = 5.0;
+  SpatialSimulator sim(p.model, *controller, opt);
+  sim.reset(0.0, box_at_rest(p));
+  ASSERT_EQ(sim.advance_to(5.0), StepStatus::kOk);
+  SpatialSystemData d(p.model);
+  const Spatial::Motion balance = wrench_balance(p, d, sim.state());
+  const double weight = p.model.rigid_object.inertia.mass * 9.81;
+  RecordProperty("force_residual_relative", test::sci(balance.head<3>().norm() / weight));
+  RecordProperty("moment_residual", test::sci(balance.tail<3>().norm()));
+  RecordProperty("sag_m", test::sci(p.X_o.p.z() - d.X_WO.p.z()));
+  EXPECT_LT(balance.head<3>().norm(), 1e-9 * weight);
+  EXPECT_LT(balance.tail<3>().norm(), 1e-9 * weight * 0.1);
+  // the grasps carry it: each hand pushes up
+  for (const Spatial::Motion& h : d.hand_wrenches) EXPECT_GT(h[2], 0.2 * weight);
+}
+
+}  // namespace
+}  // namespace coop
