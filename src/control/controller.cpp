@@ -6,9 +6,9 @@
 #include <string>
 #include <type_traits>
 
+#include "../planning/damped_least_squares.hpp"
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/cooperative/object_variables.hpp"
-#include "../planning/damped_least_squares.hpp"
 
 namespace coop {
 
@@ -62,6 +62,14 @@ class ControllerBase : public ControllerTpl<S> {
     }
     if (setup_.task) setup_.task->validate(setup_.model.n_arms());
     data_.emplace(setup_.model);
+    weight_feedforward_ = params.weight_feedforward;
+    if (weight_feedforward_ && setup_.model.object.type != ObjectType::kRigid) {
+      throw std::invalid_argument(std::string(to_string(type_)) +
+                                  ": weight_feedforward needs the object's mass: a rigid object "
+                                  "in the controllers' model");
+    }
+    h_o_weight_.setZero(S::kDim * setup_.model.n_arms());
+    h_s_weight_.setZero(S::kDim * setup_.model.n_arms());
     configure_gains(params);
   }
 
@@ -77,6 +85,7 @@ class ControllerBase : public ControllerTpl<S> {
       tau.segment(model.q_offsets[iu], model.arms[iu].nq()) =
           compute_gravity(model.arms[iu], data_->arms[iu], model.gravity);
     }
+    if (weight_feedforward_) add_weight_feedforward(tau);
     return add_control(t, q, dq, tau);
   }
 
@@ -93,6 +102,23 @@ class ControllerBase : public ControllerTpl<S> {
   ControllerSetupTpl<S> setup_;
   bool task_from_reference_ = false;  ///< the task is the paper's of setup_.reference
   std::optional<SystemDataTpl<S>> data_;
+
+ private:
+  // docs/model.md §6.2: τ += J_sᵀ U (−w_a; 0), w_a = (m g, (R_a c) × m g) at p_a.
+  void add_weight_feedforward(Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+    const SystemModelTpl<S>& model = setup_.model;
+    const Inertia<S>& I = model.rigid_object.inertia;
+    const Pose<S> X_a = absolute_pose<S>(data_->X_s);
+    const typename S::Vector w = I.mass * model.gravity;
+    h_o_weight_.template head<S::kLinear>() = -w;
+    h_o_weight_.template segment<S::kAngular>(S::kLinear) =
+        -S::cross(typename S::Vector(X_a.R * I.com), w);
+    h_s_weight_.noalias() = model.U * h_o_weight_;
+    add_stick_wrench_torques(model, *data_, h_s_weight_, tau);
+  }
+
+  bool weight_feedforward_ = false;
+  StackedMotion<S> h_o_weight_, h_s_weight_;  ///< (−w_a; 0) and U (−w_a; 0)
 };
 
 template <class S>
@@ -192,8 +218,9 @@ class ObjectSpaceController final : public ControllerBase<S> {
     const SystemModelTpl<S>& model = this->setup_.model;
     for (double k : {p.null_space_kp, p.null_space_kd}) {
       if (!std::isfinite(k) || k < 0.0) {
-        throw std::invalid_argument("object_space: null_space_kp and null_space_kd must be "
-                                    "finite and >= 0");
+        throw std::invalid_argument(
+            "object_space: null_space_kp and null_space_kd must be "
+            "finite and >= 0");
       }
     }
     kn_ = p.null_space_kp;

@@ -571,8 +571,8 @@ TEST(RealTime, SimulatorStepDoesNotAllocate) {
 }
 
 // SpatialSimulator on the rigid object's state (docs/model.md §3.2): two Pandas holding a box,
-// the three schemes continuous and sampled (zero-order hold at 50 kHz: the fixture's wrist
-// damping needs T below ≈ 5e-5 s), Radau and RK4.
+// the three schemes (one with the weight feed-forward) continuous and sampled (zero-order hold
+// at 50 kHz: the fixture's wrist damping needs T below ≈ 5e-5 s), Radau and RK4.
 TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
   const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
   SpatialControllerSetup setup;
@@ -583,11 +583,13 @@ TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(p.model.state_size());
   x0.head(p.model.nq()) = p.q_nominal;
   pose_to_coordinates(p.X_o, x0.segment(p.model.object_state_offset(), 7));
+  ControllerParams feedforward = test::spatial_joint_space_params();  // docs/model.md §6.2
+  feedforward.weight_feedforward = true;
   for (IntegratorType integrator : {IntegratorType::kRk4, IntegratorType::kRadau}) {
     for (double period : {0.0, 2e-5}) {
       for (const ControllerParams& params :
            {test::spatial_object_space_params(), test::spatial_joint_space_params(),
-            test::spatial_task_spec_params()}) {
+            test::spatial_task_spec_params(), feedforward}) {
         SimulationOptions opt;
         opt.integrator = integrator;
         opt.step = 2e-5;

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
+#include "coop/cooperative/object_variables.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/compare.hpp"
 #include "support/spatial_fixture.hpp"
@@ -57,8 +60,11 @@ TEST(SpatialSimulator, PassiveArmsAndBoxConserveEnergyUnderRadau) {
   EXPECT_LT(drift, 1e-7 * scale) << drift << " J of " << scale << " J";
   // the box did move under its weight: it sank into the grasps
   EXPECT_LT(lowest, x0[p.model.object_state_offset() + 2] - 1e-3);
-  // the quaternion stayed a unit quaternion to the integrator's accuracy
-  EXPECT_NEAR(sim.state().segment<4>(p.model.object_state_offset() + 3).norm(), 1.0, 1e-7);
+  // the quaternion stayed a unit quaternion to the integrator's accuracy (measured 1.9e-10)
+  RecordProperty(
+      "quaternion_norm_drift",
+      test::sci(std::abs(sim.state().segment<4>(p.model.object_state_offset() + 3).norm() - 1.0)));
+  EXPECT_NEAR(sim.state().segment<4>(p.model.object_state_offset() + 3).norm(), 1.0, 1e-8);
 }
 
 // Σ_i h_i moved to the box's centre of mass, plus its weight: zero when the box is at rest.
@@ -101,6 +107,95 @@ TEST(SpatialSimulator, ABoxHeldAtRestByTwoArmsHangsOnTheirContactWrenches) {
   EXPECT_LT(balance.tail<3>().norm(), 1e-9 * weight * 0.1);
   // the grasps carry it: each hand pushes up
   for (const Spatial::Motion& h : d.hand_wrenches) EXPECT_GT(h[2], 0.2 * weight);
+}
+
+// |x̄_a − x_a| at the stick tips (position [m], angle [rad]) after 5 s of holding the box at X_o,
+// with or without the weight feed-forward.
+std::pair<double, double> held_absolute_error(const test::PandasHoldingBox& p,
+                                              ControllerParams params, bool feedforward) {
+  params.weight_feedforward = feedforward;
+  SpatialControllerSetup setup = holding_setup(p);
+  auto controller = make_configured_controller(setup, params);
+  SimulationOptions opt;
+  opt.duration = 5.0;
+  SpatialSimulator sim(p.model, *controller, opt);
+  sim.reset(0.0, box_at_rest(p));
+  EXPECT_EQ(sim.advance_to(5.0), StepStatus::kOk);
+  SpatialSystemData d(p.model);
+  compute_stick_kinematics(p.model, d, sim.state().head(p.model.nq()));
+  const Spatial::Motion e = pose_difference(absolute_pose<Spatial>(d.X_s), p.X_o);
+  return {e.head<3>().norm(), e.tail<3>().norm()};
+}
+
+TEST(SpatialSimulator, WeightFeedForwardRemovesTheSagOfTheHeldBoxUnderScheme1) {
+  // docs/model.md §6.2. Without it, scheme 1 carries the 29.4 N box through its absolute PD
+  // error: the stick tips sag by weight / k_p,a = 29.4 / 3000 = 9.8 mm (measured 9.81 mm). With
+  // it, and the mass modelled exactly, 0.18 µm is left (bound 1e-4 of the sag): a feed-forward of
+  // the wrong sign doubles the sag, one that misses U's share halves it.
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
+  const auto [off_p, off_r] = held_absolute_error(p, test::spatial_object_space_params(), false);
+  const auto [on_p, on_r] = held_absolute_error(p, test::spatial_object_space_params(), true);
+  RecordProperty("position_error_without", test::sci(off_p));
+  RecordProperty("position_error_with", test::sci(on_p));
+  RecordProperty("angle_error_without", test::sci(off_r));
+  RecordProperty("angle_error_with", test::sci(on_r));
+  EXPECT_NEAR(off_p, 29.43 / 3000.0, 0.05 * 29.43 / 3000.0);
+  EXPECT_LT(on_p, 1e-4 * off_p);
+  EXPECT_LT(on_r, 1e-2 * off_r);
+  // Schemes 2 and 3 close the loop on joint errors: the feed-forward's share (U's, no internal
+  // wrench) differs from the share the grasp springs impose, and the arms' joint stiffness
+  // meets the difference. Recorded, not bounded: 0.27 → 13.8 mm (scheme 2), 9.3 → 0.63 mm
+  // (scheme 3) in this fixture.
+  for (const ControllerParams& params :
+       {test::spatial_joint_space_params(), test::spatial_task_spec_params()}) {
+    const std::string name(to_string(params.type));
+    RecordProperty(name + "_position_error_without",
+                   test::sci(held_absolute_error(p, params, false).first));
+    RecordProperty(name + "_position_error_with",
+                   test::sci(held_absolute_error(p, params, true).first));
+  }
+}
+
+TEST(SpatialSimulator, WeightFeedForwardIsTheWeightSharedByTheSticks) {
+  // τ_on − τ_off = Σ_i J_isᵀ ½ (−m g, −(R_a c) × m g) for two arms whose stick tips coincide
+  // (U shares h_a equally and there is no internal part), independently of the scheme.
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0);
+  SpatialSystemData d(p.model);
+  compute_stick_kinematics(p.model, d, p.q_nominal);
+  const Inertia<Spatial>& I = p.model.rigid_object.inertia;
+  const Eigen::Vector3d w = I.mass * p.model.gravity;
+  Spatial::Motion half;
+  half << -0.5 * w, -0.5 * (d.X_s[0].R * I.com).cross(w);
+  Eigen::VectorXd expected(14);
+  for (int i = 0; i < 2; ++i) {
+    expected.segment(7 * i, 7) = d.J_s[static_cast<std::size_t>(i)].transpose() * half;
+  }
+  const Eigen::VectorXd dq = Eigen::VectorXd::Zero(14);
+  for (ControllerParams params :
+       {test::spatial_object_space_params(), test::spatial_joint_space_params(),
+        test::spatial_task_spec_params()}) {
+    Eigen::VectorXd tau_off(14), tau_on(14);
+    auto off = make_configured_controller(holding_setup(p), params);
+    params.weight_feedforward = true;
+    auto on = make_configured_controller(holding_setup(p), params);
+    ASSERT_EQ(off->update(0.3, p.q_nominal, dq, tau_off), Status::kOk);
+    ASSERT_EQ(on->update(0.3, p.q_nominal, dq, tau_on), Status::kOk);
+    EXPECT_MATRIX_NEAR(tau_on - tau_off, expected, 1e-12 * expected.norm())
+        << to_string(params.type);
+  }
+}
+
+TEST(SpatialSimulator, WeightFeedForwardNeedsTheObjectsMass) {
+  SpatialControllerSetup setup = test::two_pandas_setup();  // no object in the model
+  ControllerParams params = test::spatial_object_space_params();
+  params.weight_feedforward = true;
+  try {
+    make_configured_controller(setup, params);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("weight_feedforward needs the object's mass"),
+              std::string::npos);
+  }
 }
 
 }  // namespace

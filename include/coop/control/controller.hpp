@@ -44,6 +44,10 @@ struct ControllerParams {
   /// setup's inversion.seeds. 0 (off) by default; arms without redundancy never get it.
   double null_space_kp = 0.0;  ///< k_n [N·m/rad]
   double null_space_kd = 0.0;  ///< d_n [N·m·s/rad]
+  /// Every scheme, docs/model.md §6.2: τ += J_sᵀ U (−w_a; 0), the modelled object's weight
+  /// w_a = (m g, (R_a c) × m g) at the absolute frame carried by the arms as U shares it. Needs
+  /// a rigid object (mass) in the controllers' model; off by default (the paper has none).
+  bool weight_feedforward = false;
 };
 
 /// Everything a controller knows about the system: the system as the controllers believe it is,
