@@ -18,6 +18,7 @@
 
 #include <fstream>
 #include <map>
+#include <optional>
 #include <memory>
 #include <sstream>
 
@@ -479,28 +480,33 @@ BENCHMARK(chain_fd3)->Name("BM_Paper3RForwardDynamics/chain");
 BENCHMARK(chain_aba3)->Name("BM_Paper3RForwardDynamics/chain_aba");
 
 
-// --- the plant's right-hand side: two Pandas and the spatial elastic object ----------------------
+// --- the plant's right-hand side: two Pandas and the spatial elastic object or a rigid box -------
 
 // ẋ = f(x, τ) of plant_derivative(): both arms' kinematics, the object's wrenches and each arm's
 // forward dynamics (ABA in space), at kStates random states near the nominal posture. The paper's
 // planar plant is BM_PlantDerivative (bench_case_study.cpp).
 template <class S>
-void plant_rhs(benchmark::State& st, const SystemModelTpl<S>& m, const Eigen::VectorXd& q0) {
+void plant_rhs(benchmark::State& st, const SystemModelTpl<S>& m, const Eigen::VectorXd& q0,
+               const std::optional<Pose<S>>& X_o = std::nullopt) {
   SystemDataTpl<S> d(m);
   const int n = m.nq();
   std::mt19937_64 rng(kSeed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Eigen::VectorXd> xs;
   for (std::size_t i = 0; i < kStates; ++i) {
-    Eigen::VectorXd x(2 * n);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(m.state_size());
     for (int k = 0; k < n; ++k) {
       x[k] = q0[k] + 0.02 * u(rng);
       x[n + k] = u(rng);
     }
+    if (X_o) {  // the rigid object near its rest pose, moving
+      pose_to_coordinates(*X_o, x.segment(2 * n, 7));
+      for (int k = 0; k < 6; ++k) x[2 * n + 7 + k] = 0.3 * u(rng);
+    }
     xs.push_back(x);
   }
   const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 1.0);
-  Eigen::VectorXd dx(2 * n);
+  Eigen::VectorXd dx(m.state_size());
   std::size_t i = 0;
   for (auto _ : st) {
     plant_derivative(m, d, xs[i++ & kMask], tau, dx);
@@ -520,6 +526,15 @@ void plant_two_pandas(benchmark::State& st) {
 }
 
 BENCHMARK(plant_two_pandas)->Name("BM_PlantDerivative/two_pandas_elastic");
+
+// docs/model.md §3.2: the same arms holding a 3 kg box through damped grasp springs; the
+// state carries the box's pose and twist.
+void plant_two_pandas_box(benchmark::State& st) {
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
+  plant_rhs<Spatial>(st, p.model, p.q_nominal, p.X_o);
+}
+
+BENCHMARK(plant_two_pandas_box)->Name("BM_PlantDerivative/two_pandas_rigid_box");
 
 }  // namespace
 }  // namespace coop::bench
