@@ -292,22 +292,17 @@ TEST(RealTime, PlantDerivativeDoesNotAllocate) {
   EXPECT_TRUE(dx.allFinite());
 }
 
-// The spatial plant: two Pandas holding the 6-D elastic object (elastic_wrenches<Spatial>, ABA).
-TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
-  test::TwoPandas p = test::two_pandas();
-  SpatialSystemModel m = p.model;
-  m.object.type = ObjectType::kElastic;
-  m.object.stiffness = Spatial::Motion::Constant(1e3);
-  m.object.length = 0.3;
-  m.finalize();
+// plant_derivative() and plant_energy() at 500 states near x, under the allocation guard; the
+// workspace of the last call.
+SpatialSystemData expect_plant_does_not_allocate(const SpatialSystemModel& m, Eigen::VectorXd x) {
   SpatialSystemData data(m);
-  const int n = m.nq();
-  Eigen::VectorXd x(2 * n), dx(2 * n), tau = Eigen::VectorXd::Ones(n);
-  x << p.q_nominal, Eigen::VectorXd::Constant(n, 0.2);
+  const Eigen::Index nx = x.size();
+  Eigen::VectorXd dx(nx);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Ones(m.nq());
   double sink = 0.0;
   AllocationGuard g;
   for (int k = 0; k < 500; ++k) {
-    x[k % (2 * n)] += 1e-5;
+    x[k % nx] += 1e-5;
     plant_derivative(m, data, x, tau, dx);
     sink += plant_energy(m, data, x, true);
   }
@@ -317,6 +312,20 @@ TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
   EXPECT_EQ(g.eigen_violations(), 0);
   EXPECT_TRUE(dx.allFinite());
   EXPECT_TRUE(std::isfinite(sink));
+  return data;
+}
+
+// The spatial plant: two Pandas holding the 6-D elastic object (elastic_wrenches<Spatial>, ABA).
+TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
+  test::TwoPandas p = test::two_pandas();
+  SpatialSystemModel m = p.model;
+  m.object.type = ObjectType::kElastic;
+  m.object.stiffness = Spatial::Motion::Constant(1e3);
+  m.object.length = 0.3;
+  m.finalize();
+  Eigen::VectorXd x(2 * m.nq());
+  x << p.q_nominal, Eigen::VectorXd::Constant(m.nq(), 0.2);
+  const SpatialSystemData data = expect_plant_does_not_allocate(m, x);
   EXPECT_GT(data.wrenches.energy, 0.0);
 }
 
@@ -356,27 +365,11 @@ void expect_chain_algorithms_do_not_allocate(const ChainModel<S>& chain,
 // grasp springs; the state carries the box's pose (quaternion) and twist.
 TEST(RealTime, RigidObjectPlantDerivativeDoesNotAllocate) {
   const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 20.0, 1.0);
-  const SpatialSystemModel& m = p.model;
-  SpatialSystemData data(m);
-  const int n = m.nq();
-  const int nx = m.state_size();
-  Eigen::VectorXd x = Eigen::VectorXd::Constant(nx, 0.2), dx(nx);
+  const int n = p.model.nq();
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(p.model.state_size(), 0.2);
   x.head(n) = p.q_nominal;
   pose_to_coordinates(p.X_o, x.segment(2 * n, 7));
-  const Eigen::VectorXd tau = Eigen::VectorXd::Ones(n);
-  double sink = 0.0;
-  AllocationGuard g;
-  for (int k = 0; k < 500; ++k) {
-    x[k % nx] += 1e-5;
-    plant_derivative(m, data, x, tau, dx);
-    sink += plant_energy(m, data, x, true);
-  }
-  g.stop();
-  EXPECT_EQ(g.allocations(), 0);
-  EXPECT_EQ(g.frees(), 0);
-  EXPECT_EQ(g.eigen_violations(), 0);
-  EXPECT_TRUE(dx.allFinite());
-  EXPECT_TRUE(std::isfinite(sink));
+  const SpatialSystemData data = expect_plant_does_not_allocate(p.model, x);
   EXPECT_GT(data.grasp_energy, 0.0);
 }
 
@@ -605,8 +598,8 @@ TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
         }
         sim.torque();
         g.stop();
-        const std::string what = std::string(to_string(params.type)) + " period " +
-                                 std::to_string(period);
+        const std::string what =
+            std::string(to_string(params.type)) + " period " + std::to_string(period);
         EXPECT_EQ(worst, StepStatus::kOk) << what;
         EXPECT_EQ(g.allocations(), 0) << what;
         EXPECT_EQ(g.frees(), 0) << what;

@@ -1,6 +1,7 @@
 // SpatialSimulator (include/coop/sim/simulator.hpp) on a state with the rigid object's own
-// coordinates (docs/model.md §3.2): energy under Radau, and a box held at rest by two Pandas
-// whose contact wrenches carry its weight.
+// coordinates (docs/model.md §3.2): energy under Radau; a box held at rest by two Pandas, whose
+// contact wrenches carry its weight and equal the static solution's; the weight feed-forward
+// (docs/model.md §6.2).
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,17 @@ TEST(SpatialSimulator, PassiveArmsAndBoxConserveEnergyUnderRadau) {
   EXPECT_NEAR(sim.state().segment<4>(p.model.object_state_offset() + 3).norm(), 1.0, 1e-8);
 }
 
+// x(5 s) of the Pandas holding the box at X_o under a scheme, from rest at X_o (Radau).
+Eigen::VectorXd held_for_5_s(const test::PandasHoldingBox& p, const ControllerParams& params) {
+  auto controller = make_configured_controller(holding_setup(p), params);
+  SimulationOptions opt;
+  opt.duration = 5.0;
+  SpatialSimulator sim(p.model, *controller, opt);
+  sim.reset(0.0, box_at_rest(p));
+  EXPECT_EQ(sim.advance_to(5.0), StepStatus::kOk) << to_string(params.type);
+  return sim.state();
+}
+
 // Σ_i h_i moved to the box's centre of mass, plus its weight: zero when the box is at rest.
 Spatial::Motion wrench_balance(const test::PandasHoldingBox& p, SpatialSystemData& d,
                                const Eigen::VectorXd& x) {
@@ -90,15 +102,9 @@ TEST(SpatialSimulator, ABoxHeldAtRestByTwoArmsHangsOnTheirContactWrenches) {
   // sum is the body's Newton–Euler residual about its centre of mass: a hand wrench moved to
   // the wrong point, or gravity acting at the object origin, leave a moment.
   const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
-  SpatialControllerSetup setup = holding_setup(p);
-  auto controller = make_configured_controller(setup, test::spatial_joint_space_params());
-  SimulationOptions opt;
-  opt.duration = 5.0;
-  SpatialSimulator sim(p.model, *controller, opt);
-  sim.reset(0.0, box_at_rest(p));
-  ASSERT_EQ(sim.advance_to(5.0), StepStatus::kOk);
+  const Eigen::VectorXd x = held_for_5_s(p, test::spatial_joint_space_params());
   SpatialSystemData d(p.model);
-  const Spatial::Motion balance = wrench_balance(p, d, sim.state());
+  const Spatial::Motion balance = wrench_balance(p, d, x);
   const double weight = p.model.rigid_object.inertia.mass * 9.81;
   RecordProperty("force_residual_relative", test::sci(balance.head<3>().norm() / weight));
   RecordProperty("moment_residual", test::sci(balance.tail<3>().norm()));
@@ -114,15 +120,9 @@ TEST(SpatialSimulator, ABoxHeldAtRestByTwoArmsHangsOnTheirContactWrenches) {
 std::pair<double, double> held_absolute_error(const test::PandasHoldingBox& p,
                                               ControllerParams params, bool feedforward) {
   params.weight_feedforward = feedforward;
-  SpatialControllerSetup setup = holding_setup(p);
-  auto controller = make_configured_controller(setup, params);
-  SimulationOptions opt;
-  opt.duration = 5.0;
-  SpatialSimulator sim(p.model, *controller, opt);
-  sim.reset(0.0, box_at_rest(p));
-  EXPECT_EQ(sim.advance_to(5.0), StepStatus::kOk);
+  const Eigen::VectorXd x = held_for_5_s(p, params);
   SpatialSystemData d(p.model);
-  compute_stick_kinematics(p.model, d, sim.state().head(p.model.nq()));
+  compute_stick_kinematics(p.model, d, x.head(p.model.nq()));
   const Spatial::Motion e = pose_difference(absolute_pose<Spatial>(d.X_s), p.X_o);
   return {e.head<3>().norm(), e.tail<3>().norm()};
 }
@@ -196,6 +196,73 @@ TEST(SpatialSimulator, WeightFeedForwardNeedsTheObjectsMass) {
     EXPECT_NE(std::string(e.what()).find("weight_feedforward needs the object's mass"),
               std::string::npos);
   }
+}
+
+// The static solution of the Pandas holding the box under a controller, by Newton's method on
+// the joint and object equilibrium: unknowns q and the box pose X_o exp(δ) (δ a twist), residual
+// (q̈, V̇_O) of plant_derivative() at zero velocity with τ = the controller's at (q, 0).
+// Independent of the integrator; Jacobian by central differences.
+Eigen::VectorXd static_solution(const test::PandasHoldingBox& p, const ControllerParams& params) {
+  const SpatialSystemModel& m = p.model;
+  const int n = m.nq();
+  const int o = m.object_state_offset();
+  auto controller = make_configured_controller(holding_setup(p), params);
+  SpatialSystemData d(m);
+  auto state_of = [&](const Eigen::VectorXd& y) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(m.state_size());
+    x.head(n) = y.head(n);
+    pose_to_coordinates(p.X_o * pose_exp<Spatial>(Spatial::Motion(y.tail<6>())), x.segment(o, 7));
+    return x;
+  };
+  auto residual = [&](const Eigen::VectorXd& y) {
+    const Eigen::VectorXd x = state_of(y);
+    Eigen::VectorXd tau(n), dx(m.state_size());
+    EXPECT_EQ(controller->update(5.0, x.head(n), Eigen::VectorXd::Zero(n), tau), Status::kOk);
+    plant_derivative(m, d, x, tau, dx);
+    Eigen::VectorXd r(n + 6);
+    r << dx.segment(n, n), dx.segment<6>(o + 7);
+    return r;
+  };
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n + 6);
+  y.head(n) = p.q_nominal;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    const Eigen::VectorXd r = residual(y);
+    if (r.norm() < 1e-10) break;
+    Eigen::MatrixXd J(n + 6, n + 6);
+    for (int k = 0; k < n + 6; ++k) {
+      Eigen::VectorXd yp = y, ym = y;
+      yp[k] += 1e-7;
+      ym[k] -= 1e-7;
+      J.col(k) = (residual(yp) - residual(ym)) / 2e-7;
+    }
+    y -= J.fullPivLu().solve(r);
+  }
+  EXPECT_LT(residual(y).norm(), 1e-9);
+  return state_of(y);
+}
+
+TEST(SpatialSimulator, TheSettledHoldIsTheStaticSolution) {
+  // Scheme 2 holding the box: the hands' wrenches after 5 s of simulation equal those of the
+  // static solution to 7.6e-14 relative (bound 1e-9; the issue asks 1e-6). Both use the plant,
+  // so this checks the simulator: one that settles elsewhere (the state layout mixed up, the
+  // controller fed the object's state as joint rates) fails. The plant's own tests are in
+  // tests/sim/test_plant.cpp.
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
+  const ControllerParams params = test::spatial_joint_space_params();
+  const Eigen::VectorXd x_sim = held_for_5_s(p, params);
+  const Eigen::VectorXd x_static = static_solution(p, params);
+  SpatialSystemData ds(p.model), dn(p.model);
+  plant_kinematics(p.model, ds, x_sim);
+  plant_kinematics(p.model, dn, x_static);
+  double worst = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const Spatial::Motion& a = ds.hand_wrenches[static_cast<std::size_t>(i)];
+    const Spatial::Motion& b = dn.hand_wrenches[static_cast<std::size_t>(i)];
+    worst = std::max(worst, (a - b).norm() / b.norm());
+    EXPECT_MATRIX_NEAR(a, b, 1e-9 * b.norm()) << "hand " << i + 1;
+  }
+  RecordProperty("hand_wrench_relative_difference", test::sci(worst));
+  RecordProperty("joint_difference", test::sci((x_sim.head(14) - x_static.head(14)).norm()));
 }
 
 }  // namespace
