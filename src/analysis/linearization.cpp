@@ -39,11 +39,22 @@ Eigen::MatrixXd central_jacobian(G&& g, const Eigen::VectorXd& v, Eigen::Index r
   return J;
 }
 
+// The analysis covers x = (q; q̇): no object with a state of its own (docs/model.md §3.2).
+void require_joint_state(const SystemModel& plant, const char* what) {
+  if (plant.object_has_state()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: the plant's object has a state of its own (the rigid object); the analysis covers "
+        "x = (q; q̇) only",
+        what));
+  }
+}
+
 }  // namespace
 
 Eigen::VectorXd closed_loop_derivative(const SystemModel& plant, SystemData& data,
                                        Controller& controller, double t,
                                        const Eigen::VectorXd& x) {
+  require_joint_state(plant, "closed_loop_derivative");
   const int nq = plant.nq();
   Eigen::VectorXd tau(nq);
   controller.update(t, x.head(nq), x.tail(nq), tau);
@@ -67,6 +78,7 @@ Eigen::MatrixXd controller_jacobian(Controller& controller, int nq, double t,
 
 Linearization linearize(const SystemModel& plant, Controller& controller, double t,
                         const Eigen::VectorXd& x, const LinearizationOptions& options) {
+  require_joint_state(plant, "linearize");
   const int nq = plant.nq();
   if (x.size() != 2 * nq) {
     throw std::invalid_argument(

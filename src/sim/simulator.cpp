@@ -286,6 +286,11 @@ std::vector<double> Recording::column_values(const std::string& name) const {
 }
 
 Eigen::VectorXd initial_state(const SimulationSetup& setup) {
+  if (setup.plant.object_has_state()) {
+    throw std::invalid_argument(
+        "simulate() records x = (q; q̇) and does not take an object with a state of its own (the "
+        "rigid object) yet: step a Simulator directly (docs/design.md)");
+  }
   const int nq = setup.plant.nq();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * nq);
   if (setup.q0.size() == nq) {

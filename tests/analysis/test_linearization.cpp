@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <complex>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "coop/analysis/linearization.hpp"
@@ -186,6 +187,26 @@ TEST(Linearization, RejectsAWrongStateSize) {
   PaperPoint p("joint_space");
   EXPECT_THROW(linearize(p.sc.plant, *p.controller, 0.0, Eigen::VectorXd::Zero(6)),
                std::invalid_argument);
+}
+
+TEST(Linearization, RefusesAnObjectWithItsOwnState) {
+  // docs/model.md §3.2: a rigid object adds its pose and twist to x; the analysis covers
+  // x = (q; q̇) and says so rather than reading the object's state as joint rates.
+  PaperPoint p("joint_space");
+  SystemModel plant = p.sc.plant;
+  plant.object.type = ObjectType::kRigid;
+  plant.rigid_object.inertia.mass = 1.0;
+  plant.rigid_object.inertia.I_c(0, 0) = 0.01;
+  plant.rigid_object.grasps = {Pose<Planar>::identity(), Pose<Planar>::identity()};
+  plant.finalize();
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(plant.state_size());
+  try {
+    linearize(plant, *p.controller, 0.0, x);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("linearize: the plant's object has a state of its own"),
+              std::string::npos);
+  }
 }
 
 }  // namespace

@@ -242,6 +242,23 @@ TEST(Simulator, AfterAFailureAdvanceReturnsItWithoutIntegratingUntilReset) {
   EXPECT_EQ(sim.advance_to(1e-3), StepStatus::kOk);
 }
 
+TEST(Simulator, SimulateRefusesAnObjectWithItsOwnStateItCannotRecord) {
+  // The recorder writes x = (q; q̇); a rigid object's pose and twist would be cut off.
+  SimulationSetup setup = test::paper_setup();
+  setup.plant.object.type = ObjectType::kRigid;
+  setup.plant.rigid_object.inertia.mass = 1.0;
+  setup.plant.rigid_object.inertia.I_c(0, 0) = 0.01;
+  setup.plant.rigid_object.grasps = {Pose<Planar>::identity(), Pose<Planar>::identity()};
+  setup.plant.finalize();
+  try {
+    simulate(setup, test::paper_params(ControllerType::kJointSpace));
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not take an object with a state of its own"),
+              std::string::npos);
+  }
+}
+
 TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {
   SimulationSetup s = test::paper_setup();
   s.options.max_force = 150.0;

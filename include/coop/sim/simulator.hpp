@@ -162,7 +162,8 @@ struct StartForces {
 StartForces start_forces(const SimulationSetup& setup);
 
 /// x(0) for a setup: the given state or q̄(0) and zero velocity.
-/// @throws std::invalid_argument if the reference cannot be inverted at t = 0.
+/// @throws std::invalid_argument if the reference cannot be inverted at t = 0, or the plant's
+///         object has a state of its own (the rigid object: not recorded by simulate() yet).
 Eigen::VectorXd initial_state(const SimulationSetup& setup);
 
 /// Runs one controller from t = 0 to options.duration and records every output step.
