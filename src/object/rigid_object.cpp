@@ -105,10 +105,10 @@ void pose_to_coordinates(const Pose<S>& X, Eigen::Ref<Eigen::VectorXd> c) {
 }
 
 template <class S>
-void pose_coordinates_rate(const Eigen::Ref<const Eigen::VectorXd>& c, const typename S::Motion& V,
+void pose_coordinates_rate(const Eigen::Ref<const Eigen::VectorXd>& c,
+                           const typename S::Rotation& R, const typename S::Motion& V,
                            Eigen::Ref<Eigen::VectorXd> dc) {
-  const Pose<S> X = pose_from_coordinates<S>(c);
-  dc.template head<S::kLinear>() = X.R * V.template head<S::kLinear>();
+  dc.template head<S::kLinear>() = R * V.template head<S::kLinear>();
   if constexpr (kPlanar<S>) {
     dc[2] = V[2];
   } else {
@@ -130,18 +130,16 @@ typename S::Motion grasp_wrench(const RigidObjectModelTpl<S>& model, const Pose<
   energy = spring.energy;
   typename S::Motion h = spring.h_1;
   // − D_W (V_G − V_X), D in the grasp frame
+  using Vec = typename S::Vector;
+  using Ang = typename S::Angular;
   const typename S::Motion dV = V_grasp - V_contact;
   const typename S::Rotation& R = X_grasp.R;
-  const typename S::Vector dv = dV.template head<S::kLinear>();
+  const Vec dv_G = R.transpose() * dV.template head<S::kLinear>();
+  const Ang dw_G = S::rotate(R.transpose(), Ang(dV.template tail<S::kAngular>()));
   h.template head<S::kLinear>() -=
-      R * model.grasp_damping.template head<S::kLinear>().cwiseProduct(R.transpose() * dv);
-  if constexpr (kPlanar<S>) {
-    h[2] -= model.grasp_damping[2] * dV[2];
-  } else {
-    const Eigen::Vector3d dw = dV.template tail<3>();
-    h.template tail<3>() -=
-        R * model.grasp_damping.template tail<3>().cwiseProduct(R.transpose() * dw);
-  }
+      R * Vec(model.grasp_damping.template head<S::kLinear>().cwiseProduct(dv_G));
+  h.template tail<S::kAngular>() -=
+      S::rotate(R, Ang(model.grasp_damping.template tail<S::kAngular>().cwiseProduct(dw_G)));
   return h;
 }
 
@@ -158,7 +156,8 @@ typename S::Motion rigid_body_acceleration(const RigidObjectModelTpl<S>& model,
   template Pose<S> pose_from_coordinates<S>(const Eigen::Ref<const Eigen::VectorXd>&);             \
   template void pose_to_coordinates<S>(const Pose<S>&, Eigen::Ref<Eigen::VectorXd>);               \
   template void pose_coordinates_rate<S>(const Eigen::Ref<const Eigen::VectorXd>&,                 \
-                                         const S::Motion&, Eigen::Ref<Eigen::VectorXd>);           \
+                                         const S::Rotation&, const S::Motion&,                     \
+                                         Eigen::Ref<Eigen::VectorXd>);                             \
   template S::Motion grasp_wrench<S>(const RigidObjectModelTpl<S>&, const Pose<S>&,                \
                                      const S::Motion&, const Pose<S>&, const S::Motion&, double&); \
   template S::Motion rigid_body_acceleration<S>(const RigidObjectModelTpl<S>&, const S::Motion&,   \

@@ -98,10 +98,10 @@ void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
           forward_dynamics_aba(arm, data.arms[iu], dq, tau_net, model.gravity, -h);
     }
   }
-  if (model.object_has_state()) {
+  if (model.object.type == ObjectType::kRigid) {
     // docs/model.md §3.2: ċ_O from V_O; M_O V̇_O = F_O − V_O ×_f (M_O V_O)
     const int o = model.object_state_offset();
-    pose_coordinates_rate<S>(x.segment(o, kPoseCoordinates<S>), data.V_O,
+    pose_coordinates_rate<S>(x.segment(o, kPoseCoordinates<S>), data.X_WO.R, data.V_O,
                              dx.segment(o, kPoseCoordinates<S>));
     dx.template segment<S::kDim>(o + kPoseCoordinates<S>) =
         rigid_body_acceleration(model.rigid_object, data.V_O, data.F_O);

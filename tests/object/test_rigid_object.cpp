@@ -85,7 +85,7 @@ TEST(RigidObject, QuaternionRateIsTheDerivativeOfThePose) {
     Eigen::VectorXd c(7), dc(7), c_plus(7), c_minus(7);
     pose_to_coordinates(X, c);
     EXPECT_NEAR(c.tail<4>().norm(), 1.0, 1e-15);
-    pose_coordinates_rate<Spatial>(c, V, dc);
+    pose_coordinates_rate<Spatial>(c, pose_from_coordinates<Spatial>(c).R, V, dc);
     const double h = 1e-6;
     auto at = [&](double t, Eigen::VectorXd& out) {
       const Pose<Spatial> Xt{X.R * Spatial::rotation_exp(Spatial::Angular(t * V.tail<3>())),

@@ -568,14 +568,8 @@ TEST(RealTime, SimulatorStepDoesNotAllocate) {
 // at 50 kHz: the fixture's wrist damping needs T below ≈ 5e-5 s), Radau and RK4.
 TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
   const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
-  SpatialControllerSetup setup;
-  setup.model = p.model;
-  setup.task = ObjectTask<Spatial>{};
-  setup.task->trajectory.start = p.X_o;
-  setup.inversion.seeds = {test::panda_posture(), test::panda_posture()};
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(p.model.state_size());
-  x0.head(p.model.nq()) = p.q_nominal;
-  pose_to_coordinates(p.X_o, x0.segment(p.model.object_state_offset(), 7));
+  const SpatialControllerSetup setup = test::holding_setup(p);
+  const Eigen::VectorXd x0 = test::box_at_rest(p);
   ControllerParams feedforward = test::spatial_joint_space_params();  // docs/model.md §6.2
   feedforward.weight_feedforward = true;
   for (IntegratorType integrator : {IntegratorType::kRk4, IntegratorType::kRadau}) {

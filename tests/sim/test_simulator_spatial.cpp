@@ -18,22 +18,8 @@
 namespace coop {
 namespace {
 
-// x(0): the Pandas at q, at rest, the box at X_o, at rest.
-Eigen::VectorXd box_at_rest(const test::PandasHoldingBox& p) {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(p.model.state_size());
-  x.head(p.model.nq()) = p.q_nominal;
-  pose_to_coordinates(p.X_o, x.segment(p.model.object_state_offset(), 7));
-  return x;
-}
-
-SpatialControllerSetup holding_setup(const test::PandasHoldingBox& p) {
-  SpatialControllerSetup s;
-  s.model = p.model;
-  s.task = ObjectTask<Spatial>{};
-  s.task->trajectory.start = p.X_o;  // no waypoints: hold X_o
-  s.inversion.seeds = {test::panda_posture(), test::panda_posture()};
-  return s;
-}
+using test::box_at_rest;
+using test::holding_setup;
 
 TEST(SpatialSimulator, PassiveArmsAndBoxConserveEnergyUnderRadau) {
   // Controller none, no joint friction, undamped grasps, gravity on: the box falls into the
@@ -97,7 +83,7 @@ Spatial::Motion wrench_balance(const test::PandasHoldingBox& p, SpatialSystemDat
 TEST(SpatialSimulator, ABoxHeldAtRestByTwoArmsHangsOnTheirContactWrenches) {
   // Scheme 2 holds X_o (no weight feed-forward); the box settles lower, the arms give way
   // until their PD torques carry it (it sags 22 mm). After 5 s, the hands' wrenches moved to
-  // the centre of mass balance the weight (29.4 N) to 1.2e-14 of it, the moments to 3.5e-13
+  // the centre of mass balance the weight (29.4 N) to 1.8e-14 of it, the moments to 4.2e-13
   // N·m (bounds 1e-9 of the weight and of its moment over 0.1 m; the issue asks 1e-6). The
   // sum is the body's Newton–Euler residual about its centre of mass: a hand wrench moved to
   // the wrong point, or gravity acting at the object origin, leave a moment.
@@ -243,7 +229,7 @@ Eigen::VectorXd static_solution(const test::PandasHoldingBox& p, const Controlle
 
 TEST(SpatialSimulator, TheSettledHoldIsTheStaticSolution) {
   // Scheme 2 holding the box: the hands' wrenches after 5 s of simulation equal those of the
-  // static solution to 7.6e-14 relative (bound 1e-9; the issue asks 1e-6). Both use the plant,
+  // static solution to 5.8e-14 relative (bound 1e-9; the issue asks 1e-6). Both use the plant,
   // so this checks the simulator: one that settles elsewhere (the state layout mixed up, the
   // controller fed the object's state as joint rates) fails. The plant's own tests are in
   // tests/sim/test_plant.cpp.

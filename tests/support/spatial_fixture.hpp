@@ -55,8 +55,7 @@ inline TwoPandas two_pandas() {
 // The two Pandas as a plant without joint friction, holding a 6-D elastic object (stiffness
 // `k_linear` on each axis, `k_angular` about each) whose rest shape is their tip frames at the
 // nominal posture: at q_nominal it is undeformed.
-inline SpatialSystemModel passive_pandas_holding_elastic_object(double k_linear,
-                                                                double k_angular) {
+inline SpatialSystemModel passive_pandas_holding_elastic_object(double k_linear, double k_angular) {
   const TwoPandas p = two_pandas();
   SpatialSystemModel m = p.model;
   for (ChainModel<Spatial>& arm : m.arms) {
@@ -113,6 +112,25 @@ inline PandasHoldingBox passive_pandas_holding_rigid_box(double k_linear, double
   m.sticks.clear();
   m.finalize();
   return out;
+}
+
+// x(0) with the Pandas at q_nominal and the box at X_o, all at rest.
+inline Eigen::VectorXd box_at_rest(const PandasHoldingBox& p) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(p.model.state_size());
+  x.head(p.model.nq()) = p.q_nominal;
+  pose_to_coordinates(p.X_o, x.segment(p.model.object_state_offset(), 7));
+  return x;
+}
+
+// The controllers' view of the Pandas holding the box: the same model, the task to hold X_o (no
+// waypoints), the inversion seeded at the nominal posture.
+inline SpatialControllerSetup holding_setup(const PandasHoldingBox& p) {
+  SpatialControllerSetup s;
+  s.model = p.model;
+  s.task = ObjectTask<Spatial>{};
+  s.task->trajectory.start = p.X_o;
+  s.inversion.seeds = {panda_posture(), panda_posture()};
+  return s;
 }
 
 // The object task: from X_o, 0.1 m up and forward while turning 0.4 rad about a tilted axis in

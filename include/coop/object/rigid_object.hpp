@@ -61,9 +61,11 @@ template <class S>
 void pose_to_coordinates(const Pose<S>& X, Eigen::Ref<Eigen::VectorXd> c);
 
 /// ċ for body twist V (object frame): ṗ = R v; planar φ̇ = ω; spatial q̇ = ½ q ⊗ (0, ω), with q
-/// as stored (the flow keeps |q|). @note Real-time safe.
+/// as stored (the flow keeps |q|). R is the rotation of c (pose_from_coordinates()), which the
+/// caller has already. @note Real-time safe.
 template <class S>
-void pose_coordinates_rate(const Eigen::Ref<const Eigen::VectorXd>& c, const typename S::Motion& V,
+void pose_coordinates_rate(const Eigen::Ref<const Eigen::VectorXd>& c,
+                           const typename S::Rotation& R, const typename S::Motion& V,
                            Eigen::Ref<Eigen::VectorXd> dc);
 
 /// The wrench hand i exerts on the object through its grasp, world-aligned at the contact
