@@ -64,6 +64,7 @@ add_library(coop
   src/io/yaml_reader.cpp
   src/io/overrides.cpp
   src/io/scenario.cpp
+  src/io/object_space_scenario.cpp
   src/io/results.cpp
   src/sweep/sweep_spec.cpp
   src/sweep/sweep_metrics.cpp

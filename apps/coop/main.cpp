@@ -82,6 +82,16 @@ std::vector<const coop::RunSpec*> select_runs(const coop::Scenario& sc,
 }
 
 void print_summary_line(const coop::RunSummary& s) {
+  if (s.object_space_form) {
+    std::string wrenches;
+    for (const coop::WrenchSummary& w : s.internal_wrenches) {
+      wrenches += fmt::format("  {}(T) = ({:.4g})", w.name, fmt::join(w.final, ", "));
+    }
+    fmt::print("{:<24}{}  track max {:.2e} m, {:.2e} rad  {} steps, {} rhs, {:.3f} s\n", s.name,
+               wrenches, s.tracking_max, s.orientation_error_max, s.stats.steps,
+               s.stats.rhs_evaluations, s.stats.wall_time_s);
+    return;
+  }
   fmt::print("{:<24} h_r(0) = ({:9.3f}, {:8.3f}, {:8.4f})  h_r(T) = ({:9.4f}, {:8.4f}, {:8.5f})"
              "  track rms {:.2e} m  {} steps, {} rhs, {:.3f} s\n",
              s.name, s.h_r_initial.x(), s.h_r_initial.y(), s.h_r_initial.z(), s.h_r_final.x(),
@@ -162,8 +172,10 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
                                ec ? ec.message() : "not a directory"));
   }
   const std::filesystem::path dir(out_dir);
-  const coop::SimulationSetup setup = sc.simulation_setup();
-  print_start_warnings(sc, setup);
+  const coop::SimulationSetup setup = sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
+  const coop::SpatialSimulationSetup spatial_setup =
+      sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
+  if (!sc.is_spatial()) print_start_warnings(sc, setup);
   std::vector<coop::RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;
@@ -175,7 +187,9 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       break;
     }
     try {
-      const coop::Recording rec = coop::simulate(setup, run->controller, &stats, &g_stop);
+      const coop::Recording rec =
+          sc.is_spatial() ? coop::simulate(spatial_setup, run->controller, &stats, &g_stop)
+                          : coop::simulate(setup, run->controller, &stats, &g_stop);
       coop::write_file_atomically(dir / (run->name + ".csv"), coop::to_csv(rec));
       summaries.push_back(
           coop::summarize(run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
@@ -283,6 +297,11 @@ int analyze_command(const std::string& file, const std::vector<std::string>& run
                     const std::string& at, double period, const std::string& out_dir,
                     const std::vector<std::string>& overrides) {
   const coop::Scenario sc = coop::load_scenario(file, overrides);
+  if (sc.is_spatial()) {
+    throw BadInput(fmt::format("{}: coop analyze takes planar two-arm scenarios for now; this one "
+                               "is spatial (space: spatial)",
+                               sc.source));
+  }
   std::vector<coop::RunSpec> runs;
   for (const coop::RunSpec* r : select_runs(sc, run_names)) runs.push_back(*r);
   coop::AnalysisOptions options;
@@ -641,7 +660,7 @@ int main(int argc, char** argv) {
     if (*inspect) return inspect_command(robot_file, base_link, tip_link);
     if (*validate) {
       const coop::Scenario sc = coop::load_scenario(file, overrides);
-      fmt::print("{}: ok ({} arms, {} runs)\n", file, sc.plant.arms.size(), sc.runs.size());
+      fmt::print("{}: ok ({} arms, {} runs)\n", file, sc.n_arms(), sc.runs.size());
       return kExitOk;
     }
     if (*sweep) {

@@ -78,7 +78,9 @@ void expose_io(py::module_& m) {
   m.def(
       "_run_scenario",
       [](const Scenario& s, const std::vector<std::string>& names, bool keep_failures) {
-        const SimulationSetup setup = s.simulation_setup();
+        const SimulationSetup setup = s.is_spatial() ? SimulationSetup{} : s.simulation_setup();
+        const SpatialSimulationSetup spatial_setup =
+            s.is_spatial() ? s.spatial_simulation_setup() : SpatialSimulationSetup{};
         std::string known;
         for (const RunSpec& r : s.runs) known += (known.empty() ? "" : ", ") + r.name;
         for (const std::string& n : names) {
@@ -101,7 +103,8 @@ void expose_io(py::module_& m) {
           Recording rec;
           try {
             py::gil_scoped_release release;
-            rec = simulate(setup, r.controller, &stats);
+            rec = s.is_spatial() ? simulate(spatial_setup, r.controller, &stats)
+                                 : simulate(setup, r.controller, &stats);
           } catch (const SimulationError& e) {
             if (!keep_failures) {
               python::simulation_error(e, r.name, controller);

@@ -287,7 +287,7 @@ void expose_sim(py::module_& m) {
       .def_readwrite("q0", &SimulationSetup::q0)
       .def_readwrite("dq0", &SimulationSetup::dq0);
 
-  m.def("initial_state", &initial_state, py::arg("setup"), "x(0) = (q(0), q̇(0)), shape (2 nq,).");
+  m.def("initial_state", &initial_state<Planar>, py::arg("setup"), "x(0) = (q(0), q̇(0)), shape (2 nq,).");
 
   m.def(
       "simulate",

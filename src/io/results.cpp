@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,48 @@
 
 namespace coop {
 
+namespace {
+
+// The object-space form (docs/output.md): internal wrenches h_r… (world frame), e_p_o, e_R_o.
+RunSummary summarize_object_space(RunSummary s, const Recording& rec) {
+  s.object_space_form = true;
+  const std::vector<std::string>& cols = rec.columns;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    // h_r_fx or h_rK_fx, not the object-frame h_r…_obj_fx.
+    const std::string& n = cols[c];
+    if (n.rfind("h_r", 0) != 0 || n.size() < 6 || n.substr(n.size() - 3) != "_fx" ||
+        n.find("_obj") != std::string::npos) {
+      continue;
+    }
+    WrenchSummary w;
+    w.name = n.substr(0, n.size() - 3);
+    for (std::size_t k = c; k < cols.size() && cols[k].rfind(w.name + "_", 0) == 0 &&
+                            cols[k].find("_obj") == std::string::npos;
+         ++k) {
+      w.components.push_back(cols[k].substr(w.name.size() + 1));
+      w.initial.push_back(rec.at(0, k));
+      w.final.push_back(rec.at(s.rows - 1, k));
+      double peak = 0.0;
+      for (std::size_t r = 0; r < s.rows; ++r) peak = std::max(peak, std::abs(rec.at(r, k)));
+      w.peak_abs.push_back(peak);
+    }
+    s.internal_wrenches.push_back(std::move(w));
+  }
+  const std::size_t ep = rec.column("e_p_o");
+  const std::size_t er = rec.column("e_R_o");
+  double sum_sq = 0.0;
+  for (std::size_t r = 0; r < s.rows; ++r) {
+    const double e = rec.at(r, ep);
+    sum_sq += e * e;
+    s.tracking_max = std::max(s.tracking_max, e);
+    s.orientation_error_max = std::max(s.orientation_error_max, rec.at(r, er));
+  }
+  s.tracking_rms = std::sqrt(sum_sq / static_cast<double>(s.rows));
+  return s;
+}
+
+}  // namespace
+
 RunSummary summarize(const std::string& name, const std::string& controller,
                      const Recording& recording, const SimulationStats& stats) {
   RunSummary s;
@@ -26,6 +69,10 @@ RunSummary summarize(const std::string& name, const std::string& controller,
   s.rows = recording.rows();
   s.min_task_singular_value = recording.min_task_singular_value;
   if (s.rows == 0) return s;
+  const auto& cols = recording.columns;
+  if (std::find(cols.begin(), cols.end(), "p_a_ref_x") == cols.end()) {
+    return summarize_object_space(std::move(s), recording);
+  }
   const std::size_t fx = recording.column("h_r_fx");
   const std::size_t pax = recording.column("p_a_x");
   const std::size_t refx = recording.column("p_a_ref_x");
@@ -110,7 +157,38 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
                 {"tracking", "m"},
                 {"wall_time", "s"}};
   nlohmann::ordered_json jr = nlohmann::ordered_json::object();
+  const bool object_space = !runs.empty() && runs.front().object_space_form;
+  if (object_space) {
+    j["units"] = {{"internal_wrenches", "[N, N m], world frame, at the object centre"},
+                  {"tracking", "m"},
+                  {"orientation_error", "rad"},
+                  {"wall_time", "s"}};
+  }
   for (const RunSummary& s : runs) {
+    if (s.object_space_form) {
+      nlohmann::ordered_json jw = nlohmann::ordered_json::object();
+      for (const WrenchSummary& w : s.internal_wrenches) {
+        jw[w.name] = {{"components", w.components},
+                      {"initial", w.initial},
+                      {"final", w.final},
+                      {"peak_abs", w.peak_abs}};
+      }
+      jr[s.name] = {
+          {"controller", s.controller},
+          {"internal_wrenches", jw},
+          {"tracking_error_rms", s.tracking_rms},
+          {"tracking_error_max", s.tracking_max},
+          {"orientation_error_max", s.orientation_error_max},
+          {"steps", s.stats.steps},
+          {"rejected_steps", s.stats.rejected_steps},
+          {"rhs_evaluations", s.stats.rhs_evaluations},
+          {"jacobians", s.stats.jacobians},
+          {"decompositions", s.stats.decompositions},
+          {"wall_time", s.stats.wall_time_s},
+          {"rows", s.rows},
+      };
+      continue;
+    }
     jr[s.name] = {
         {"controller", s.controller},
         {"h_r_initial", vec(s.h_r_initial)},

@@ -21,11 +21,135 @@
 #include "coop/sim/simulator.hpp"
 #include "limits.hpp"
 #include "overrides.hpp"
+#include "scenario_readers.hpp"
 #include "yaml_reader.hpp"
 
 namespace coop {
 
+namespace internal {
+
+/// A pose {xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF convention), both keys optional.
+Pose<Spatial> read_xyz_rpy(const Reader& r, const Field& field) {
+  const MapView m(r, field, {"xyz", "rpy"});
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  if (auto f = m.get("xyz")) xyz = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");
+  if (auto f = m.get("rpy")) {
+    rpy = r.vector(*f, 3, Sign::kAny, "3 values (roll, pitch, yaw) [rad]");
+  }
+  return pose_from_xyz_rpy(xyz, rpy);
+}
+
+ChainModel<Spatial> read_urdf_chain(const Reader& r, const MapView& m, const Field& urdf,
+                                    const std::string& name, const std::filesystem::path& folder) {
+  const std::string file = r.scalar(urdf, "a URDF file path");
+  if (file.empty()) r.fail(urdf, "expected a URDF file path, got an empty string");
+  UrdfOptions options;
+  if (auto f = m.get("tip")) options.tip = r.scalar(*f, "a link name");
+  if (auto f = m.get("tool")) options.tool = read_xyz_rpy(r, *f);
+  if (auto f = m.get("base")) {
+    if (!f->node.IsMap()) {
+      r.fail(*f, fmt::format("expected {{xyz: [x, y, z], rpy: [roll, pitch, yaw]}} for a URDF "
+                             "arm, got {}",
+                             describe(f->node)));
+    }
+    options.placement = read_xyz_rpy(r, *f);
+  }
+  const std::filesystem::path path = folder / file;
+  ChainModel<Spatial> spatial;
+  try {
+    spatial = load_urdf(path.string(), options);
+  } catch (const UrdfError& e) {
+    r.fail(urdf, e.what());
+  }
+  spatial.name = name;
+  return spatial;
+}
+
+bool uses_object_space(ControllerType type) {
+  return type == ControllerType::kObjectSpace || type == ControllerType::kObjectSpaceTaskSpec;
+}
+
+RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int task_dim) {
+  RunSpec run;
+  run.name = r.name(entry.key_mark, entry.value.path, YAML::Node(entry.key));
+  const MapView m(r, entry.value,
+                  {"controller", "kp", "kd", "null_space_kp", "null_space_kd", "weight_feedforward"});
+  run.controller.type = r.choice<ControllerType>(
+      m.require("controller"), {{"none", ControllerType::kNone},
+                                {"gravity", ControllerType::kGravity},
+                                {"object_space", ControllerType::kObjectSpace},
+                                {"joint_space", ControllerType::kJointSpace},
+                                {"object_space_task_spec", ControllerType::kObjectSpaceTaskSpec}});
+  const ControllerType type = run.controller.type;
+  if (auto f = m.get("weight_feedforward")) {
+    run.controller.weight_feedforward = r.choice<bool>(*f, {{"true", true}, {"false", false}});
+  }
+  for (const char* key : {"null_space_kp", "null_space_kd"}) {
+    if (auto f = m.get(key)) {
+      if (type != ControllerType::kObjectSpace) {
+        r.fail(*f, fmt::format("'{}' belongs to controller object_space (docs/model.md §6.1)",
+                               key));
+      }
+      (std::string_view(key) == "null_space_kp" ? run.controller.null_space_kp
+                                                : run.controller.null_space_kd) =
+          r.number(*f, Sign::kNonNegative);
+    }
+  }
+  if (type == ControllerType::kNone || type == ControllerType::kGravity) {
+    for (const char* gain : {"kp", "kd"}) {
+      if (auto f = m.get(gain)) {
+        r.fail(f->mark, f->path,
+               fmt::format("controller {} takes no gains; remove '{}'", to_string(type), gain));
+      }
+    }
+    return run;
+  }
+  const bool joint = type == ControllerType::kJointSpace;
+  const std::size_t n = static_cast<std::size_t>(joint ? nq : task_dim * n_arms);
+  const std::string what = joint ? fmt::format("{} values (one per joint)", n)
+                                 : fmt::format("{} values ({} per arm)", n, task_dim);
+  run.controller.kp = r.vector(m.require("kp"), n, Sign::kNonNegative, what);
+  run.controller.kd = r.vector(m.require("kd"), n, Sign::kNonNegative, what);
+  return run;
+}
+
+template <class S>
+std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
+                                     const std::vector<ChainModel<S>>& arms) {
+  std::vector<ArmInitial> out(arms.size());
+  std::vector<std::string_view> names;
+  for (const ChainModel<S>& arm : arms) names.push_back(arm.name);
+  for (const Entry& e : r.entries(field, "a map from arm name to {q, dq}")) {
+    const auto it = std::find(names.begin(), names.end(), e.key);
+    if (it == names.end()) {
+      r.fail(e.key_mark, e.value.path,
+             fmt::format("unknown arm '{}'; arms are: {}", e.key, join(names, ", ")));
+    }
+    const auto i = static_cast<std::size_t>(it - names.begin());
+    const auto nq = static_cast<std::size_t>(arms[i].nq());
+    const std::string what = fmt::format("{} values (one per joint of {})", nq, arms[i].name);
+    const MapView m(r, e.value, {"q", "dq"});
+    if (auto f = m.get("q")) out[i].q = r.vector(*f, nq, Sign::kAny, what);
+    if (auto f = m.get("dq")) out[i].dq = r.vector(*f, nq, Sign::kAny, what);
+  }
+  return out;
+}
+
+template std::vector<ArmInitial> read_initial<Planar>(const Reader&, const Field&,
+                                                      const std::vector<ChainModel<Planar>>&);
+template std::vector<ArmInitial> read_initial<Spatial>(const Reader&, const Field&,
+                                                       const std::vector<ChainModel<Spatial>>&);
+
+}  // namespace internal
+
 namespace {
+
+using internal::ArmInitial;
+using internal::read_initial;
+using internal::read_run;
+using internal::read_xyz_rpy;
+using internal::uses_object_space;
 
 using internal::AppliedOverride;
 using internal::apply_override;
@@ -86,18 +210,6 @@ struct ArmEntry {
   std::optional<Field> seed_field;
 };
 
-/// A pose {xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF convention), both keys optional.
-Pose<Spatial> read_xyz_rpy(const Reader& r, const Field& field) {
-  const MapView m(r, field, {"xyz", "rpy"});
-  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-  if (auto f = m.get("xyz")) xyz = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");
-  if (auto f = m.get("rpy")) {
-    rpy = r.vector(*f, 3, Sign::kAny, "3 values (roll, pitch, yaw) [rad]");
-  }
-  return pose_from_xyz_rpy(xyz, rpy);
-}
-
 /// `links:` — the paper's planar arm description (docs/model.md §2).
 ChainModel<Planar> read_links(const Reader& r, const MapView& m, const Field& links,
                               const std::string& name) {
@@ -128,33 +240,13 @@ ChainModel<Planar> read_links(const Reader& r, const MapView& m, const Field& li
 /// (docs/scenario.md): a URDF chain that moves in the x–y plane.
 ChainModel<Planar> read_urdf_arm(const Reader& r, const MapView& m, const Field& urdf,
                                  const std::string& name, const std::filesystem::path& folder) {
-  const std::string file = r.scalar(urdf, "a URDF file path");
-  if (file.empty()) r.fail(urdf, "expected a URDF file path, got an empty string");
-  UrdfOptions options;
-  if (auto f = m.get("tip")) options.tip = r.scalar(*f, "a link name");
-  if (auto f = m.get("tool")) options.tool = read_xyz_rpy(r, *f);
-  if (auto f = m.get("base")) {
-    if (!f->node.IsMap()) {
-      r.fail(*f, fmt::format("expected {{xyz: [x, y, z], rpy: [roll, pitch, yaw]}} for a URDF "
-                             "arm, got {}",
-                             describe(f->node)));
-    }
-    options.placement = read_xyz_rpy(r, *f);
-  }
-  const std::filesystem::path path = folder / file;
-  ChainModel<Spatial> spatial;
-  try {
-    spatial = load_urdf(path.string(), options);
-  } catch (const UrdfError& e) {
-    r.fail(urdf, e.what());
-  }
-  spatial.name = name;
+  const ChainModel<Spatial> spatial = internal::read_urdf_chain(r, m, urdf, name, folder);
   try {
     return to_planar(spatial);
   } catch (const std::invalid_argument& e) {
-    r.fail(urdf, fmt::format("{}: {}; scenarios run planar arms for now (spatial arms load with "
-                             "coop inspect and coop.load_arm)",
-                             path.string(), e.what()));
+    r.fail(urdf, fmt::format("{}: {}; a planar scenario runs arms that move in the x-y plane "
+                             "(give space: spatial for any arm, docs/scenario.md)",
+                             (folder / r.scalar(urdf, "a URDF file path")).string(), e.what()));
   }
 }
 
@@ -335,63 +427,47 @@ void check_recording_size(const Reader& r, const std::optional<Field>& simulatio
                    message);
 }
 
-bool uses_object_space(ControllerType type) {
-  return type == ControllerType::kObjectSpace || type == ControllerType::kObjectSpaceTaskSpec;
+std::filesystem::path scenario_folder(const std::string& source) {
+  return source.empty() || source.front() == '<' ? std::filesystem::path()
+                                                 : std::filesystem::path(source).parent_path();
 }
 
-RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq) {
-  RunSpec run;
-  run.name = r.name(entry.key_mark, entry.value.path, YAML::Node(entry.key));
-  const MapView m(r, entry.value, {"controller", "kp", "kd"});
-  run.controller.type = r.choice<ControllerType>(
-      m.require("controller"), {{"none", ControllerType::kNone},
-                                {"gravity", ControllerType::kGravity},
-                                {"object_space", ControllerType::kObjectSpace},
-                                {"joint_space", ControllerType::kJointSpace},
-                                {"object_space_task_spec", ControllerType::kObjectSpaceTaskSpec}});
-  const ControllerType type = run.controller.type;
-  if (type == ControllerType::kNone || type == ControllerType::kGravity) {
-    for (const char* gain : {"kp", "kd"}) {
-      if (auto f = m.get(gain)) {
-        r.fail(f->mark, f->path,
-               fmt::format("controller {} takes no gains; remove '{}'", to_string(type), gain));
-      }
-    }
-    return run;
+/// `space: spatial`: the system (object_space_scenario.cpp), then the simulation options and
+/// the runs, each controller configured once here so that a bad gain fails at load.
+void read_spatial_scenario(const Reader& r, const MapView& top, const std::string& source,
+                           Scenario& sc) {
+  internal::read_spatial_system(r, top, scenario_folder(source), sc);
+  const SpatialScenario& sp = *sc.spatial;
+  const std::optional<Field> simulation = top.get("simulation");
+  if (simulation) read_simulation(r, *simulation, sc.simulation);
+  const double rows = std::floor(sc.simulation.duration / sc.simulation.output_step + 0.5) + 1.0;
+  SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  const double columns = static_cast<double>(recording_columns(setup).size());
+  if (rows * columns > sc.simulation.max_recorded_values) {
+    r.fail_involving(simulation ? simulation->mark : YAML::Mark::null_mark(),
+                     "simulation.output_step",
+                     {"simulation.duration", "simulation.max_recorded_values", "arms"},
+                     fmt::format("each run would record {:.0f} rows × {:.0f} columns = {:.4g} "
+                                 "values, above simulation.max_recorded_values = {:.4g}",
+                                 rows, columns, rows * columns,
+                                 sc.simulation.max_recorded_values));
   }
-  const bool joint = type == ControllerType::kJointSpace;
-  const std::size_t n = static_cast<std::size_t>(joint ? nq : kPlanarTaskDim * n_arms);
-  const std::string what =
-      joint ? fmt::format("{} values (one per joint)", n) : fmt::format("{} values (3 per arm)", n);
-  run.controller.kp = r.vector(m.require("kp"), n, Sign::kNonNegative, what);
-  run.controller.kd = r.vector(m.require("kd"), n, Sign::kNonNegative, what);
-  return run;
-}
-
-/// Per-arm initial state as read (empty = not given).
-struct ArmInitial {
-  Eigen::VectorXd q, dq;
-};
-
-std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
-                                     const std::vector<ChainModel<Planar>>& arms) {
-  std::vector<ArmInitial> out(arms.size());
-  std::vector<std::string_view> names;
-  for (const ChainModel<Planar>& arm : arms) names.push_back(arm.name);
-  for (const Entry& e : r.entries(field, "a map from arm name to {q, dq}")) {
-    const auto it = std::find(names.begin(), names.end(), e.key);
-    if (it == names.end()) {
-      r.fail(e.key_mark, e.value.path,
-             fmt::format("unknown arm '{}'; arms are: {}", e.key, join(names, ", ")));
-    }
-    const auto i = static_cast<std::size_t>(it - names.begin());
-    const auto nq = static_cast<std::size_t>(arms[i].nq());
-    const std::string what = fmt::format("{} values (one per joint of {})", nq, arms[i].name);
-    const MapView m(r, e.value, {"q", "dq"});
-    if (auto f = m.get("q")) out[i].q = r.vector(*f, nq, Sign::kAny, what);
-    if (auto f = m.get("dq")) out[i].dq = r.vector(*f, nq, Sign::kAny, what);
+  const Field runs = top.require("runs");
+  const std::vector<Entry> run_entries =
+      r.entries(runs, "a map from run name to {controller, kp, kd}");
+  if (run_entries.empty()) r.fail(runs, "expected at least one run");
+  if (run_entries.size() > kMaxRuns) {
+    r.fail(runs, fmt::format("expected at most {} runs, got {}", kMaxRuns, run_entries.size()));
   }
-  return out;
+  const SpatialControllerSetup controllers = sc.spatial_controller_setup();
+  for (const Entry& e : run_entries) {
+    sc.runs.push_back(read_run(r, e, sp.plant.n_arms(), sp.plant.nq(), Spatial::kDim));
+    try {
+      make_configured_controller<Spatial>(controllers, sc.runs.back().controller);
+    } catch (const std::invalid_argument& ex) {
+      r.fail(e.value, ex.what());
+    }
+  }
 }
 
 Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
@@ -399,7 +475,13 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   sc.source = source;
   const YAML::Mark root_mark = root.IsNull() ? YAML::Mark::null_mark() : root.Mark();
   const MapView top(r, Field{root, "", root_mark},
-                    {"gravity", "arms", "object", "task", "simulation", "runs", "initial"});
+                    {"space", "gravity", "arms", "object", "task", "simulation", "runs", "initial"});
+  if (auto f = top.get("space")) {
+    if (r.choice<bool>(*f, {{"planar", false}, {"spatial", true}})) {
+      read_spatial_scenario(r, top, source, sc);
+      return sc;
+    }
+  }
 
   if (auto f = top.get("gravity")) {
     // 2 numbers (the plane) or 3 (space): the arms move in the x-y plane, so g_z acts across
@@ -408,9 +490,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
     const std::size_t n = f->node.IsSequence() && f->node.size() == 3 ? 3 : 2;
     sc.plant.gravity = r.vector(*f, n, Sign::kAny, what).head<2>();
   }
-  const std::filesystem::path folder =
-      source.empty() || source.front() == '<' ? std::filesystem::path()
-                                              : std::filesystem::path(source).parent_path();
+  const std::filesystem::path folder = scenario_folder(source);
 
   // arms
   const Field arms = top.require("arms");
@@ -488,7 +568,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
     r.fail(runs, fmt::format("expected at most {} runs, got {}", kMaxRuns, run_entries.size()));
   }
   for (const Entry& e : run_entries) {
-    sc.runs.push_back(read_run(r, e, n_arms, nq));
+    sc.runs.push_back(read_run(r, e, n_arms, nq, kPlanarTaskDim));
     const ControllerType type = sc.runs.back().controller.type;
     if (uses_object_space(type) && !(sc.model.object.length > 0.0)) {
       const std::string message = fmt::format(
@@ -546,6 +626,24 @@ ControllerSetup Scenario::controller_setup() const {
   ControllerSetup setup;
   setup.model = model;
   setup.reference = reference;
+  return setup;
+}
+
+SpatialControllerSetup Scenario::spatial_controller_setup() const {
+  SpatialControllerSetup setup;
+  setup.model = spatial->model;
+  setup.task = spatial->task;
+  setup.inversion = spatial->inversion;
+  return setup;
+}
+
+SpatialSimulationSetup Scenario::spatial_simulation_setup() const {
+  SpatialSimulationSetup setup;
+  setup.plant = spatial->plant;
+  setup.controller = spatial_controller_setup();
+  setup.options = simulation;
+  setup.q0 = spatial->initial.q;
+  setup.dq0 = spatial->initial.dq;
   return setup;
 }
 

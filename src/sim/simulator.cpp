@@ -3,6 +3,9 @@
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <optional>
+#include <type_traits>
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
@@ -11,6 +14,7 @@
 #include "coop/cooperative/task_space.hpp"
 #include "coop/object/elastic_object.hpp"
 #include "coop/sim/radau5.hpp"
+#include "object_space_recorder.hpp"
 
 namespace coop {
 
@@ -285,17 +289,50 @@ std::vector<double> Recording::column_values(const std::string& name) const {
   return out;
 }
 
-Eigen::VectorXd initial_state(const SimulationSetup& setup) {
-  if (setup.plant.object_has_state()) {
-    throw std::invalid_argument(
-        "simulate() records x = (q; q̇) and does not take an object with a state of its own (the "
-        "rigid object) yet: step a Simulator directly (docs/design.md)");
+template <class S>
+bool records_task_variables(const SimulationSetupTpl<S>& setup) {
+  if constexpr (std::is_same_v<S, Planar>) {
+    return setup.plant.n_arms() <= 2 && !setup.plant.object_has_state() &&
+           !setup.controller.task.has_value();
+  } else {
+    return false;
   }
-  const int nq = setup.plant.nq();
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * nq);
+}
+
+template <class S>
+std::vector<std::string> recording_columns(const SimulationSetupTpl<S>& setup) {
+  if constexpr (std::is_same_v<S, Planar>) {
+    if (records_task_variables(setup)) {
+      return recording_columns(setup.plant, setup.options.recording);
+    }
+  }
+  if (setup.options.recording == RecordingContent::kMetrics) {
+    throw std::invalid_argument(
+        "the metrics-only recording is the paper's two-arm form; this system is recorded in the "
+        "object-space form (docs/output.md)");
+  }
+  return internal::object_space_columns(setup.plant);
+}
+
+template <class S>
+Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup) {
+  const SystemModelTpl<S>& plant = setup.plant;
+  const int nq = plant.nq();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(plant.state_size());
   if (setup.q0.size() == nq) {
     x.head(nq) = setup.q0;
-  } else {
+  } else if (setup.controller.task) {
+    const ControllerSetupTpl<S>& c = setup.controller;
+    c.task->validate(c.model.n_arms());
+    c.inversion.validate(c.model);
+    ObjectJointReferenceData<S> ref(c.model);
+    const Status s = compute_object_joint_reference(c.model, *c.task, c.inversion, ref, 0.0);
+    if (!ok(s)) {
+      throw std::invalid_argument(
+          fmt::format("the task reference cannot be inverted at t = 0: {}", to_string(s)));
+    }
+    x.head(nq) = ref.q_bar;
+  } else if constexpr (std::is_same_v<S, Planar>) {
     JointReferenceData ref(setup.controller.model);
     const Status s = compute_joint_reference(setup.controller.model, setup.controller.reference,
                                              ref, 0.0);
@@ -304,8 +341,21 @@ Eigen::VectorXd initial_state(const SimulationSetup& setup) {
           fmt::format("the task reference cannot be inverted at t = 0: {}", to_string(s)));
     }
     x.head(nq) = ref.q_bar;
+  } else {
+    throw std::invalid_argument("a spatial setup needs q0 or an object-space task");
   }
-  if (setup.dq0.size() == nq) x.tail(nq) = setup.dq0;
+  if (setup.dq0.size() == nq) x.segment(nq, nq) = setup.dq0;
+  if (plant.object_has_state()) {
+    // The body where the hands hold it: the mean of X_i X_OG,i⁻¹, at rest.
+    SystemDataTpl<S> data(plant);
+    compute_tip_kinematics(plant, data, x.head(nq));
+    std::vector<Pose<S>> X(static_cast<std::size_t>(plant.n_arms()));
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      X[i] = data.arms[i].X_W_tip * plant.rigid_object.grasps[i].inverse();
+    }
+    pose_to_coordinates<S>(absolute_pose<S>(X),
+                           x.segment(plant.object_state_offset(), kPoseCoordinates<S>));
+  }
   return x;
 }
 
@@ -448,20 +498,22 @@ class Recorder {
   TaskJacobian J_task_;
 };
 
-std::string describe_divergence(const Simulator& sim, const SystemModel& plant,
-                                const SimulationOptions& options) {
+template <class S>
+std::string describe_divergence(const SimulatorTpl<S>& sim, const std::vector<std::string>& columns,
+                                int nq, const SimulationOptions& options) {
   const int i = sim.failed_index();
-  if (i == Simulator::kForceIndex) {
+  if (i == SimulatorTpl<S>::kForceIndex) {
     return fmt::format(
         "simulation diverged at t = {:.6g} s: contact force |f| = {:.6g} N exceeds "
         "max_force = {} N",
         sim.time(), sim.contact_force(), options.max_force);
   }
-  // Columns 1 … 2nq of the full recording are q then dq, as x.
-  const std::vector<std::string> columns = recording_columns(plant);
-  const std::string signal = i >= 0 && static_cast<std::size_t>(i + 1) < columns.size()
+  // Columns 1 … 2nq of the full recording are q then dq, as x; the object's state is not a
+  // column by that index (its pose is recorded as p_o and a unit quaternion).
+  const int nq2 = 2 * nq;
+  const std::string signal = i >= 0 && i < nq2 && static_cast<std::size_t>(i + 1) < columns.size()
                                  ? columns[static_cast<std::size_t>(i + 1)]
-                                 : "state";
+                                 : fmt::format("the object's state x[{}]", i);
   const double v = sim.state()[i];
   if (!std::isfinite(v)) {
     return fmt::format("simulation diverged at t = {:.6g} s: {} is {}", sim.time(), signal, v);
@@ -471,11 +523,12 @@ std::string describe_divergence(const Simulator& sim, const SystemModel& plant,
       sim.time(), signal, std::abs(v), options.max_joint_speed);
 }
 
-std::string describe_failure(const Simulator& sim, const SystemModel& plant, StepStatus status,
-                             const SimulationOptions& options) {
+template <class S>
+std::string describe_failure(const SimulatorTpl<S>& sim, const std::vector<std::string>& columns,
+                             int nq, StepStatus status, const SimulationOptions& options) {
   switch (status) {
     case StepStatus::kDiverged: {
-      std::string what = describe_divergence(sim, plant, options);
+      std::string what = describe_divergence(sim, columns, nq, options);
       if (options.control_period > 0.0) {
         what += fmt::format(
             "; with zero-order-hold control, the control period {:g} s is likely above the "
@@ -503,18 +556,43 @@ std::string describe_failure(const Simulator& sim, const SystemModel& plant, Ste
 template class SimulatorTpl<Planar>;
 template class SimulatorTpl<Spatial>;
 
-Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
+template <class S>
+Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& params,
                    SimulationStats* stats, const std::atomic<bool>* stop) {
   const SimulationOptions& opt = setup.options;
-  std::unique_ptr<Controller> controller = make_configured_controller(setup.controller, params);
-  Simulator sim(setup.plant, *controller, opt);
+  std::unique_ptr<ControllerTpl<S>> controller =
+      make_configured_controller<S>(setup.controller, params);
+  SimulatorTpl<S> sim(setup.plant, *controller, opt);
   sim.reset(0.0, initial_state(setup));
 
   Recording rec;
-  Recorder recorder(setup, rec);
+  // The paper's two-arm form or the object-space form (recording_columns(setup)).
+  std::function<void(double, const Eigen::VectorXd&, const Eigen::VectorXd&)> record;
+  std::optional<Recorder> task_recorder;
+  std::optional<internal::ObjectSpaceRecorder<S>> object_recorder;
+  if constexpr (std::is_same_v<S, Planar>) {
+    if (records_task_variables(setup)) {
+      task_recorder.emplace(setup, rec);
+      record = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
+        task_recorder->record(t, x, tau);
+      };
+    }
+  }
+  if (!record) {
+    recording_columns(setup);  // refuses what the object-space form does not record
+    object_recorder.emplace(setup, rec);
+    record = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
+      object_recorder->record(t, x, tau);
+    };
+  }
+  // The full recording's columns name the state entry that diverged.
+  std::vector<std::string> columns = rec.columns;
+  if constexpr (std::is_same_v<S, Planar>) {
+    if (task_recorder) columns = recording_columns(setup.plant);
+  }
   const long n_out = std::lround(opt.duration / opt.output_step);
   rec.values.reserve(static_cast<std::size_t>(n_out + 1) * rec.columns.size());
-  recorder.record(0.0, sim.state(), sim.torque());
+  record(0.0, sim.state(), sim.torque());
   for (long k = 1; k <= n_out; ++k) {
     // Output instants t_k = k Δt_out (no accumulated round-off); the last one is the horizon.
     const double t_k = k == n_out ? opt.duration : static_cast<double>(k) * opt.output_step;
@@ -526,13 +604,23 @@ Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
     const StepStatus status = sim.advance_to(t_k);
     if (status != StepStatus::kOk) {
       if (stats != nullptr) *stats = sim.stats();
-      const std::string what = describe_failure(sim, setup.plant, status, opt);
+      const std::string what = describe_failure(sim, columns, setup.plant.nq(), status, opt);
       throw SimulationError(what, sim.time(), std::move(rec), sim.stats());
     }
-    recorder.record(t_k, sim.state(), sim.torque());
+    record(t_k, sim.state(), sim.torque());
   }
   if (stats != nullptr) *stats = sim.stats();
   return rec;
 }
+
+#define COOP_INSTANTIATE_SIMULATE(S)                                                           \
+  template bool records_task_variables<S>(const SimulationSetupTpl<S>&);                       \
+  template std::vector<std::string> recording_columns<S>(const SimulationSetupTpl<S>&);        \
+  template Eigen::VectorXd initial_state<S>(const SimulationSetupTpl<S>&);                     \
+  template Recording simulate<S>(const SimulationSetupTpl<S>&, const ControllerParams&,        \
+                                 SimulationStats*, const std::atomic<bool>*);
+COOP_INSTANTIATE_SIMULATE(Planar)
+COOP_INSTANTIATE_SIMULATE(Spatial)
+#undef COOP_INSTANTIATE_SIMULATE
 
 }  // namespace coop

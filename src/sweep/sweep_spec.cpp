@@ -425,6 +425,10 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
       }
       throw;
     }
+    if (sc.is_spatial()) {
+      reader.fail(m.require("scenario"),
+                  "coop sweep runs planar scenarios for now; this one is spatial (space: spatial)");
+    }
     std::vector<std::string> names;
     for (const RunSpec& r : sc.runs) names.push_back(r.name);
     if (const auto runs = m.get("runs")) {

@@ -355,7 +355,7 @@ TEST(ScenarioReject, UnknownKey) {
   {
     const std::string text = kBase + "extra: 1\n";
     expect_error(error_of(text), locate(text, "extra"), "extra",
-                 "allowed keys: gravity, arms, object, task, simulation, runs, initial");
+                 "allowed keys: space, gravity, arms, object, task, simulation, runs, initial");
   }
 }
 

@@ -242,21 +242,88 @@ TEST(Simulator, AfterAFailureAdvanceReturnsItWithoutIntegratingUntilReset) {
   EXPECT_EQ(sim.advance_to(1e-3), StepStatus::kOk);
 }
 
-TEST(Simulator, SimulateRefusesAnObjectWithItsOwnStateItCannotRecord) {
-  // The recorder writes x = (q; q̇); a rigid object's pose and twist would be cut off.
-  SimulationSetup setup = test::paper_setup();
-  setup.plant.object.type = ObjectType::kRigid;
-  setup.plant.rigid_object.inertia.mass = 1.0;
-  setup.plant.rigid_object.inertia.I_c(0, 0) = 0.01;
-  setup.plant.rigid_object.grasps = {Pose<Planar>::identity(), Pose<Planar>::identity()};
-  setup.plant.finalize();
-  try {
-    simulate(setup, test::paper_params(ControllerType::kJointSpace));
-    ADD_FAILURE() << "accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("does not take an object with a state of its own"),
-              std::string::npos);
+// The object-space form of the recording (docs/output.md) against the paper's form, on the same
+// states: the paper's system under the gravity controller (which ignores the task, so both runs
+// integrate the same ODE), once with the task of Eqs. (10)-(14) and once with the same task
+// given in object space (object_task_from()). The two recorders compute h_r by different
+// formulas (½(h_2s − h_1s) of shifted contact wrenches, and U⁻¹ h_s), and the reference from
+// the object trajectory against Eq. (10). (p_o, the mean of the stick tips, is not the paper's
+// p_a, the midpoint of the tips: they differ by the object's deformation.)
+TEST(Simulator, ObjectSpaceRecordingEqualsThePapersFormOnThePapersRun) {
+  SimulationSetup paper = test::paper_setup();
+  paper.options.duration = 0.5;
+  SimulationSetup object = paper;
+  object.controller.task = object_task_from(paper.controller.reference.task, paper.controller.model);
+  const Eigen::VectorXd x0 = initial_state(paper);  // q̄(0) of the closed form
+  object.q0 = x0.head(6);
+  object.controller.inversion.seeds = {x0.head(3), x0.segment(3, 3)};
+  ASSERT_TRUE(records_task_variables(paper));
+  ASSERT_FALSE(records_task_variables(object));
+  ControllerParams params;
+  params.type = ControllerType::kGravity;
+  const Recording a = simulate(paper, params);
+  const Recording b = simulate(object, params);
+  ASSERT_EQ(a.rows(), b.rows());
+  EXPECT_EQ(b.columns, recording_columns(object));
+  const std::vector<std::pair<std::string, std::string>> same = {
+      {"p_a_ref_x", "p_o_ref_x"}, {"p_a_ref_y", "p_o_ref_y"}, {"h_r_fx", "h_r_fx"},
+      {"h_r_fy", "h_r_fy"},       {"h_r_m", "h_r_m"},       {"h_a_fx", "h_a_fx"},
+      {"h_a_m", "h_a_m"},         {"h_r_obj_fx", "h_r_obj_fx"}, {"energy", "energy"}};
+  double worst = 0.0;
+  for (const auto& [ca, cb] : same) {
+    const std::size_t ia = a.column(ca);
+    const std::size_t ib = b.column(cb);
+    double scale = 1.0;
+    for (std::size_t r = 0; r < a.rows(); ++r) scale = std::max(scale, std::abs(a.at(r, ia)));
+    for (std::size_t r = 0; r < a.rows(); ++r) {
+      const double d = std::abs(a.at(r, ia) - b.at(r, ib)) / scale;
+      worst = std::max(worst, d);
+      ASSERT_LT(d, 1e-13) << ca << " vs " << cb << " at row " << r;
+    }
   }
+  RecordProperty("worst_relative_difference", test::sci(worst));
+  // The tracking error is |p̄ − p_o|; the hands' wrenches sum to h_a (forces; moments move).
+  for (std::size_t r = 0; r < b.rows(); r += 50) {
+    EXPECT_NEAR(b.at(r, b.column("e_p_o")),
+                std::hypot(b.at(r, b.column("p_o_ref_x")) - b.at(r, b.column("p_o_x")),
+                           b.at(r, b.column("p_o_ref_y")) - b.at(r, b.column("p_o_y"))),
+                1e-15);
+    EXPECT_NEAR(b.at(r, b.column("h_arm1_fx")) + b.at(r, b.column("h_arm2_fx")),
+                b.at(r, b.column("h_a_fx")), 1e-9);
+  }
+}
+
+// A rigid plate held by the paper's arms: the object's state is recorded (pose and twist), and
+// the recorded wrenches obey the plate's balance: Σ hand forces = m v̇ − m g in the world, so at
+// rest (settled) h_a = −m g.
+TEST(Simulator, SimulateRecordsARigidObjectsStateAndItsBalance) {
+  SimulationSetup setup = test::paper_setup();
+  RigidObjectModel& body = setup.plant.rigid_object;
+  setup.plant.object.type = ObjectType::kRigid;
+  body.inertia.mass = 2.0;
+  body.inertia.I_c(0, 0) = 0.01;
+  body.grasps = {planar_pose(-0.1, 0.0, 0.0), planar_pose(0.1, 0.0, kPi)};
+  body.grasp_stiffness << 1e5, 1e5, 1e3;
+  body.grasp_damping << 200.0, 200.0, 2.0;
+  setup.plant.sticks.clear();
+  setup.plant.finalize();
+  setup.options.duration = 3.0;
+  const Recording rec = simulate(setup, test::paper_params(ControllerType::kJointSpace));
+  const int nq = setup.plant.nq();
+  ASSERT_EQ(rec.columns, recording_columns(setup));
+  EXPECT_EQ(rec.columns[static_cast<std::size_t>(1 + 3 * nq)], "p_o_x");
+  EXPECT_EQ(rec.columns[static_cast<std::size_t>(1 + 3 * nq + 3)], "v_o_x");
+  // At t = 0 the body sits where the hands hold it, at rest: the grasp springs are relaxed.
+  EXPECT_LT(std::abs(rec.at(0, rec.column("h_arm1_fx"))), 1e-9);
+  EXPECT_EQ(rec.at(0, rec.column("v_o_x")), 0.0);
+  const std::size_t last = rec.rows() - 1;
+  const double weight = body.inertia.mass * 9.81;
+  EXPECT_NEAR(rec.at(last, rec.column("h_a_fx")), 0.0, 1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
+  EXPECT_NEAR(rec.at(last, rec.column("h_a_fy")), weight, 1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
+  EXPECT_NEAR(rec.at(last, rec.column("h_arm1_fy")) + rec.at(last, rec.column("h_arm2_fy")),
+              weight, 1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
+  RecordProperty("settled_balance_error",
+                 test::sci(std::abs(rec.at(last, rec.column("h_a_fy")) - weight) / weight));
 }
 
 TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {

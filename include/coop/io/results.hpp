@@ -13,7 +13,17 @@
 
 namespace coop {
 
-/// Figures of merit of one run, computed from its recording.
+/// One internal wrench of a run recorded in the object-space form (h_r, or h_r1 … for N > 2),
+/// world frame, at the object centre.
+struct WrenchSummary {
+  std::string name;                     ///< h_r, h_r1, …
+  std::vector<std::string> components;  ///< fx, fy, (fz, mx, my,) mz or m
+  std::vector<double> initial, final, peak_abs;
+};
+
+/// Figures of merit of one run, computed from its recording. The paper's two-arm form fills
+/// h_r_* and the tracking of p_a; the object-space form fills internal_wrenches, the tracking
+/// of the object's position and orientation_error_max.
 struct RunSummary {
   std::string name;
   std::string controller;
@@ -23,6 +33,9 @@ struct RunSummary {
   double tracking_rms = 0.0;              ///< RMS over the output samples of |p̄_a − p_a| [m]
   double tracking_max = 0.0;              ///< max of |p̄_a − p_a| [m]
   double min_task_singular_value = 0.0;   ///< Recording::min_task_singular_value
+  bool object_space_form = false;         ///< recorded in the object-space form
+  std::vector<WrenchSummary> internal_wrenches;  ///< object-space form
+  double orientation_error_max = 0.0;     ///< object-space form: max of e_R_o [rad]
   SimulationStats stats;
   std::size_t rows = 0;
 };

@@ -3,6 +3,7 @@
 /// Scenario files (YAML): parse, validate, apply `--set` overrides. The schema is documented in
 /// docs/scenario.md.
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -47,6 +48,17 @@ struct InitialState {
   Eigen::VectorXd dq;  ///< stacked, size nq, or empty
 };
 
+/// A scenario in space (`space: spatial`, docs/scenario.md "Spatial scenarios"): the system
+/// as it is and as the controllers believe it (arms, object, sticks, gravity), the task in
+/// object space and its per-arm inversion (one seed posture per arm).
+struct SpatialScenario {
+  SpatialSystemModel plant;
+  SpatialSystemModel model;
+  ObjectTask<Spatial> task;
+  ObjectJointReferenceModel<Spatial> inversion;
+  InitialState initial;
+};
+
 struct Scenario {
   std::string source;             ///< file the scenario came from
   /// The effective scenario as YAML: the file's text, or, after `--set` overrides, the
@@ -62,9 +74,20 @@ struct Scenario {
   SimulationOptions simulation;
   std::vector<RunSpec> runs;  ///< in file order
   std::vector<ReferenceBranch> branches;  ///< one per arm, from check_reference()
+  /// Set for `space: spatial`; the planar fields above (plant, model, reference, initial,
+  /// branches) are then empty.
+  std::optional<SpatialScenario> spatial;
+
+  bool is_spatial() const { return spatial.has_value(); }
+  /// Number of arms of either form.
+  int n_arms() const { return spatial ? spatial->plant.n_arms() : plant.n_arms(); }
 
   /// The controllers' model and the task reference.
   ControllerSetup controller_setup() const;
+  /// The same for a spatial scenario. @pre is_spatial()
+  SpatialControllerSetup spatial_controller_setup() const;
+  /// simulation_setup() for a spatial scenario. @pre is_spatial()
+  SpatialSimulationSetup spatial_simulation_setup() const;
   /// Everything simulate() needs for one run of this scenario: plant, controllers' setup,
   /// options and initial state.
   SimulationSetup simulation_setup() const;

@@ -135,19 +135,42 @@ class SimulationInterrupted : public SimulationError {
 };
 
 /// What simulate() needs beyond the plant and the controller.
-struct SimulationSetup {
-  SystemModel plant;  ///< the system as it is; finalize()d
-  ControllerSetup controller;  ///< the controllers' model and task (for references, q̄(0))
+template <class S>
+struct SimulationSetupTpl {
+  SystemModelTpl<S> plant;  ///< the system as it is; finalize()d
+  ControllerSetupTpl<S> controller;  ///< the controllers' model and task (for references, q̄(0))
   SimulationOptions options;
-  /// x(0) = (q; q̇); empty q means q(0) = q̄(0) (docs/model.md §7), empty dq means q̇(0) = 0.
+  /// x(0) = (q; q̇; the object's state); empty q means q(0) = q̄(0) (docs/model.md §7), empty
+  /// dq means q̇(0) = 0. A rigid object starts at rest where the hands hold it (initial_state()).
   Eigen::VectorXd q0, dq0;
 };
 
-/// The columns simulate() records for this plant, in order (docs/output.md); with kMetrics the
-/// subset t, p_a_x, p_a_y, p_a_ref_x, p_a_ref_y, h_r_fx, h_r_fy, h_r_m, whose values are those
-/// of the full recording.
+using SimulationSetup = SimulationSetupTpl<Planar>;
+using SpatialSimulationSetup = SimulationSetupTpl<Spatial>;
+
+/// Whether simulate() records this setup in the paper's two-arm form (docs/output.md, "The
+/// planar two-arm form"): planar, two arms (or one), an elastic object or none, the task of Eqs.
+/// (10)–(14) (no object-space task). Otherwise it records the object-space form.
+template <class S>
+bool records_task_variables(const SimulationSetupTpl<S>& setup);
+
+/// The columns simulate() records for this plant in the paper's two-arm form (docs/output.md),
+/// in order; with kMetrics the subset t, p_a_x, p_a_y, p_a_ref_x, p_a_ref_y, h_r_fx, h_r_fy,
+/// h_r_m, whose values are those of the full recording.
 std::vector<std::string> recording_columns(const SystemModel& plant,
                                            RecordingContent content = RecordingContent::kFull);
+
+/// The columns simulate() records for this setup, in order (docs/output.md): the paper's form
+/// when records_task_variables(), else the object-space form, whose names come from the model:
+/// t; q_/dq_/tau_<arm>_<k>; the object's pose p_o_* and orientation (phi_o in the plane,
+/// quat_o_w … quat_o_z in space), for a rigid object its body twist v_o_*, w_o*; the reference
+/// pose (…_ref_…); the errors e_p_o [m] and e_R_o [rad] (angle of the log map); h_a and the
+/// N−1 internal wrenches (h_r for two arms, h_r1 … beyond) at the object centre, world frame,
+/// then the same in the object frame (…_obj_…); each hand's wrench on the object at its
+/// grasp point, world frame (h_<arm>_…); energy.
+/// @throws std::invalid_argument for kMetrics in the object-space form (not recorded yet).
+template <class S>
+std::vector<std::string> recording_columns(const SimulationSetupTpl<S>& setup);
 
 /// Largest contact force |f_i| (over the contacts) at x(0), and the force the modelling error
 /// alone implies: the actual object's stiffness times the difference between the actual and
@@ -161,19 +184,22 @@ struct StartForces {
 /// controllers' object (setup.controller.model.object).
 StartForces start_forces(const SimulationSetup& setup);
 
-/// x(0) for a setup: the given state or q̄(0) and zero velocity.
-/// @throws std::invalid_argument if the reference cannot be inverted at t = 0, or the plant's
-///         object has a state of its own (the rigid object: not recorded by simulate() yet).
-Eigen::VectorXd initial_state(const SimulationSetup& setup);
+/// x(0) for a setup: the given state or q̄(0) and zero velocity; a rigid object at rest at the
+/// pose where the hands hold it, the mean over the arms of X_i X_OG,i⁻¹ (the plant's grasps,
+/// absolute_pose()), so that its grasp springs start nearly relaxed.
+/// @throws std::invalid_argument if the reference cannot be inverted at t = 0.
+template <class S>
+Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup);
 
-/// Runs one controller from t = 0 to options.duration and records every output step.
-/// Columns: t; q_<arm>_<k>, dq_<arm>_<k>, tau_<arm>_<k>; the task variables of Eqs. (10)–(14);
-/// p_a_ref_x, p_a_ref_y; h_r and h_a (docs/model.md §8); energy (kinetic + elastic); h_r in the
-/// object frame (recording_columns()).
+/// Runs one controller from t = 0 to options.duration and records every output step, the
+/// columns of recording_columns(setup). In the paper's form: t; q_<arm>_<k>, dq_<arm>_<k>,
+/// tau_<arm>_<k>; the task variables of Eqs. (10)–(14); p_a_ref_x, p_a_ref_y; h_r and h_a
+/// (docs/model.md §8); energy (kinetic + elastic); h_r in the object frame.
 /// @param stop checked at every output step; when it reads true, the run ends with
 ///        SimulationInterrupted (safe to set from a signal handler: std::atomic<bool> is lock-free)
 /// @throws SimulationError on divergence, step-size underflow or a failed controller.
-Recording simulate(const SimulationSetup& setup, const ControllerParams& params,
+template <class S>
+Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& params,
                    SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace coop

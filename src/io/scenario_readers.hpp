@@ -1,0 +1,43 @@
+#pragma once
+// Readers shared by the two forms of a scenario (scenario.cpp: the paper's planar two-arm form;
+// object_space_scenario.cpp: the object-space form, planar or spatial). Internal.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "coop/arm/chain_model.hpp"
+#include "coop/io/scenario.hpp"
+#include "yaml_reader.hpp"
+
+namespace coop::internal {
+
+/// A pose {xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF convention), both keys optional.
+Pose<Spatial> read_xyz_rpy(const Reader& r, const Field& field);
+
+/// `urdf:` (path relative to the scenario's folder), `tip:`, `tool:`, `base: {xyz, rpy}` of the
+/// arm map `m`: the chain as loaded, named `name`.
+ChainModel<Spatial> read_urdf_chain(const Reader& r, const MapView& m, const Field& urdf,
+                                    const std::string& name, const std::filesystem::path& folder);
+
+bool uses_object_space(ControllerType type);
+
+/// One entry of `runs`: gains of task_dim·n_arms (schemes 1, 3) or nq (scheme 2) values.
+RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int task_dim);
+
+/// Per-arm initial state as read (empty = not given).
+struct ArmInitial {
+  Eigen::VectorXd q, dq;
+};
+
+/// `initial:` a map from arm name to {q, dq}.
+template <class S>
+std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
+                                     const std::vector<ChainModel<S>>& arms);
+
+/// The object-space form in space (`space: spatial`, docs/scenario.md): arms, object, task and
+/// initial state into sc.spatial; runs and simulation options are read by the caller.
+void read_spatial_system(const Reader& r, const MapView& top, const std::filesystem::path& folder,
+                         Scenario& sc);
+
+}  // namespace coop::internal
