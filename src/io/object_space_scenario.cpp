@@ -283,6 +283,20 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
     sp.inversion.seeds.push_back(entries.back().seed);
   }
   const int n = sp.plant.n_arms();
+  // Each hand's wrench is recorded as h_<arm>_…, beside h_a_…, h_r_… (docs/output.md).
+  for (const SpatialArmEntry& e : entries) {
+    const std::string& a = e.arm.name;
+    const std::string base = a.ends_with("_obj") ? a.substr(0, a.size() - 4) : a;
+    const bool internal_name =
+        base == "a" || base == "r" ||
+        (base.size() >= 2 && base[0] == 'r' &&
+         std::all_of(base.begin() + 1, base.end(), [](char ch) { return ch >= '0' && ch <= '9'; }));
+    if (internal_name) {
+      r.fail(e.field, fmt::format("arm name '{}' would give columns h_{}_… that read as the "
+                                  "object's wrenches (h_a, h_r, h_rK, …_obj); choose another name",
+                                  a, a));
+    }
+  }
   const bool some_stick = std::any_of(entries.begin(), entries.end(),
                                       [](const SpatialArmEntry& e) { return e.stick.has_value(); });
   if (some_stick) {

@@ -1,6 +1,7 @@
 #include "coop/io/results.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
-#include <unistd.h>
 
 #ifndef COOP_VERSION
 #define COOP_VERSION "unknown"
@@ -26,15 +26,17 @@ RunSummary summarize_object_space(RunSummary s, const Recording& rec) {
   const std::vector<std::string>& cols = rec.columns;
   for (std::size_t c = 0; c < cols.size(); ++c) {
     // h_r_fx or h_rK_fx, not the object-frame h_r…_obj_fx.
+    // h_r_fx or h_rK_fx (K digits): not h_<arm>_fx of an arm whose name starts with r.
     const std::string& n = cols[c];
-    if (n.rfind("h_r", 0) != 0 || n.size() < 6 || n.substr(n.size() - 3) != "_fx" ||
-        n.find("_obj") != std::string::npos) {
+    if (n.rfind("h_r", 0) != 0 || n.size() < 6 || n.substr(n.size() - 3) != "_fx") continue;
+    const std::string index = n.substr(3, n.size() - 6);
+    if (!std::all_of(index.begin(), index.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
       continue;
     }
     WrenchSummary w;
     w.name = n.substr(0, n.size() - 3);
     for (std::size_t k = c; k < cols.size() && cols[k].rfind(w.name + "_", 0) == 0 &&
-                            cols[k].find("_obj") == std::string::npos;
+                            cols[k].rfind(w.name + "_obj", 0) != 0;
          ++k) {
       w.components.push_back(cols[k].substr(w.name.size() + 1));
       w.initial.push_back(rec.at(0, k));
@@ -102,8 +104,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) {
-      throw std::runtime_error(fmt::format("{}: cannot write: {}", path.string(),
-                                           std::strerror(errno)));
+      throw std::runtime_error(
+          fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
     }
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.flush();
@@ -117,8 +119,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path.string(),
-                                         ec.message()));
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
   }
 }
 
@@ -142,7 +144,9 @@ std::string to_csv(const Recording& recording) {
 }
 
 namespace {
-nlohmann::ordered_json vec(const Vector3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
+nlohmann::ordered_json vec(const Vector3& v) {
+  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
 }  // namespace
 
 std::string to_summary_json(const std::string& scenario, const std::vector<RunSummary>& runs,
@@ -153,9 +157,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
   j["coop_version"] = COOP_VERSION;
   j["scenario"] = scenario;
   j["scenario_file"] = "scenario.yaml";
-  j["units"] = {{"h_r", "[N, N, N m], tension positive"},
-                {"tracking", "m"},
-                {"wall_time", "s"}};
+  j["units"] = {{"h_r", "[N, N, N m], tension positive"}, {"tracking", "m"}, {"wall_time", "s"}};
   nlohmann::ordered_json jr = nlohmann::ordered_json::object();
   const bool object_space = !runs.empty() && runs.front().object_space_form;
   if (object_space) {
@@ -215,12 +217,12 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
   if (!branches.empty()) {
     nlohmann::ordered_json jb = nlohmann::ordered_json::object();
     for (const ReferenceBranch& b : branches) {
-      jb[b.arm] = {{"elbow_requested", to_string(b.requested)},
-                   {"seeded", b.seeded},
-                   {"elbow_at_start", to_string(b.at_start)},
-                   {"branch_changes_at", std::isnan(b.changes_at)
-                                             ? nlohmann::ordered_json(nullptr)
-                                             : nlohmann::ordered_json(b.changes_at)}};
+      jb[b.arm] = {
+          {"elbow_requested", to_string(b.requested)},
+          {"seeded", b.seeded},
+          {"elbow_at_start", to_string(b.at_start)},
+          {"branch_changes_at", std::isnan(b.changes_at) ? nlohmann::ordered_json(nullptr)
+                                                         : nlohmann::ordered_json(b.changes_at)}};
     }
     j["reference"] = jb;
   }

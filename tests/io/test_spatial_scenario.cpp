@@ -1,0 +1,217 @@
+// Spatial scenarios (`space: spatial`, docs/scenario.md "Spatial scenarios"): the paper's case
+// study through the spatial path equals the planar one; the shipped dual-arm scenario loads and
+// runs; bad input is refused with its location.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "coop/io/results.hpp"
+#include "coop/io/scenario.hpp"
+#include "support/compare.hpp"
+
+namespace coop {
+namespace {
+
+const std::string kScenarios = std::string(COOP_SOURCE_DIR) + "/scenarios/";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `text` with the first occurrence of `from` replaced by `to` (a test failure if absent).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the text";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The ScenarioError of dual_arm_box.yaml edited by `edit` (a test failure if it loads).
+template <class Edit>
+ScenarioError box_error(Edit edit) {
+  const std::string path = kScenarios + "dual_arm_box.yaml";
+  try {
+    parse_scenario(edit(read_text(path)), path);
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "the edited scenario loaded";
+  return ScenarioError("", 0, 0, "", "");
+}
+
+void expect_error(const ScenarioError& e, const std::string& key, const std::string& part) {
+  EXPECT_EQ(e.key(), key) << e.what();
+  EXPECT_GT(e.line(), 0) << e.what();
+  EXPECT_NE(e.message().find(part), std::string::npos)
+      << "message '" << e.message() << "' lacks '" << part << "'";
+}
+
+// The paper's case study through the spatial path (URDF arms in space, the 6-D elastic object,
+// the object trajectory in SE(3), per-arm inverse kinematics) against the planar path (links,
+// the paper's object formulas, Eqs. (10)-(14) and their closed-form inversion): the internal
+// wrench (f_x, f_y, m_z) of every scheme. Both integrate with the same fixed-step RK4, so the
+// difference is the two formulations' round-off, not two adaptive step sequences (under Radau
+// at tolerance 1e-8 the runs differ by the integrator's error, 3.4e-4 N for scheme 2).
+TEST(SpatialScenario, PaperSpatialEqualsThePlanarCaseStudy) {
+  const std::vector<std::string> rk4 = {"simulation.integrator=rk4", "simulation.step=2e-5",
+                                        "simulation.duration=0.5"};
+  const Scenario planar = load_scenario(kScenarios + "paper.yaml", rk4);
+  const Scenario spatial = load_scenario(kScenarios + "paper_spatial.yaml", rk4);
+  ASSERT_TRUE(spatial.is_spatial());
+  ASSERT_EQ(planar.runs.size(), spatial.runs.size());
+  const SimulationSetup planar_setup = planar.simulation_setup();
+  const SpatialSimulationSetup spatial_setup = spatial.spatial_simulation_setup();
+  for (std::size_t k = 0; k < planar.runs.size(); ++k) {
+    const Recording a = simulate(planar_setup, planar.runs[k].controller);
+    const Recording b = simulate(spatial_setup, spatial.runs[k].controller);
+    ASSERT_EQ(a.rows(), b.rows());
+    double worst = 0.0;
+    double out_of_plane = 0.0;
+    double peak = 0.0;
+    for (std::size_t r = 0; r < a.rows(); ++r) {
+      for (const auto& [ca, cb] : {std::pair{"h_r_fx", "h_r_fx"}, std::pair{"h_r_fy", "h_r_fy"},
+                                   std::pair{"h_r_m", "h_r_mz"}}) {
+        worst = std::max(worst, std::abs(a.at(r, a.column(ca)) - b.at(r, b.column(cb))));
+        peak = std::max(peak, std::abs(a.at(r, a.column(ca))));
+      }
+      for (const char* c : {"h_r_fz", "h_r_mx", "h_r_my"}) {
+        out_of_plane = std::max(out_of_plane, std::abs(b.at(r, b.column(c))));
+      }
+    }
+    // Measured 1.4e-9 (scheme 1), 4.1e-8 (2), 6.8e-9 (3) N against a peak of 100 N; the bound
+    // is the issue's.
+    EXPECT_LT(worst, 1e-6) << planar.runs[k].name;
+    EXPECT_GT(peak, 50.0) << planar.runs[k].name;
+    EXPECT_LT(out_of_plane, 1e-9) << planar.runs[k].name;
+    RecordProperty(planar.runs[k].name + "_max_difference_N", test::sci(worst));
+  }
+}
+
+// dual_arm_box.yaml as a user runs it: every run completes, the box follows its reference, and
+// the recorded wrenches obey Newton's law for the box (its centre of mass at the object origin):
+// Σ_i h_i = h_a = m (a − g), with a from central differences of the recorded world velocity
+// R(quat_o) v_o. Late in the hold the box has nearly settled, so h_a is nearly the weight, but
+// not to 1e-6: the 2.8e-4 N left is m a, which the check accounts for.
+TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
+  const Scenario sc = load_scenario(kScenarios + "dual_arm_box.yaml");
+  ASSERT_TRUE(sc.is_spatial());
+  EXPECT_EQ(sc.n_arms(), 2);
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  const double m = setup.plant.rigid_object.inertia.mass;
+  ASSERT_EQ(setup.plant.rigid_object.inertia.com, Eigen::Vector3d::Zero());
+  for (const RunSpec& run : sc.runs) {
+    const Recording rec = simulate(setup, run.controller);
+    const RunSummary s = summarize(run.name, "", rec, {});
+    ASSERT_TRUE(s.object_space_form);
+    ASSERT_EQ(s.internal_wrenches.size(), 1u);
+    EXPECT_EQ(s.internal_wrenches[0].name, "h_r");
+    // The largest tracking error of the three schemes is 14 mm (the grasps' sag under the
+    // 3 kg box during the lift); 2 cm bounds it.
+    EXPECT_LT(s.tracking_max, 0.02) << run.name;
+    const auto world_velocity = [&](std::size_t r) {
+      const Eigen::Quaterniond q(
+          rec.at(r, rec.column("quat_o_w")), rec.at(r, rec.column("quat_o_x")),
+          rec.at(r, rec.column("quat_o_y")), rec.at(r, rec.column("quat_o_z")));
+      const Eigen::Vector3d v(rec.at(r, rec.column("v_o_x")), rec.at(r, rec.column("v_o_y")),
+                              rec.at(r, rec.column("v_o_z")));
+      return Eigen::Vector3d(q.normalized().toRotationMatrix() * v);
+    };
+    const double dt = rec.at(1, 0) - rec.at(0, 0);
+    double worst = 0.0;
+    for (std::size_t r = 100; r + 1 < rec.rows(); r += 100) {
+      const Eigen::Vector3d a = (world_velocity(r + 1) - world_velocity(r - 1)) / (2.0 * dt);
+      const Eigen::Vector3d f = m * (a - setup.plant.gravity);
+      for (int k = 0; k < 3; ++k) {
+        const char* axis[3] = {"x", "y", "z"};
+        const double h_a = rec.at(r, rec.column(std::string("h_a_f") + axis[k]));
+        const double sum = rec.at(r, rec.column(std::string("h_left_f") + axis[k])) +
+                           rec.at(r, rec.column(std::string("h_right_f") + axis[k]));
+        EXPECT_NEAR(sum, h_a, 1e-12 * m * 9.81) << run.name << " row " << r;
+        worst = std::max(worst, std::abs(h_a - f[k]) / (m * 9.81));
+      }
+    }
+    EXPECT_LT(worst, 1e-4) << run.name;
+    RecordProperty(run.name + "_newton_residual", test::sci(worst));
+  }
+}
+
+TEST(SpatialScenarioReject, OneArmOrMoreThanEight) {
+  expect_error(box_error([](std::string t) {
+                 const std::size_t a = t.find("  - name: right");
+                 const std::size_t b = t.find("object:");
+                 return t.erase(a, b - a);
+               }),
+               "arms", "expected 2 to 8 arms, got 1");
+}
+
+TEST(SpatialScenarioReject, GraspsThatDoNotMatchTheArms) {
+  expect_error(box_error([](std::string t) {
+                 return replaced(t,
+                                 "    - {xyz: [0.1, 0.0, 0.05], rpy: [3.141592653589793, 0.0, "
+                                 "3.141592653589793]}\n",
+                                 "");
+               }),
+               "object.grasps", "expected 2 grasp frames");
+}
+
+TEST(SpatialScenarioReject, MassNotPositive) {
+  expect_error(box_error([](std::string t) { return replaced(t, "mass: 3.0", "mass: 0"); }),
+               "object.mass", "expected a number > 0");
+}
+
+TEST(SpatialScenarioReject, NonPhysicalInertia) {
+  // Principal moments 0.0125, 0.025, 0.0500: J_z > J_x + J_y.
+  expect_error(box_error([](std::string t) {
+                 return replaced(t, "[0.0125, 0.025, 0.0325,", "[0.0125, 0.025, 0.05,");
+               }),
+               "object", "triangle");
+}
+
+TEST(SpatialScenarioReject, GainsOfTheWrongSizeStateTheExpectedSize) {
+  expect_error(box_error([](std::string t) {
+                 return replaced(t,
+                                 "kp: [3000, 3000, 3000, 300, 300, 300, 800, 800, 800, 80, 80, 80]",
+                                 "kp: [3000, 3000, 3000]");
+               }),
+               "runs.object_space.kp", "expected 12 values (6 per arm)");
+  expect_error(box_error([](std::string t) {
+                 return replaced(t,
+                                 "kp: [400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, "
+                                 "400, 400, 400]",
+                                 "kp: [400, 400, 400, 400, 400, 400, 400]");
+               }),
+               "runs.joint_space.kp", "expected 14 values (one per joint)");
+}
+
+TEST(SpatialScenarioReject, UnreachableWaypointNamesArmTimePoseAndReach) {
+  const ScenarioError e = box_error([](std::string t) {
+    return replaced(t, "{xyz: [0.5, 0.0, 0.6], rpy", "{xyz: [0.5, 0.0, 1.6], rpy");
+  });
+  expect_error(e, "task", "arm 'left' cannot reach its hand's reference at t = ");
+  EXPECT_NE(e.message().find("from the base, the arm reaches about"), std::string::npos)
+      << e.message();
+  EXPECT_NE(e.message().find("xyz = ["), std::string::npos) << e.message();
+}
+
+TEST(SpatialScenarioReject, LinksInASpatialScenario) {
+  expect_error(box_error([](std::string t) {
+                 return replaced(t,
+                                 "    urdf: ../robots/panda.urdf\n    tip: panda_link8\n    seed",
+                                 "    links: []\n    seed");
+               }),
+               "arms[0].links", "a spatial arm comes from a URDF file");
+}
+
+TEST(SpatialScenarioReject, AnArmNameThatReadsAsAnInternalWrench) {
+  expect_error(box_error([](std::string t) { return replaced(t, "name: right", "name: r1"); }),
+               "arms[1]", "arm name 'r1' would give columns h_r1_");
+}
+
+}  // namespace
+}  // namespace coop
