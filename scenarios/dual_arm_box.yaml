@@ -1,7 +1,10 @@
 # Two Franka Panda arms (robots/panda.urdf) carry a 3 kg box 0.3 m up while turning it 30° about
 # a horizontal axis in 3 s, then hold it for 2 s. Each hand holds the top of the box through a
 # compliant grasp (a 6-D spring-damper, docs/model.md §3.2); the controllers believe each grasp
-# frame 2 mm farther out than it is. Keys and units: docs/scenario.md ("Spatial scenarios").
+# frame 2 mm farther out than it is. The controllers run at 1 kHz (zero-order hold, as a real
+# arm's torque interface) and the joints saturate at the URDF's effort limits. The three schemes
+# run without and with the feed-forward of the box's modelled weight (docs/model.md §6.2).
+# Keys and units: docs/scenario.md ("Spatial scenarios").
 
 space: spatial
 gravity: [0.0, 0.0, -9.81]
@@ -43,8 +46,15 @@ simulation:
   integrator: radau
   tolerance: 1.0e-8
   output_step: 0.001
+  control_period: 0.001             # 1 kHz
+  torque_limits: true               # clamp at <limit effort> (87 N m shoulder/elbow, 12 N m wrist)
 
+# Gains stable at 1 kHz: the wrist joints have little inertia (a few 1e-3 kg m²), so their
+# damping stays below about I / T (joint space) and the orientation gains are small.
 runs:
-  object_space:           {controller: object_space, kp: [3000, 3000, 3000, 300, 300, 300, 800, 800, 800, 80, 80, 80], kd: [400, 400, 400, 40, 40, 40, 100, 100, 100, 10, 10, 10]}
-  joint_space:            {controller: joint_space, kp: [400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400], kd: [40, 40, 40, 40, 40, 40, 40, 40, 40, 40, 40, 40, 40, 40]}
-  object_space_task_spec: {controller: object_space_task_spec, kp: [3000, 3000, 3000, 300, 300, 300, 800, 800, 800, 80, 80, 80], kd: [400, 400, 400, 40, 40, 40, 100, 100, 100, 10, 10, 10]}
+  object_space:           {controller: object_space, kp: &kp_o [3000, 3000, 3000, 150, 150, 150, 800, 800, 800, 40, 40, 40], kd: &kd_o [400, 400, 400, 8, 8, 8, 100, 100, 100, 3, 3, 3]}
+  joint_space:            {controller: joint_space, kp: &kp_j [400, 400, 400, 400, 150, 100, 40, 400, 400, 400, 400, 150, 100, 40], kd: &kd_j [40, 40, 40, 40, 10, 5, 2, 40, 40, 40, 40, 10, 5, 2]}
+  object_space_task_spec: {controller: object_space_task_spec, kp: *kp_o, kd: *kd_o}
+  object_space_ff:           {controller: object_space, kp: *kp_o, kd: *kd_o, weight_feedforward: true}
+  joint_space_ff:            {controller: joint_space, kp: *kp_j, kd: *kd_j, weight_feedforward: true}
+  object_space_task_spec_ff: {controller: object_space_task_spec, kp: *kp_o, kd: *kd_o, weight_feedforward: true}

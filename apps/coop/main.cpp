@@ -3,13 +3,12 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-
-#include <CLI/CLI.hpp>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -82,6 +81,16 @@ std::vector<const coop::RunSpec*> select_runs(const coop::Scenario& sc,
 }
 
 void print_summary_line(const coop::RunSummary& s) {
+  if (!s.torque_limits_hit.empty()) {
+    std::string joints;
+    for (const auto& [joint, z] : s.torque_limits_hit) {
+      joints +=
+          fmt::format("{}{} (from t = {:.3g} s, {} instants, peak {:.3g}× the limit)",
+                      joints.empty() ? "" : ", ", joint, z.first_time, z.instants, z.peak_ratio);
+    }
+    fmt::print(stderr, "coop: run '{}': torques saturated at the effort limits of {}\n", s.name,
+               joints);
+  }
   if (s.object_space_form) {
     std::string wrenches;
     for (const coop::WrenchSummary& w : s.internal_wrenches) {
@@ -92,11 +101,12 @@ void print_summary_line(const coop::RunSummary& s) {
                s.stats.rhs_evaluations, s.stats.wall_time_s);
     return;
   }
-  fmt::print("{:<24} h_r(0) = ({:9.3f}, {:8.3f}, {:8.4f})  h_r(T) = ({:9.4f}, {:8.4f}, {:8.5f})"
-             "  track rms {:.2e} m  {} steps, {} rhs, {:.3f} s\n",
-             s.name, s.h_r_initial.x(), s.h_r_initial.y(), s.h_r_initial.z(), s.h_r_final.x(),
-             s.h_r_final.y(), s.h_r_final.z(), s.tracking_rms, s.stats.steps,
-             s.stats.rhs_evaluations, s.stats.wall_time_s);
+  fmt::print(
+      "{:<24} h_r(0) = ({:9.3f}, {:8.3f}, {:8.4f})  h_r(T) = ({:9.4f}, {:8.4f}, {:8.5f})"
+      "  track rms {:.2e} m  {} steps, {} rhs, {:.3f} s\n",
+      s.name, s.h_r_initial.x(), s.h_r_initial.y(), s.h_r_initial.z(), s.h_r_final.x(),
+      s.h_r_final.y(), s.h_r_final.z(), s.tracking_rms, s.stats.steps, s.stats.rhs_evaluations,
+      s.stats.wall_time_s);
   if (s.min_task_singular_value < 1e-3) {
     fmt::print(stderr,
                "coop: warning: run '{}' came within σ_min = {:.3g} of a singular configuration; "
@@ -116,9 +126,10 @@ void check_output_paths(const std::string& file, const std::filesystem::path& di
   std::error_code ec;
   for (const std::string& name : names) {
     if (std::filesystem::equivalent(file, dir / name, ec)) {
-      throw BadInput(fmt::format("{}: --out: writing {} would overwrite the scenario file being "
-                                 "read; choose another output folder",
-                                 dir.string(), (dir / name).string()));
+      throw BadInput(
+          fmt::format("{}: --out: writing {} would overwrite the scenario file being "
+                      "read; choose another output folder",
+                      dir.string(), (dir / name).string()));
     }
   }
 }
@@ -172,7 +183,8 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
                                ec ? ec.message() : "not a directory"));
   }
   const std::filesystem::path dir(out_dir);
-  const coop::SimulationSetup setup = sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
+  const coop::SimulationSetup setup =
+      sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
   const coop::SpatialSimulationSetup spatial_setup =
       sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
   if (!sc.is_spatial()) print_start_warnings(sc, setup);
@@ -191,8 +203,8 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
           sc.is_spatial() ? coop::simulate(spatial_setup, run->controller, &stats, &g_stop)
                           : coop::simulate(setup, run->controller, &stats, &g_stop);
       coop::write_file_atomically(dir / (run->name + ".csv"), coop::to_csv(rec));
-      summaries.push_back(
-          coop::summarize(run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
+      summaries.push_back(coop::summarize(
+          run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
       print_summary_line(summaries.back());
     } catch (const coop::SimulationInterrupted& e) {
       // The run in progress leaves no file.
@@ -210,9 +222,9 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
     }
   }
   coop::write_file_atomically(dir / "scenario.yaml", sc.text);
-  coop::write_file_atomically(dir / "summary.json",
-                              coop::to_summary_json(sc.source, summaries, failures, interrupted,
-                                                    sc.branches));
+  coop::write_file_atomically(
+      dir / "summary.json",
+      coop::to_summary_json(sc.source, summaries, failures, interrupted, sc.branches));
   if (!interrupted.empty() || g_stop.load()) return kExitInterrupted;
   fmt::print("wrote {} run(s) and summary.json to {}\n", summaries.size(), dir.string());
   return code;
@@ -262,9 +274,9 @@ int python_command(const std::string& module, const std::string& dir,
 }
 
 int plot_command(const std::string& dir, bool animation) {
-  return python_command("plot", dir,
-                        animation ? std::vector<std::string>{}
-                                  : std::vector<std::string>{"--no-animation"});
+  return python_command(
+      "plot", dir,
+      animation ? std::vector<std::string>{} : std::vector<std::string>{"--no-animation"});
 }
 
 // --- coop analyze ----------------------------------------------------------------------------
@@ -284,8 +296,8 @@ std::vector<double> parse_instants(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != item.size() || !std::isfinite(v)) {
-      throw BadInput(fmt::format("--at: expected comma-separated times in seconds, got '{}'",
-                                 text));
+      throw BadInput(
+          fmt::format("--at: expected comma-separated times in seconds, got '{}'", text));
     }
     out.push_back(v);
     begin = end + 1;
@@ -298,9 +310,10 @@ int analyze_command(const std::string& file, const std::vector<std::string>& run
                     const std::vector<std::string>& overrides) {
   const coop::Scenario sc = coop::load_scenario(file, overrides);
   if (sc.is_spatial()) {
-    throw BadInput(fmt::format("{}: coop analyze takes planar two-arm scenarios for now; this one "
-                               "is spatial (space: spatial)",
-                               sc.source));
+    throw BadInput(
+        fmt::format("{}: coop analyze takes planar two-arm scenarios for now; this one "
+                    "is spatial (space: spatial)",
+                    sc.source));
   }
   std::vector<coop::RunSpec> runs;
   for (const coop::RunSpec* r : select_runs(sc, run_names)) runs.push_back(*r);
@@ -317,9 +330,10 @@ int analyze_command(const std::string& file, const std::vector<std::string>& run
   const std::filesystem::path dir(out_dir);
   std::error_code ec;
   if (std::filesystem::equivalent(file, dir / "analysis.json", ec)) {
-    throw BadInput(fmt::format("{}: --out: writing analysis.json would overwrite the scenario "
-                               "file being read; choose another output folder",
-                               out_dir));
+    throw BadInput(
+        fmt::format("{}: --out: writing analysis.json would overwrite the scenario "
+                    "file being read; choose another output folder",
+                    out_dir));
   }
   const coop::ScenarioAnalysis analysis = coop::analyze_scenario(sc, runs, options);
   std::filesystem::create_directories(dir, ec);
@@ -371,21 +385,24 @@ int inspect_command(const std::string& file, const std::string& base, const std:
              info.tip, model.nq(), model.nq() == 1 ? "" : "s");
   std::size_t name_width = 4;
   for (const auto& j : model.joints) name_width = std::max(name_width, j.name.size());
-  fmt::print("joints (axis in the joint frame; position [rad] or [m], velocity [rad/s] or [m/s], "
-             "effort [N m] or [N], damping [N m s/rad] or [N s/m], friction [N m] or [N]):\n");
+  fmt::print(
+      "joints (axis in the joint frame; position [rad] or [m], velocity [rad/s] or [m/s], "
+      "effort [N m] or [N], damping [N m s/rad] or [N s/m], friction [N m] or [N]):\n");
   for (std::size_t k = 0; k < model.joints.size(); ++k) {
     const auto& j = model.joints[k];
     const std::string position =
         j.type == coop::JointType::kContinuous
             ? std::string("unlimited")
             : fmt::format("[{}, {}]", number(j.limits.lower), number(j.limits.upper));
-    fmt::print("  {:>2} {:<{}}  {:<10}  axis {}  position {}  velocity {}  effort {}  damping {:g}"
-               "  friction {:g}\n",
-               k + 1, j.name, name_width, joint_type(j.type), vector3(j.axis), position,
-               number(j.limits.velocity), number(j.limits.effort), j.damping, j.friction);
+    fmt::print(
+        "  {:>2} {:<{}}  {:<10}  axis {}  position {}  velocity {}  effort {}  damping {:g}"
+        "  friction {:g}\n",
+        k + 1, j.name, name_width, joint_type(j.type), vector3(j.axis), position,
+        number(j.limits.velocity), number(j.limits.effort), j.damping, j.friction);
   }
-  fmt::print("bodies (links merged into each; centre of mass in the body frame, the frame of its "
-             "joint):\n");
+  fmt::print(
+      "bodies (links merged into each; centre of mass in the body frame, the frame of its "
+      "joint):\n");
   std::vector<std::string> names;
   std::size_t body_width = 4;
   for (const auto& links : info.body_links) {
@@ -411,13 +428,14 @@ int inspect_command(const std::string& file, const std::string& base, const std:
   coop::forward_kinematics(model, data, Eigen::VectorXd::Zero(model.nq()));
   double reach = 0.0;
   for (int k = 1; k < model.nq(); ++k) {
-    reach += (data.X_W[static_cast<std::size_t>(k + 1)].p -
-              data.X_W[static_cast<std::size_t>(k)].p).norm();
+    reach += (data.X_W[static_cast<std::size_t>(k + 1)].p - data.X_W[static_cast<std::size_t>(k)].p)
+                 .norm();
   }
   reach += (data.X_W_tip.p - data.X_W[static_cast<std::size_t>(model.nq())].p).norm();
-  fmt::print("reach: {:g} m (the sum of the distances between successive joint origins and from "
-             "the last joint to the tip, at q = 0)\n",
-             reach);
+  fmt::print(
+      "reach: {:g} m (the sum of the distances between successive joint origins and from "
+      "the last joint to the tip, at q = 0)\n",
+      reach);
   return kExitOk;
 }
 
@@ -463,8 +481,8 @@ class ProgressLine {
     const std::string eta =
         rate > 0.0 ? fmt::format("{:.0f} s", static_cast<double>(total - done) / rate) : "?";
     fmt::print(stderr, "\rcoop sweep: {}/{} points ({:.1f} %), {:.3g} points/s, ETA {}   ", done,
-               total, total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total)
-                                : 100.0,
+               total,
+               total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0,
                rate, eta);
     std::fflush(stderr);
   }
@@ -482,9 +500,10 @@ int sweep_command(const SweepArgs& a) {
   const MpiScope mpi;
   const bool mpi_run = coop::mpi_launched();
   if (!mpi_run && launcher_world_size() > 1) {
-    throw BadInput("coop sweep: started by an MPI launcher, but this coop was built without MPI "
-                   "(COOP_WITH_MPI): every rank would run the whole sweep; rebuild with MPI or "
-                   "use --jobs / --shard");
+    throw BadInput(
+        "coop sweep: started by an MPI launcher, but this coop was built without MPI "
+        "(COOP_WITH_MPI): every rank would run the whole sweep; rebuild with MPI or "
+        "use --jobs / --shard");
   }
   const bool root = coop::mpi_rank() == 0;
   coop::SweepOptions options;
@@ -512,7 +531,8 @@ int sweep_command(const SweepArgs& a) {
   install_signal_handlers();
   coop::SweepOutcome outcome;
   try {
-    outcome = mpi_run ? coop::run_sweep_mpi(spec, out, options) : coop::run_sweep(spec, out, options);
+    outcome =
+        mpi_run ? coop::run_sweep_mpi(spec, out, options) : coop::run_sweep(spec, out, options);
   } catch (const coop::SweepFolderError& e) {
     line.finish();
     if (!root) return kExitBadInput;
@@ -533,16 +553,18 @@ int sweep_command(const SweepArgs& a) {
     return kExitInterrupted;
   }
   if (options.shard.count > 1) {
-    fmt::print("coop sweep: shard {}/{}: {} points recorded ({} resumed, {} run) in {:.3g} s; "
-               "`coop sweep merge {}` once every shard is done\n",
-               options.shard.index, options.shard.count, recorded, outcome.resumed, outcome.ran,
-               outcome.wall_time_s, out);
+    fmt::print(
+        "coop sweep: shard {}/{}: {} points recorded ({} resumed, {} run) in {:.3g} s; "
+        "`coop sweep merge {}` once every shard is done\n",
+        options.shard.index, options.shard.count, recorded, outcome.resumed, outcome.ran,
+        outcome.wall_time_s, out);
     return kExitOk;
   }
-  fmt::print("coop sweep: {} points x {} runs recorded ({} resumed, {} run) in {:.3g} s; wrote "
-             "{}\n",
-             recorded, spec.runs.size(), outcome.resumed, outcome.ran, outcome.wall_time_s,
-             (std::filesystem::path(out) / "sweep.csv").string());
+  fmt::print(
+      "coop sweep: {} points x {} runs recorded ({} resumed, {} run) in {:.3g} s; wrote "
+      "{}\n",
+      recorded, spec.runs.size(), outcome.resumed, outcome.ran, outcome.wall_time_s,
+      (std::filesystem::path(out) / "sweep.csv").string());
   return kExitOk;
 }
 
@@ -666,8 +688,9 @@ int main(int argc, char** argv) {
     if (*sweep) {
       if (*merge) return sweep_merge_command(merge_dir);
       if (sweep_args.file.empty()) {
-        throw BadInput("coop sweep: a sweep file is required (coop sweep SWEEP.yaml --out DIR, "
-                       "or coop sweep merge DIR)");
+        throw BadInput(
+            "coop sweep: a sweep file is required (coop sweep SWEEP.yaml --out DIR, "
+            "or coop sweep merge DIR)");
       }
       return sweep_command(sweep_args);
     }

@@ -70,6 +70,20 @@ RunSummary summarize(const std::string& name, const std::string& controller,
   s.stats = stats;
   s.rows = recording.rows();
   s.min_task_singular_value = recording.min_task_singular_value;
+  // tau_<arm>_<k> columns name the joints, in stacked order.
+  std::size_t joint = 0;
+  for (const std::string& c : recording.columns) {
+    if (c.rfind("tau_", 0) != 0) continue;
+    if (joint < stats.torque_saturation.size()) {
+      const TorqueSaturation& z = stats.torque_saturation[joint];
+      if (z.instants > 0) s.torque_limits_hit.emplace_back(c.substr(4), z);
+      if (z.peak_ratio > s.peak_torque_ratio) {
+        s.peak_torque_ratio = z.peak_ratio;
+        s.peak_torque_joint = c.substr(4);
+      }
+    }
+    ++joint;
+  }
   if (s.rows == 0) return s;
   const auto& cols = recording.columns;
   if (std::find(cols.begin(), cols.end(), "p_a_ref_x") == cols.end()) {
@@ -147,6 +161,20 @@ namespace {
 nlohmann::ordered_json vec(const Vector3& v) {
   return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
 }
+
+// "torque_limits_hit": {joint: {instants, first_time, peak_demand_over_limit}} for runs with
+// torque limits on.
+void add_torque_limits(nlohmann::ordered_json& run, const RunSummary& s) {
+  if (s.stats.torque_saturation.empty()) return;
+  nlohmann::ordered_json hits = nlohmann::ordered_json::object();
+  for (const auto& [joint, z] : s.torque_limits_hit) {
+    hits[joint] = {{"instants", z.instants},
+                   {"first_time", z.first_time},
+                   {"peak_demand_over_limit", z.peak_ratio}};
+  }
+  run["torque_limits_hit"] = hits;
+  run["peak_torque_over_limit"] = {{"joint", s.peak_torque_joint}, {"ratio", s.peak_torque_ratio}};
+}
 }  // namespace
 
 std::string to_summary_json(const std::string& scenario, const std::vector<RunSummary>& runs,
@@ -189,6 +217,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
           {"wall_time", s.stats.wall_time_s},
           {"rows", s.rows},
       };
+      add_torque_limits(jr[s.name], s);
       continue;
     }
     jr[s.name] = {
@@ -208,6 +237,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
         {"wall_time", s.stats.wall_time_s},
         {"rows", s.rows},
     };
+    add_torque_limits(jr[s.name], s);
   }
   j["runs"] = jr;
   nlohmann::ordered_json jf = nlohmann::ordered_json::object();

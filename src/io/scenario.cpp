@@ -346,7 +346,7 @@ void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim
   const MapView m(r, field,
                   {"duration", "integrator", "step", "tolerance", "min_step", "output_step",
                    "control_period", "max_joint_speed", "max_force", "max_step",
-                   "max_recorded_values"});
+                   "max_recorded_values", "torque_limits"});
   if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
   if (auto f = m.get("integrator")) {
     sim.integrator = r.choice<IntegratorType>(*f, {{"rk4", IntegratorType::kRk4},
@@ -396,6 +396,9 @@ void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim
   if (auto f = m.get("max_joint_speed")) sim.max_joint_speed = r.number(*f, Sign::kPositive);
   if (auto f = m.get("max_force")) sim.max_force = r.number(*f, Sign::kPositive);
   if (auto f = m.get("max_step")) sim.max_step = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("torque_limits")) {
+    sim.torque_limits = r.choice<bool>(*f, {{"true", true}, {"false", false}});
+  }
   if (auto f = m.get("max_recorded_values")) {
     sim.max_recorded_values = r.number(*f, Sign::kPositive);
     if (sim.max_recorded_values > kMaxRecordedValues) {

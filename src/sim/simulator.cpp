@@ -1,14 +1,14 @@
 #include "coop/sim/simulator.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <type_traits>
-#include <fmt/format.h>
-
-#include <Eigen/Eigenvalues>
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/cooperative/task_space.hpp"
@@ -27,14 +27,15 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   using Dopri5 = odeint::runge_kutta_dopri5<OdeState>;
   using Controlled = odeint::controlled_runge_kutta<Dopri5>;
 
-  Impl(const SystemModelTpl<S>& plant_model, ControllerTpl<S>& control,
+  Impl(SimulatorTpl<S>& owner, const SystemModelTpl<S>& plant_model, ControllerTpl<S>& control,
        const SimulationOptions& options)
-      : plant(plant_model),
+      : sim(owner),
+        plant(plant_model),
         controller(control),
         data(plant_model),
         controlled(Controlled::error_checker_type(options.tolerance, options.tolerance)),
         radau(plant_model.state_size(), {options.tolerance, options.tolerance, options.step,
-                                     options.min_step, options.max_step}),
+                                         options.min_step, options.max_step}),
         x(static_cast<std::size_t>(plant_model.state_size()), 0.0),
         tau(plant_model.nq()),
         continuous(options.control_period <= 0.0) {}
@@ -47,6 +48,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
     if (continuous) {
       const Status s = controller.update(t, xm.head(nq), xm.segment(nq, nq), tau);
       if (!ok(s)) controller_status = s;
+      if (torque_limits) sim.saturate(t, tau, false);
     }
     plant_derivative(plant, data, xm, tau, dxm);
   }
@@ -57,6 +59,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
     rhs(t, xm, dxm);
   }
 
+  SimulatorTpl<S>& sim;
   const SystemModelTpl<S>& plant;
   ControllerTpl<S>& controller;
   SystemDataTpl<S> data;
@@ -66,6 +69,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   OdeState x;
   Eigen::VectorXd tau;
   bool continuous;
+  bool torque_limits = false;
   double dt_adaptive = 0.0;
   long evaluations = 0;
   Status controller_status = Status::kOk;
@@ -77,9 +81,18 @@ SimulatorTpl<S>::SimulatorTpl(const SystemModelTpl<S>& plant, ControllerTpl<S>& 
     : plant_(plant),
       controller_(controller),
       options_(options),
-      impl_(std::make_unique<Impl>(plant, controller, options)),
+      impl_(std::make_unique<Impl>(*this, plant, controller, options)),
       x_(Eigen::VectorXd::Zero(plant.state_size())),
-      tau_(Eigen::VectorXd::Zero(plant.nq())) {
+      tau_(Eigen::VectorXd::Zero(plant.nq())),
+      effort_(Eigen::VectorXd::Constant(plant.nq(), std::numeric_limits<double>::infinity())),
+      saturation_(static_cast<std::size_t>(plant.nq())) {
+  impl_->torque_limits = options.torque_limits;
+  for (int i = 0; i < plant.n_arms(); ++i) {
+    const ChainModel<S>& arm = plant.arms[static_cast<std::size_t>(i)];
+    for (int k = 0; k < arm.nq(); ++k) {
+      effort_[plant.joint_offset(i) + k] = arm.joints[static_cast<std::size_t>(k)].limits.effort;
+    }
+  }
   // Size the steppers' internal buffers now, so that stepping never allocates.
   impl_->rk4.adjust_size(impl_->x);
   impl_->controlled.adjust_size(impl_->x);
@@ -102,6 +115,7 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   failed_index_ = -1;
   failure_ = StepStatus::kOk;
   stats_ = {};
+  for (TorqueSaturation& z : saturation_) z = TorqueSaturation{};
   impl_->evaluations = 0;
   sample_index_ = 0;
   sample_origin_ = t;
@@ -110,6 +124,7 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
     // First zero-order-hold sample at t.
     const Eigen::Index nq = tau_.size();
     controller_status_ = controller_.update(t, x_.head(nq), x_.segment(nq, nq), impl_->tau);
+    saturate(t, impl_->tau, true);
     sample_index_ = 1;
     next_sample_ = t + options_.control_period;
   }
@@ -120,10 +135,29 @@ const Eigen::VectorXd& SimulatorTpl<S>::torque() noexcept {
   if (impl_->continuous) {
     const Eigen::Index nq = tau_.size();
     controller_.update(t_, x_.head(nq), x_.segment(nq, nq), tau_);
+    saturate(t_, tau_, true);
   } else {
     tau_ = impl_->tau;
   }
   return tau_;
+}
+
+template <class S>
+void SimulatorTpl<S>::saturate(double t, Eigen::Ref<Eigen::VectorXd> tau, bool count) noexcept {
+  if (!options_.torque_limits) return;
+  for (Eigen::Index k = 0; k < tau.size(); ++k) {
+    const double limit = effort_[k];
+    const bool beyond = std::abs(tau[k]) > limit;
+    if (count) {
+      TorqueSaturation& z = saturation_[static_cast<std::size_t>(k)];
+      z.peak_ratio = std::max(z.peak_ratio, std::abs(tau[k]) / limit);
+      if (beyond) {
+        if (z.instants == 0) z.first_time = t;
+        ++z.instants;
+      }
+    }
+    if (beyond) tau[k] = std::copysign(limit, tau[k]);
+  }
 }
 
 template <class S>
@@ -258,6 +292,7 @@ StepStatus SimulatorTpl<S>::advance_to(double t_end) noexcept {
       // Zero-order hold: sample the controller at t_k = t_0 + k T, hold until t_{k+1}.
       const Eigen::Index nq = tau_.size();
       const Status s = controller_.update(t_, x_.head(nq), x_.segment(nq, nq), impl_->tau);
+      saturate(t_, impl_->tau, true);
       if (!ok(s)) {
         controller_status_ = s;
         status = StepStatus::kControllerFailed;
@@ -334,8 +369,8 @@ Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup) {
     x.head(nq) = ref.q_bar;
   } else if constexpr (std::is_same_v<S, Planar>) {
     JointReferenceData ref(setup.controller.model);
-    const Status s = compute_joint_reference(setup.controller.model, setup.controller.reference,
-                                             ref, 0.0);
+    const Status s =
+        compute_joint_reference(setup.controller.model, setup.controller.reference, ref, 0.0);
     if (!ok(s)) {
       throw std::invalid_argument(
           fmt::format("the task reference cannot be inverted at t = 0: {}", to_string(s)));
@@ -592,32 +627,37 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
   }
   const long n_out = std::lround(opt.duration / opt.output_step);
   rec.values.reserve(static_cast<std::size_t>(n_out + 1) * rec.columns.size());
+  const auto final_stats = [&sim, &opt] {
+    SimulationStats s = sim.stats();
+    if (opt.torque_limits) s.torque_saturation = sim.torque_saturation();
+    return s;
+  };
   record(0.0, sim.state(), sim.torque());
   for (long k = 1; k <= n_out; ++k) {
     // Output instants t_k = k Δt_out (no accumulated round-off); the last one is the horizon.
     const double t_k = k == n_out ? opt.duration : static_cast<double>(k) * opt.output_step;
     if (stop != nullptr && stop->load()) {
-      if (stats != nullptr) *stats = sim.stats();
+      if (stats != nullptr) *stats = final_stats();
       throw SimulationInterrupted(fmt::format("interrupted at t = {:.6g} s", sim.time()),
-                                  sim.time(), std::move(rec), sim.stats());
+                                  sim.time(), std::move(rec), final_stats());
     }
     const StepStatus status = sim.advance_to(t_k);
     if (status != StepStatus::kOk) {
-      if (stats != nullptr) *stats = sim.stats();
+      if (stats != nullptr) *stats = final_stats();
       const std::string what = describe_failure(sim, columns, setup.plant.nq(), status, opt);
-      throw SimulationError(what, sim.time(), std::move(rec), sim.stats());
+      throw SimulationError(what, sim.time(), std::move(rec), final_stats());
     }
     record(t_k, sim.state(), sim.torque());
   }
-  if (stats != nullptr) *stats = sim.stats();
+  if (stats != nullptr) *stats = final_stats();
   return rec;
 }
 
-#define COOP_INSTANTIATE_SIMULATE(S)                                                           \
-  template bool records_task_variables<S>(const SimulationSetupTpl<S>&);                       \
-  template std::vector<std::string> recording_columns<S>(const SimulationSetupTpl<S>&);        \
-  template Eigen::VectorXd initial_state<S>(const SimulationSetupTpl<S>&);                     \
-  template Recording simulate<S>(const SimulationSetupTpl<S>&, const ControllerParams&,        \
+#define COOP_INSTANTIATE_SIMULATE(S)                                                    \
+  template bool records_task_variables<S>(const SimulationSetupTpl<S>&);                \
+  template std::vector<std::string> recording_columns<S>(const SimulationSetupTpl<S>&); \
+  template Eigen::VectorXd initial_state<S>(const SimulationSetupTpl<S>&);              \
+  template Recording simulate<S>(const SimulationSetupTpl<S>&, const ControllerParams&, \
                                  SimulationStats*, const std::atomic<bool>*);
 COOP_INSTANTIATE_SIMULATE(Planar)
 COOP_INSTANTIATE_SIMULATE(Spatial)

@@ -105,9 +105,18 @@ TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
   const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
   const double m = setup.plant.rigid_object.inertia.mass;
   ASSERT_EQ(setup.plant.rigid_object.inertia.com, Eigen::Vector3d::Zero());
+  ASSERT_TRUE(setup.options.torque_limits);
+  ASSERT_EQ(setup.options.control_period, 1e-3);
   for (const RunSpec& run : sc.runs) {
-    const Recording rec = simulate(setup, run.controller);
-    const RunSummary s = summarize(run.name, "", rec, {});
+    if (run.controller.weight_feedforward) continue;  // the next test
+    SimulationStats stats;
+    const Recording rec = simulate(setup, run.controller, &stats);
+    const RunSummary s = summarize(run.name, "", rec, stats);
+    // Torque limits are on: every joint is watched; the box is light, none saturates (the
+    // largest demand is 30 % of left_2's 87 N m).
+    EXPECT_EQ(stats.torque_saturation.size(), 14u);
+    EXPECT_TRUE(s.torque_limits_hit.empty()) << run.name;
+    EXPECT_GT(s.peak_torque_ratio, 0.1) << run.name;
     ASSERT_TRUE(s.object_space_form);
     ASSERT_EQ(s.internal_wrenches.size(), 1u);
     EXPECT_EQ(s.internal_wrenches[0].name, "h_r");
@@ -139,6 +148,25 @@ TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
     EXPECT_LT(worst, 1e-4) << run.name;
     RecordProperty(run.name + "_newton_residual", test::sci(worst));
   }
+}
+
+// The weight feed-forward (docs/model.md §6.2) lowers scheme 2's tracking error in
+// dual_arm_box: measured 12.9 mm without it, 2.4 mm with it (the largest |p̄_o − p_o|).
+TEST(SpatialScenario, DualArmBoxWeightFeedForwardLowersSchemeTwosTrackingError) {
+  const Scenario sc = load_scenario(kScenarios + "dual_arm_box.yaml");
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  double without = 0.0;
+  double with = 0.0;
+  for (const RunSpec& run : sc.runs) {
+    if (run.controller.type != ControllerType::kJointSpace) continue;
+    const RunSummary s = summarize(run.name, "", simulate(setup, run.controller), {});
+    (run.controller.weight_feedforward ? with : without) = s.tracking_max;
+  }
+  ASSERT_GT(without, 0.0);
+  ASSERT_GT(with, 0.0);
+  EXPECT_LT(with, 0.5 * without);
+  RecordProperty("tracking_max_without_m", test::sci(without));
+  RecordProperty("tracking_max_with_m", test::sci(with));
 }
 
 TEST(SpatialScenarioReject, OneArmOrMoreThanEight) {
@@ -176,15 +204,16 @@ TEST(SpatialScenarioReject, NonPhysicalInertia) {
 TEST(SpatialScenarioReject, GainsOfTheWrongSizeStateTheExpectedSize) {
   expect_error(box_error([](std::string t) {
                  return replaced(t,
-                                 "kp: [3000, 3000, 3000, 300, 300, 300, 800, 800, 800, 80, 80, 80]",
-                                 "kp: [3000, 3000, 3000]");
+                                 "kp: &kp_o [3000, 3000, 3000, 150, 150, 150, 800, 800, 800, "
+                                 "40, 40, 40]",
+                                 "kp: &kp_o [3000, 3000, 3000]");
                }),
                "runs.object_space.kp", "expected 12 values (6 per arm)");
   expect_error(box_error([](std::string t) {
                  return replaced(t,
-                                 "kp: [400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, "
-                                 "400, 400, 400]",
-                                 "kp: [400, 400, 400, 400, 400, 400, 400]");
+                                 "kp: &kp_j [400, 400, 400, 400, 150, 100, 40, 400, 400, 400, "
+                                 "400, 150, 100, 40]",
+                                 "kp: &kp_j [400, 400, 400, 400, 150, 100, 40]");
                }),
                "runs.joint_space.kp", "expected 14 values (one per joint)");
 }

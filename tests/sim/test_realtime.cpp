@@ -572,33 +572,44 @@ TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
   const Eigen::VectorXd x0 = test::box_at_rest(p);
   ControllerParams feedforward = test::spatial_joint_space_params();  // docs/model.md §6.2
   feedforward.weight_feedforward = true;
+  // Torque limits of 5 N m on every joint: the clamp and its counters run at every instant.
+  SpatialSystemModel weak = p.model;
+  for (ChainModel<Spatial>& arm : weak.arms) {
+    for (ChainJoint<Spatial>& j : arm.joints) j.limits.effort = 5.0;
+  }
   for (IntegratorType integrator : {IntegratorType::kRk4, IntegratorType::kRadau}) {
     for (double period : {0.0, 2e-5}) {
       for (const ControllerParams& params :
            {test::spatial_object_space_params(), test::spatial_joint_space_params(),
             test::spatial_task_spec_params(), feedforward}) {
-        SimulationOptions opt;
-        opt.integrator = integrator;
-        opt.step = 2e-5;
-        opt.control_period = period;
-        auto c = make_configured_controller(setup, params);
-        SpatialSimulator sim(p.model, *c, opt);
-        AllocationGuard g;
-        sim.reset(0.0, x0);
-        StepStatus worst = StepStatus::kOk;
-        for (int k = 1; k <= 10; ++k) {
-          const StepStatus s = sim.advance_to(2e-3 * k);
-          if (s != StepStatus::kOk) worst = s;
+        for (const bool limits : {false, true}) {
+          SimulationOptions opt;
+          opt.integrator = integrator;
+          opt.step = 2e-5;
+          opt.control_period = period;
+          opt.torque_limits = limits;
+          auto c = make_configured_controller(setup, params);
+          SpatialSimulator sim(limits ? weak : p.model, *c, opt);
+          AllocationGuard g;
+          sim.reset(0.0, x0);
+          StepStatus worst = StepStatus::kOk;
+          for (int k = 1; k <= 10; ++k) {
+            const StepStatus s = sim.advance_to(2e-3 * k);
+            if (s != StepStatus::kOk) worst = s;
+          }
+          sim.torque();
+          g.stop();
+          const std::string what = std::string(to_string(params.type)) + " period " +
+                                   std::to_string(period) + (limits ? " limits" : "");
+          EXPECT_EQ(worst, StepStatus::kOk) << what;
+          EXPECT_EQ(g.allocations(), 0) << what;
+          EXPECT_EQ(g.frees(), 0) << what;
+          EXPECT_EQ(g.eigen_violations(), 0) << what;
+          EXPECT_DOUBLE_EQ(sim.time(), 2e-2);
+          if (limits) {
+            EXPECT_GT(sim.torque_saturation()[1].instants, 0) << what;
+          }
         }
-        sim.torque();
-        g.stop();
-        const std::string what =
-            std::string(to_string(params.type)) + " period " + std::to_string(period);
-        EXPECT_EQ(worst, StepStatus::kOk) << what;
-        EXPECT_EQ(g.allocations(), 0) << what;
-        EXPECT_EQ(g.frees(), 0) << what;
-        EXPECT_EQ(g.eigen_violations(), 0) << what;
-        EXPECT_DOUBLE_EQ(sim.time(), 2e-2);
       }
     }
   }

@@ -1,7 +1,5 @@
 // Simulator: energy invariants, integrator order, zero-order hold, and failure reporting.
 
-#include "coop/sim/simulator.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -9,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "coop/sim/simulator.hpp"
 #include "planar_arm/dynamics.hpp"
 #include "support/compare.hpp"
 #include "support/paper_fixture.hpp"
@@ -119,10 +118,14 @@ TEST(Simulator, AdaptiveErrorFollowsTheTolerance) {
   const Eigen::VectorXd ref =
       final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-13), kNone));
   SimulationStats loose_stats, tight_stats;
-  const double loose = (final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-6),
-                                             kNone, &loose_stats)) - ref).norm();
-  const double tight = (final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-9),
-                                             kNone, &tight_stats)) - ref).norm();
+  const double loose =
+      (final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-6), kNone, &loose_stats)) -
+       ref)
+          .norm();
+  const double tight =
+      (final_state(simulate(pendulum(IntegratorType::kAdaptive, 1e-4, 1e-9), kNone, &tight_stats)) -
+       ref)
+          .norm();
   EXPECT_LT(tight, loose / 30.0);
   EXPECT_LT(loose, 1e-4);
   EXPECT_GT(tight_stats.rhs_evaluations, loose_stats.rhs_evaluations);
@@ -253,7 +256,8 @@ TEST(Simulator, ObjectSpaceRecordingEqualsThePapersFormOnThePapersRun) {
   SimulationSetup paper = test::paper_setup();
   paper.options.duration = 0.5;
   SimulationSetup object = paper;
-  object.controller.task = object_task_from(paper.controller.reference.task, paper.controller.model);
+  object.controller.task =
+      object_task_from(paper.controller.reference.task, paper.controller.model);
   const Eigen::VectorXd x0 = initial_state(paper);  // q̄(0) of the closed form
   object.q0 = x0.head(6);
   object.controller.inversion.seeds = {x0.head(3), x0.segment(3, 3)};
@@ -266,8 +270,8 @@ TEST(Simulator, ObjectSpaceRecordingEqualsThePapersFormOnThePapersRun) {
   ASSERT_EQ(a.rows(), b.rows());
   EXPECT_EQ(b.columns, recording_columns(object));
   const std::vector<std::pair<std::string, std::string>> same = {
-      {"p_a_ref_x", "p_o_ref_x"}, {"p_a_ref_y", "p_o_ref_y"}, {"h_r_fx", "h_r_fx"},
-      {"h_r_fy", "h_r_fy"},       {"h_r_m", "h_r_m"},       {"h_a_fx", "h_a_fx"},
+      {"p_a_ref_x", "p_o_ref_x"}, {"p_a_ref_y", "p_o_ref_y"},   {"h_r_fx", "h_r_fx"},
+      {"h_r_fy", "h_r_fy"},       {"h_r_m", "h_r_m"},           {"h_a_fx", "h_a_fx"},
       {"h_a_m", "h_a_m"},         {"h_r_obj_fx", "h_r_obj_fx"}, {"energy", "energy"}};
   double worst = 0.0;
   for (const auto& [ca, cb] : same) {
@@ -318,12 +322,81 @@ TEST(Simulator, SimulateRecordsARigidObjectsStateAndItsBalance) {
   EXPECT_EQ(rec.at(0, rec.column("v_o_x")), 0.0);
   const std::size_t last = rec.rows() - 1;
   const double weight = body.inertia.mass * 9.81;
-  EXPECT_NEAR(rec.at(last, rec.column("h_a_fx")), 0.0, 1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
-  EXPECT_NEAR(rec.at(last, rec.column("h_a_fy")), weight, 1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
-  EXPECT_NEAR(rec.at(last, rec.column("h_arm1_fy")) + rec.at(last, rec.column("h_arm2_fy")),
-              weight, 1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
+  EXPECT_NEAR(rec.at(last, rec.column("h_a_fx")), 0.0,
+              1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
+  EXPECT_NEAR(rec.at(last, rec.column("h_a_fy")), weight,
+              1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
+  EXPECT_NEAR(rec.at(last, rec.column("h_arm1_fy")) + rec.at(last, rec.column("h_arm2_fy")), weight,
+              1e-10 * weight);  // measured 5e-13 (the issue asks 1e-6)
   RecordProperty("settled_balance_error",
                  test::sci(std::abs(rec.at(last, rec.column("h_a_fy")) - weight) / weight));
+}
+
+// A controller that clamps another's torques at ±limit: the independent form of the plant's
+// torque saturation (SimulationOptions::torque_limits).
+class ClampedController final : public Controller {
+ public:
+  ClampedController(std::unique_ptr<Controller> inner, double limit)
+      : inner_(std::move(inner)), limit_(limit) {}
+  void configure(const ControllerSetup& setup, const ControllerParams& params) override {
+    inner_->configure(setup, params);
+  }
+  Status update(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& dq,
+                Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
+    const Status s = inner_->update(t, q, dq, tau);
+    tau = tau.cwiseMax(-limit_).cwiseMin(limit_);
+    return s;
+  }
+  ControllerType type() const override { return inner_->type(); }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  double limit_;
+};
+
+// Torque saturation at the joints' effort limits equals clamping inside the controller, for
+// continuous and sampled control, and the saturated instants are counted.
+TEST(Simulator, TorqueLimitsClampTheAppliedTorqueAsAClampingControllerWould) {
+  constexpr double kLimit = 30.0;  // N m: scheme 2 demands up to 49 N m in the first 0.2 s
+  for (const double period : {0.0, 1e-5}) {
+    SimulationSetup setup = test::paper_setup();
+    for (ChainModel<Planar>& arm : setup.plant.arms) {
+      for (ChainJoint<Planar>& j : arm.joints) j.limits.effort = kLimit;
+    }
+    SimulationOptions limited = setup.options;
+    limited.control_period = period;
+    limited.torque_limits = true;
+    SimulationOptions free = limited;
+    free.torque_limits = false;
+    const ControllerParams params = test::paper_params(ControllerType::kJointSpace);
+    auto c = make_configured_controller(setup.controller, params);
+    ClampedController clamped(make_configured_controller(setup.controller, params), kLimit);
+    Simulator a(setup.plant, *c, limited);
+    Simulator b(setup.plant, clamped, free);
+    const Eigen::VectorXd x0 = initial_state(setup);
+    a.reset(0.0, x0);
+    b.reset(0.0, x0);
+    for (int k = 1; k <= 20; ++k) {
+      ASSERT_EQ(a.advance_to(0.01 * k), StepStatus::kOk);
+      ASSERT_EQ(b.advance_to(0.01 * k), StepStatus::kOk);
+      ASSERT_EQ(a.state(), b.state()) << "period " << period << " t " << a.time();
+      EXPECT_LE(a.torque().cwiseAbs().maxCoeff(), kLimit);
+    }
+    int saturated = 0;
+    for (const TorqueSaturation& z : a.torque_saturation()) {
+      if (z.instants == 0) continue;
+      ++saturated;
+      EXPECT_GT(z.peak_ratio, 1.0);
+      EXPECT_GE(z.first_time, 0.0);
+    }
+    EXPECT_GT(saturated, 0) << "period " << period;
+    // Without the limit the same run demands more: the clamp changed the motion.
+    Simulator unclamped(setup.plant, *c, free);
+    unclamped.reset(0.0, x0);
+    ASSERT_EQ(unclamped.advance_to(0.2), StepStatus::kOk);
+    EXPECT_GT((unclamped.state() - a.state()).norm(), 1e-6);
+  }
 }
 
 TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {

@@ -36,6 +36,11 @@ struct RunSummary {
   bool object_space_form = false;         ///< recorded in the object-space form
   std::vector<WrenchSummary> internal_wrenches;  ///< object-space form
   double orientation_error_max = 0.0;     ///< object-space form: max of e_R_o [rad]
+  /// With torque limits: every joint (named <arm>_<k>) whose demand exceeded its limit.
+  std::vector<std::pair<std::string, TorqueSaturation>> torque_limits_hit;
+  /// With torque limits: the joint whose demand came closest to (or furthest beyond) its limit.
+  std::string peak_torque_joint;
+  double peak_torque_ratio = 0.0;  ///< its max |τ_demanded| / effort
   SimulationStats stats;
   std::size_t rows = 0;
 };

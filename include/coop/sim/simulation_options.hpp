@@ -27,6 +27,9 @@ struct SimulationOptions {
   double control_period = 0.0;    ///< zero-order-hold period; 0 = continuous control [s]
   double max_joint_speed = 1e3;   ///< |q̇| beyond this is divergence [rad/s]
   double max_force = 1e6;         ///< a contact force |f_i| beyond this is divergence [N]
+  /// The actuators saturate: the applied τ_k is the controller's clamped to ±effort_k, the
+  /// plant's joint effort limits (URDF `<limit effort>`; joints without one are not clamped).
+  bool torque_limits = false;
   /// Largest recording, rows × columns (duration/output_step + 1 rows); the scenario loader
   /// refuses a run above it (scenario key simulation.max_recorded_values).
   double max_recorded_values = 2e7;

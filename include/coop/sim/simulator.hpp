@@ -25,6 +25,15 @@ enum class StepStatus : int {
   kControllerFailed = -3,  ///< Controller::update() returned a failure status
 };
 
+/// How often one joint's demanded torque exceeded its effort limit (SimulationOptions::
+/// torque_limits), counted at the control instants: every zero-order-hold sample, or, with
+/// continuous control, every output step.
+struct TorqueSaturation {
+  long instants = 0;  ///< control instants at which |τ_demanded| > effort
+  double first_time = std::numeric_limits<double>::quiet_NaN();  ///< the first of them [s]
+  double peak_ratio = 0.0;  ///< max |τ_demanded| / effort over all control instants
+};
+
 /// Counters of one simulation; all measured, none estimated.
 struct SimulationStats {
   long steps = 0;            ///< accepted integrator steps
@@ -33,6 +42,8 @@ struct SimulationStats {
   long jacobians = 0;        ///< radau: finite-difference Jacobians (n evaluations each)
   long decompositions = 0;   ///< radau: LU factorizations of the stage matrix
   double wall_time_s = 0.0;  ///< wall-clock time of the integration (excludes recording I/O)
+  /// Per joint (stacked order), with torque_limits: written by simulate(); empty otherwise.
+  std::vector<TorqueSaturation> torque_saturation;
 };
 
 /// Steps the closed loop of a planar or spatial system, x as plant_derivative() defines it
@@ -70,12 +81,18 @@ class SimulatorTpl {
   double contact_force() const { return contact_force_; }
   /// The status of the controller's last failed update.
   Status controller_status() const { return controller_status_; }
+  /// Per joint, with options.torque_limits: the control instants so far at which the demand
+  /// exceeded the effort limit (sized at construction, zeroed by reset()).
+  const std::vector<TorqueSaturation>& torque_saturation() const { return saturation_; }
 
   struct Impl;
 
  private:
   StepStatus check_state() noexcept;
   StepStatus integrate_segment(double t_end) noexcept;
+  /// Clamps tau to the effort limits (options.torque_limits) and, if `count`, records the
+  /// joints that were clamped at time t.
+  void saturate(double t, Eigen::Ref<Eigen::VectorXd> tau, bool count) noexcept;
 
   const SystemModelTpl<S>& plant_;
   ControllerTpl<S>& controller_;
@@ -92,6 +109,8 @@ class SimulatorTpl {
   StepStatus failure_ = StepStatus::kOk;  ///< the failure of advance_to(), until reset()
   double contact_force_ = 0.0;
   Status controller_status_ = Status::kOk;
+  Eigen::VectorXd effort_;  ///< per joint, +∞ where the plant gives none
+  std::vector<TorqueSaturation> saturation_;
 };
 
 using Simulator = SimulatorTpl<Planar>;
