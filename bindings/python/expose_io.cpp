@@ -45,6 +45,11 @@ void expose_io(py::module_& m) {
   py::class_<Scenario>(m, "Scenario", "A validated scenario file (docs/scenario.md).")
       .def_readonly("source", &Scenario::source)
       .def_readonly("text", &Scenario::text, "the effective scenario as YAML")
+      .def_property_readonly("is_spatial", &Scenario::is_spatial,
+                             "space: spatial; the planar fields (plant, model, arms, object, "
+                             "reference) are then empty and coop.run() simulates the spatial "
+                             "system")
+      .def_property_readonly("n_arms", &Scenario::n_arms, "number of arms, either form")
       .def_readonly("plant", &Scenario::plant, "the system as it is (SystemModel)")
       .def_readonly("model", &Scenario::model,
                     "the system as the controllers believe it is (SystemModel)")

@@ -171,6 +171,11 @@ def load_folder(results_dir, runs_option=None):
         _Usage: an empty ``--runs`` list.
     """
     summary = figures.load_summary(results_dir)
+    if any("internal_wrenches" in r for r in summary.get("runs", {}).values()):
+        raise figures.ResultsError(
+            f"{results_dir}: these runs are recorded in the object-space form (a spatial or "
+            "N-arm system, docs/output.md); coop plot draws the planar two-arm form for now: "
+            "read the CSV files (numpy, pandas) for these")
     api = _coop_api()
     arms = None
     scenario = None

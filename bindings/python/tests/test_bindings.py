@@ -268,3 +268,19 @@ def test_max_force_from_python_stops_the_run_as_the_cli_does(tmp_path):
     partial = read_csv(tmp_path / "joint_space.partial.csv")
     for column, values in partial.items():
         np.testing.assert_array_equal(err.partial[column], values, err_msg=column)
+
+
+def test_a_spatial_scenario_runs_from_python_as_from_the_cli(tmp_path):
+    # scenarios/paper_spatial.yaml through coop.run() and through `coop run`: the same table,
+    # in the object-space form (docs/output.md), with the spatial column names.
+    path = str(pathlib.Path(PAPER).with_name("paper_spatial.yaml"))
+    overrides = ["simulation.duration=0.2"]
+    sc = coop.load_scenario(path, overrides)
+    assert sc.is_spatial and sc.n_arms == 2
+    coop_cli("run", path, "--out", tmp_path, "--run", "object_space",
+             *[a for o in overrides for a in ("--set", o)])
+    res = coop.run(sc, ["object_space"])["object_space"]
+    csv_signals = read_csv(tmp_path / "object_space.csv")
+    assert list(res["signals"]) == list(csv_signals)
+    for column in ("quat_o_w", "h_r_fx", "h_r_mz", "h_arm1_fz", "e_R_o"):
+        np.testing.assert_array_equal(res["signals"][column], csv_signals[column], err_msg=column)
