@@ -169,6 +169,50 @@ TEST(SpatialScenario, DualArmBoxWeightFeedForwardLowersSchemeTwosTrackingError) 
   RecordProperty("tracking_max_with_m", test::sci(with));
 }
 
+// three_arms.yaml: three UR5e arms 120° apart lift a triangular plate. Scheme 2 controls each arm
+// on its own joints, and the system is invariant under a third of a turn about z (bases, grasps,
+// task, model error), so each hand's wrench is the previous one's turned by 120°. The recording
+// of N = 3 names two internal wrenches h_r1, h_r2 (docs/output.md).
+TEST(SpatialScenario, ThreeArmsSchemeTwoIsSymmetricUnderAThirdOfATurn) {
+  const Scenario sc = load_scenario(kScenarios + "three_arms.yaml");
+  ASSERT_EQ(sc.n_arms(), 3);
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  const RunSpec* scheme2 = nullptr;
+  for (const RunSpec& r : sc.runs) {
+    if (r.controller.type == ControllerType::kJointSpace) scheme2 = &r;
+  }
+  ASSERT_NE(scheme2, nullptr);
+  const Recording rec = simulate(setup, scheme2->controller);
+  const RunSummary s = summarize(scheme2->name, "", rec, {});
+  ASSERT_EQ(s.internal_wrenches.size(), 2u);
+  EXPECT_EQ(s.internal_wrenches[0].name, "h_r1");
+  EXPECT_EQ(s.internal_wrenches[1].name, "h_r2");
+  const Eigen::Matrix3d R = Spatial::rotation_exp(Eigen::Vector3d(0.0, 0.0, 2.0 * kPi / 3.0));
+  const auto hand = [&](std::size_t r, const std::string& arm, const char* kind) {
+    Eigen::Vector3d v;
+    for (int k = 0; k < 3; ++k) {
+      v[k] = rec.at(r, rec.column("h_" + arm + "_" + kind + std::string(1, "xyz"[k])));
+    }
+    return v;
+  };
+  double worst = 0.0;
+  double scale = 0.0;
+  for (std::size_t r = 0; r < rec.rows(); r += 50) {
+    for (const char* kind : {"f", "m"}) {
+      const Eigen::Vector3d a = hand(r, "arm_a", kind);
+      worst = std::max(worst, (R * a - hand(r, "arm_b", kind)).cwiseAbs().maxCoeff());
+      worst = std::max(worst, (R * R * a - hand(r, "arm_c", kind)).cwiseAbs().maxCoeff());
+      scale = std::max(scale, a.cwiseAbs().maxCoeff());
+    }
+  }
+  // Measured 2.6e-8 N against 10 N of grasp tension (the integrator's error, tolerance 1e-8);
+  // writing the file's coordinates with 6 decimals instead of full precision broke the
+  // symmetry by 2.5e-4 N.
+  EXPECT_GT(scale, 5.0);
+  EXPECT_LT(worst, 1e-6);
+  RecordProperty("symmetry_residual_N", test::sci(worst));
+}
+
 TEST(SpatialScenarioReject, OneArmOrMoreThanEight) {
   expect_error(box_error([](std::string t) {
                  const std::size_t a = t.find("  - name: right");
