@@ -333,7 +333,12 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
     SpatialSimulationSetup setup;
     setup.plant = sp.plant;
     setup.controller = sc.spatial_controller_setup();
-    const Eigen::VectorXd x0 = initial_state(setup);
+    Eigen::VectorXd x0;
+    try {
+      x0 = initial_state(setup);
+    } catch (const std::invalid_argument& e) {
+      r.fail(task, e.what());
+    }
     const int nq = sp.plant.nq();
     sp.initial.q = x0.head(nq);
     sp.initial.dq = Eigen::VectorXd::Zero(nq);

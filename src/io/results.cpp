@@ -162,9 +162,16 @@ nlohmann::ordered_json vec(const Vector3& v) {
   return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
 }
 
-// "torque_limits_hit": {joint: {instants, first_time, peak_demand_over_limit}} for runs with
-// torque limits on.
-void add_torque_limits(nlohmann::ordered_json& run, const RunSummary& s) {
+// The counters of both forms, then, for runs with torque limits on, "peak_torque_over_limit"
+// and "torque_limits_hit": {joint: {instants, first_time, peak_demand_over_limit}}.
+void add_counters(nlohmann::ordered_json& run, const RunSummary& s) {
+  run["steps"] = s.stats.steps;
+  run["rejected_steps"] = s.stats.rejected_steps;
+  run["rhs_evaluations"] = s.stats.rhs_evaluations;
+  run["jacobians"] = s.stats.jacobians;
+  run["decompositions"] = s.stats.decompositions;
+  run["wall_time"] = s.stats.wall_time_s;
+  run["rows"] = s.rows;
   if (s.stats.torque_saturation.empty()) return;
   nlohmann::ordered_json hits = nlohmann::ordered_json::object();
   for (const auto& [joint, z] : s.torque_limits_hit) {
@@ -209,15 +216,8 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
           {"tracking_error_rms", s.tracking_rms},
           {"tracking_error_max", s.tracking_max},
           {"orientation_error_max", s.orientation_error_max},
-          {"steps", s.stats.steps},
-          {"rejected_steps", s.stats.rejected_steps},
-          {"rhs_evaluations", s.stats.rhs_evaluations},
-          {"jacobians", s.stats.jacobians},
-          {"decompositions", s.stats.decompositions},
-          {"wall_time", s.stats.wall_time_s},
-          {"rows", s.rows},
       };
-      add_torque_limits(jr[s.name], s);
+      add_counters(jr[s.name], s);
       continue;
     }
     jr[s.name] = {
@@ -229,15 +229,8 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
         {"tracking_error_rms", s.tracking_rms},
         {"tracking_error_max", s.tracking_max},
         {"min_task_singular_value", s.min_task_singular_value},
-        {"steps", s.stats.steps},
-        {"rejected_steps", s.stats.rejected_steps},
-        {"rhs_evaluations", s.stats.rhs_evaluations},
-        {"jacobians", s.stats.jacobians},
-        {"decompositions", s.stats.decompositions},
-        {"wall_time", s.stats.wall_time_s},
-        {"rows", s.rows},
     };
-    add_torque_limits(jr[s.name], s);
+    add_counters(jr[s.name], s);
   }
   j["runs"] = jr;
   nlohmann::ordered_json jf = nlohmann::ordered_json::object();

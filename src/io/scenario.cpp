@@ -430,6 +430,16 @@ void check_recording_size(const Reader& r, const std::optional<Field>& simulatio
                    message);
 }
 
+/// The entries of `runs`, in file order: 1 to kMaxRuns of them.
+std::vector<Entry> run_entries_of(const Reader& r, const Field& runs) {
+  std::vector<Entry> entries = r.entries(runs, "a map from run name to {controller, kp, kd}");
+  if (entries.empty()) r.fail(runs, "expected at least one run");
+  if (entries.size() > kMaxRuns) {
+    r.fail(runs, fmt::format("expected at most {} runs, got {}", kMaxRuns, entries.size()));
+  }
+  return entries;
+}
+
 std::filesystem::path scenario_folder(const std::string& source) {
   return source.empty() || source.front() == '<' ? std::filesystem::path()
                                                  : std::filesystem::path(source).parent_path();
@@ -455,13 +465,7 @@ void read_spatial_scenario(const Reader& r, const MapView& top, const std::strin
                                  rows, columns, rows * columns,
                                  sc.simulation.max_recorded_values));
   }
-  const Field runs = top.require("runs");
-  const std::vector<Entry> run_entries =
-      r.entries(runs, "a map from run name to {controller, kp, kd}");
-  if (run_entries.empty()) r.fail(runs, "expected at least one run");
-  if (run_entries.size() > kMaxRuns) {
-    r.fail(runs, fmt::format("expected at most {} runs, got {}", kMaxRuns, run_entries.size()));
-  }
+  const std::vector<Entry> run_entries = run_entries_of(r, top.require("runs"));
   const SpatialControllerSetup controllers = sc.spatial_controller_setup();
   for (const Entry& e : run_entries) {
     sc.runs.push_back(read_run(r, e, sp.plant.n_arms(), sp.plant.nq(), Spatial::kDim));
@@ -563,13 +567,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   check_recording_size(r, simulation, sc);
 
   // runs, in file order
-  const Field runs = top.require("runs");
-  const std::vector<Entry> run_entries =
-      r.entries(runs, "a map from run name to {controller, kp, kd}");
-  if (run_entries.empty()) r.fail(runs, "expected at least one run");
-  if (run_entries.size() > kMaxRuns) {
-    r.fail(runs, fmt::format("expected at most {} runs, got {}", kMaxRuns, run_entries.size()));
-  }
+  const std::vector<Entry> run_entries = run_entries_of(r, top.require("runs"));
   for (const Entry& e : run_entries) {
     sc.runs.push_back(read_run(r, e, n_arms, nq, kPlanarTaskDim));
     const ControllerType type = sc.runs.back().controller.type;

@@ -11,6 +11,7 @@
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "support/compare.hpp"
+#include "support/static_equilibrium.hpp"
 
 namespace coop {
 namespace {
@@ -150,6 +151,46 @@ TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
   }
 }
 
+// Scheme 2's steady state in dual_arm_box (as shipped: 1 kHz, torque limits) after a hold of
+// 12 s instead of 2: its internal wrench equals that of an independent static solve (Newton on
+// the joint and box equilibrium, support/static_equilibrium.hpp) with the same controller.
+TEST(SpatialScenario, DualArmBoxSchemeTwoSettlesOnTheStaticSolution) {
+  const Scenario sc = load_scenario(kScenarios + "dual_arm_box.yaml", {"simulation.duration=15"});
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  const RunSpec* scheme2 = nullptr;
+  for (const RunSpec& r : sc.runs) {
+    if (r.controller.type == ControllerType::kJointSpace && !r.controller.weight_feedforward) {
+      scheme2 = &r;
+    }
+  }
+  ASSERT_NE(scheme2, nullptr);
+  auto controller = make_configured_controller(setup.controller, scheme2->controller);
+  SpatialSimulator sim(setup.plant, *controller, setup.options);
+  sim.reset(0.0, initial_state(setup));
+  ASSERT_EQ(sim.advance_to(15.0), StepStatus::kOk);
+  const Eigen::VectorXd x_static =
+      test::static_equilibrium(setup.plant, *controller, 15.0, sim.state());
+  // h_r of both states, as the recording computes it (the hands' wrenches moved to the stick
+  // tips, h_r = ½(h_2s − h_1s) for two arms).
+  const auto h_r = [&](const Eigen::VectorXd& x) {
+    SpatialSystemData d(setup.plant);
+    plant_kinematics(setup.plant, d, x);
+    Spatial::Motion h[2];
+    for (int i = 0; i < 2; ++i) {
+      const auto a = static_cast<std::size_t>(i);
+      const Pose<Spatial> X_s = d.arms[a].X_W_tip * setup.plant.sticks[a];
+      h[i] = shift_wrench<Spatial>(d.hand_wrenches[a], X_s.p - d.arms[a].X_W_tip.p);
+    }
+    return Spatial::Motion(0.5 * (h[1] - h[0]));
+  };
+  const Spatial::Motion settled = h_r(sim.state());
+  const Spatial::Motion expected = h_r(x_static);
+  const double relative = (settled - expected).norm() / expected.norm();
+  EXPECT_GT(expected.norm(), 1.0);
+  EXPECT_LT(relative, 1e-9);  // measured 1.0e-13; the issue asks 1e-6
+  RecordProperty("h_r_relative_difference", test::sci(relative));
+}
+
 // The weight feed-forward (docs/model.md §6.2) lowers scheme 2's tracking error in
 // dual_arm_box: measured 12.9 mm without it, 2.4 mm with it (the largest |p̄_o − p_o|).
 TEST(SpatialScenario, DualArmBoxWeightFeedForwardLowersSchemeTwosTrackingError) {
@@ -211,6 +252,24 @@ TEST(SpatialScenario, ThreeArmsSchemeTwoIsSymmetricUnderAThirdOfATurn) {
   EXPECT_GT(scale, 5.0);
   EXPECT_LT(worst, 1e-6);
   RecordProperty("symmetry_residual_N", test::sci(worst));
+}
+
+// `initial` in a spatial scenario: the given joints, the others on q̄(0) (the seeds' inverse
+// kinematics), and simulate() starts there.
+TEST(SpatialScenario, InitialStateOverridesOneArmAndKeepsTheReferenceForTheOther) {
+  const std::string path = kScenarios + "dual_arm_box.yaml";
+  const Scenario plain = load_scenario(path);
+  const Scenario sc =
+      parse_scenario(read_text(path) + "initial:\n  right: {dq: [0.1, 0, 0, 0, 0, 0, 0]}\n", path);
+  const SpatialSimulationSetup a = plain.spatial_simulation_setup();
+  const SpatialSimulationSetup b = sc.spatial_simulation_setup();
+  const Eigen::VectorXd xa = initial_state(a);
+  const Eigen::VectorXd xb = initial_state(b);
+  const int nq = a.plant.nq();
+  EXPECT_EQ(xb.head(nq), xa.head(nq));
+  EXPECT_EQ(xb[nq + 7], 0.1);
+  EXPECT_EQ(xb.segment(nq, 7), Eigen::VectorXd::Zero(7));
+  EXPECT_EQ(xb.tail(13), xa.tail(13));  // the box where the hands hold it, at rest
 }
 
 TEST(SpatialScenarioReject, OneArmOrMoreThanEight) {

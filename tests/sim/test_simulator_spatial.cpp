@@ -14,6 +14,7 @@
 #include "coop/sim/simulator.hpp"
 #include "support/compare.hpp"
 #include "support/spatial_fixture.hpp"
+#include "support/static_equilibrium.hpp"
 
 namespace coop {
 namespace {
@@ -184,47 +185,11 @@ TEST(SpatialSimulator, WeightFeedForwardNeedsTheObjectsMass) {
   }
 }
 
-// The static solution of the Pandas holding the box under a controller, by Newton's method on
-// the joint and object equilibrium: unknowns q and the box pose X_o exp(δ) (δ a twist), residual
-// (q̈, V̇_O) of plant_derivative() at zero velocity with τ = the controller's at (q, 0).
-// Independent of the integrator; Jacobian by central differences.
+// The static solution of the Pandas holding the box under a controller
+// (support/static_equilibrium.hpp), from the nominal posture with the box at X_o.
 Eigen::VectorXd static_solution(const test::PandasHoldingBox& p, const ControllerParams& params) {
-  const SpatialSystemModel& m = p.model;
-  const int n = m.nq();
-  const int o = m.object_state_offset();
   auto controller = make_configured_controller(holding_setup(p), params);
-  SpatialSystemData d(m);
-  auto state_of = [&](const Eigen::VectorXd& y) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(m.state_size());
-    x.head(n) = y.head(n);
-    pose_to_coordinates(p.X_o * pose_exp<Spatial>(Spatial::Motion(y.tail<6>())), x.segment(o, 7));
-    return x;
-  };
-  auto residual = [&](const Eigen::VectorXd& y) {
-    const Eigen::VectorXd x = state_of(y);
-    Eigen::VectorXd tau(n), dx(m.state_size());
-    EXPECT_EQ(controller->update(5.0, x.head(n), Eigen::VectorXd::Zero(n), tau), Status::kOk);
-    plant_derivative(m, d, x, tau, dx);
-    Eigen::VectorXd r(n + 6);
-    r << dx.segment(n, n), dx.segment<6>(o + 7);
-    return r;
-  };
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(n + 6);
-  y.head(n) = p.q_nominal;
-  for (int iteration = 0; iteration < 30; ++iteration) {
-    const Eigen::VectorXd r = residual(y);
-    if (r.norm() < 1e-10) break;
-    Eigen::MatrixXd J(n + 6, n + 6);
-    for (int k = 0; k < n + 6; ++k) {
-      Eigen::VectorXd yp = y, ym = y;
-      yp[k] += 1e-7;
-      ym[k] -= 1e-7;
-      J.col(k) = (residual(yp) - residual(ym)) / 2e-7;
-    }
-    y -= J.fullPivLu().solve(r);
-  }
-  EXPECT_LT(residual(y).norm(), 1e-9);
-  return state_of(y);
+  return test::static_equilibrium(p.model, *controller, 5.0, test::box_at_rest(p));
 }
 
 TEST(SpatialSimulator, TheSettledHoldIsTheStaticSolution) {
