@@ -17,7 +17,8 @@ add_executable(coop_bench
   bench_scaling.cpp
   bench_case_study.cpp
   bench_chain.cpp
-  bench_sweep.cpp)
+  bench_sweep.cpp
+  bench_spatial_scenario.cpp)
 target_include_directories(coop_bench PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(coop_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR}

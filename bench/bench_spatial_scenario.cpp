@@ -1,0 +1,169 @@
+// scenarios/dual_arm_box.yaml: the closed-loop right-hand side per scheme (controller update +
+// plant_derivative of two Pandas and the rigid box, continuous control) at the states of a
+// recorded run, in time order (the inverse kinematics of schemes 2 and 3 warm-starts from the
+// previous instant as in a simulation), and one whole 5 s run per scheme as shipped (1 kHz
+// zero-order hold, Radau at tolerance 1e-8).
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coop/control/controller.hpp"
+#include "coop/io/scenario.hpp"
+#include "coop/sim/plant.hpp"
+#include "fixture.hpp"
+
+namespace coop::bench {
+namespace {
+
+const Scenario& box_scenario() {
+  static const Scenario sc =
+      load_scenario(std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml");
+  return sc;
+}
+
+// The states (t, x) of run 0 (object_space) recorded every 5 ms with continuous control.
+struct BoxStates {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> x;
+  BoxStates() {
+    SpatialSimulationSetup setup = box_scenario().spatial_simulation_setup();
+    setup.options.control_period = 0.0;
+    setup.options.output_step = 0.005;
+    const Recording rec = simulate(setup, box_scenario().runs[0].controller);
+    const int n = setup.plant.state_size();
+    const int nq = setup.plant.nq();
+    for (std::size_t r = 0; r < rec.rows(); ++r) {
+      // Recorded: t, q, dq, τ, then p_o and the quaternion, then the body twist.
+      Eigen::VectorXd x(n);
+      for (int k = 0; k < 2 * nq; ++k) x[k] = rec.at(r, 1 + static_cast<std::size_t>(k));
+      const std::size_t o = 1 + 3 * static_cast<std::size_t>(nq);
+      for (int k = 0; k < 13; ++k) x[2 * nq + k] = rec.at(r, o + static_cast<std::size_t>(k));
+      t.push_back(rec.at(r, 0));
+      this->x.push_back(x);
+    }
+  }
+};
+
+const BoxStates& box_states() {
+  static const BoxStates s;
+  return s;
+}
+
+void box_closed_loop_rhs(benchmark::State& st) {
+  const Scenario& sc = box_scenario();
+  const RunSpec& run = sc.runs[static_cast<std::size_t>(st.range(0))];
+  const SpatialControllerSetup setup = sc.spatial_controller_setup();
+  const std::unique_ptr<SpatialController> c = make_configured_controller(setup, run.controller);
+  const SpatialSystemModel& plant = sc.spatial->plant;
+  SpatialSystemData data(plant);
+  const BoxStates& s = box_states();
+  const int nq = plant.nq();
+  Eigen::VectorXd tau(nq), dx(plant.state_size());
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const std::size_t j = i++ % s.t.size();
+    const Eigen::VectorXd& x = s.x[j];
+    c->update(s.t[j], x.head(nq), x.segment(nq, nq), tau);
+    plant_derivative(plant, data, x, tau, dx);
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetLabel(run.name);
+}
+
+void box_run(benchmark::State& st) {
+  const Scenario& sc = box_scenario();
+  const RunSpec& run = sc.runs[static_cast<std::size_t>(st.range(0))];
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  SimulationStats stats;
+  for (auto _ : st) {
+    const Recording rec = simulate(setup, run.controller, &stats);
+    benchmark::DoNotOptimize(rec.values.data());
+  }
+  st.counters["steps"] = static_cast<double>(stats.steps);
+  st.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
+  st.counters["decompositions"] = static_cast<double>(stats.decompositions);
+  st.SetLabel(run.name);
+}
+
+void box_runs(benchmark::internal::Benchmark* b) {
+  for (int k = 0; k < static_cast<int>(box_scenario().runs.size()); ++k) b->Arg(k);
+  b->ArgName("run");
+}
+
+BENCHMARK(box_closed_loop_rhs)->Name("BM_ClosedLoopRhs/dual_arm_box")->Apply(box_runs);
+BENCHMARK(box_run)
+    ->Name("BM_DualArmBoxRun")
+    ->Apply(box_runs)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+}  // namespace
+}  // namespace coop::bench
+
+namespace coop::bench {
+namespace {
+
+// N UR5e arms 360°/N apart, 0.9 m from the centre, each holding a corner of a regular N-gon
+// plate (circumradius 0.25 m, 2 kg, as a disc for its inertia) that they lift 0.2 m in 1 s:
+// scenarios/three_arms.yaml for any N. Scheme 2, continuous control, Radau at 1e-8, 1 s.
+std::string ring_scenario(int n) {
+  std::string arms, grasps;
+  for (int i = 0; i < n; ++i) {
+    const double th = 2.0 * kPi * i / n;
+    arms += fmt::format(
+        "  - {{name: arm{}, urdf: ../robots/ur5e.urdf, tip: tool0, seed: [0.21, -1.99, -1.54, "
+        "-1.19, 1.57, 1.78], base: {{xyz: [{}, {}, 0.0], rpy: [0.0, 0.0, {}]}}}}\n",
+        i, 0.9 * std::cos(th), 0.9 * std::sin(th), th + kPi);
+    grasps +=
+        fmt::format("    - {{xyz: [{}, {}, 0.005], rpy: [3.141592653589793, 0.0, {}]}}\n",
+                    0.25 * std::cos(th), 0.25 * std::sin(th), th);
+  }
+  const double m = 2.0, r = 0.25;
+  return fmt::format(
+      "space: spatial\ngravity: [0.0, 0.0, -9.81]\narms:\n{}object:\n  type: rigid\n  mass: {}\n"
+      "  inertia: [{}, {}, {}, 0.0, 0.0, 0.0]\n  grasps:\n{}  grasp_stiffness: [5000, "
+      "5000, 5000, 100, 100, 100]\n  grasp_damping: [50, 50, 50, 2, 2, 2]\ntask:\n  object:\n"
+      "    start: {{xyz: [0.0, 0.0, 0.3]}}\n    waypoints: [{{xyz: [0.0, 0.0, 0.5], duration: "
+      "1.0}}]\nsimulation: {{duration: 1.0, integrator: radau, tolerance: 1.0e-8, output_step: "
+      "0.01}}\nruns:\n  joint_space: {{controller: joint_space, kp: [{}], kd: [{}]}}\n",
+      arms, m, m * r * r / 4.0 + m * 1e-4 / 12.0, m * r * r / 4.0 + m * 1e-4 / 12.0,
+      m * r * r / 2.0, grasps,
+      fmt::join(std::vector<int>(static_cast<std::size_t>(6 * n), 400), ", "),
+      fmt::join(std::vector<int>(static_cast<std::size_t>(6 * n), 40), ", "));
+}
+
+void arms_scaling(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const Scenario sc =
+      parse_scenario(ring_scenario(n), std::string(COOP_SOURCE_DIR) + "/scenarios/ring.yaml");
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  SimulationStats stats;
+  for (auto _ : st) {
+    const Recording rec = simulate(setup, sc.runs[0].controller, &stats);
+    benchmark::DoNotOptimize(rec.values.data());
+  }
+  st.counters["arms"] = n;
+  st.counters["state_size"] = setup.plant.state_size();
+  st.counters["steps"] = static_cast<double>(stats.steps);
+  st.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
+  st.counters["us_per_rhs"] = 1e6 * stats.wall_time_s / static_cast<double>(stats.rhs_evaluations);
+}
+
+BENCHMARK(arms_scaling)
+    ->Name("BM_ArmsScaling/ur5e_ring_1s")
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(6)
+    ->ArgName("N")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+}  // namespace
+}  // namespace coop::bench
