@@ -187,7 +187,7 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
   const coop::SpatialSimulationSetup spatial_setup =
       sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
-  if (!sc.is_spatial()) print_start_warnings(sc, setup);
+  if (!sc.is_object_space()) print_start_warnings(sc, setup);
   std::vector<coop::RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;
@@ -309,11 +309,11 @@ int analyze_command(const std::string& file, const std::vector<std::string>& run
                     const std::string& at, double period, const std::string& out_dir,
                     const std::vector<std::string>& overrides) {
   const coop::Scenario sc = coop::load_scenario(file, overrides);
-  if (sc.is_spatial()) {
-    throw BadInput(
-        fmt::format("{}: coop analyze takes planar two-arm scenarios for now; this one "
-                    "is spatial (space: spatial)",
-                    sc.source));
+  if (sc.is_object_space()) {
+    throw BadInput(fmt::format(
+        "{}: coop analyze takes the paper's planar two-arm form for now; this one is in the "
+        "object-space form ({})",
+        sc.source, sc.is_spatial() ? "space: spatial" : "task.object"));
   }
   std::vector<coop::RunSpec> runs;
   for (const coop::RunSpec* r : select_runs(sc, run_names)) runs.push_back(*r);

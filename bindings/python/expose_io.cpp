@@ -49,14 +49,18 @@ void expose_io(py::module_& m) {
                              "space: spatial; the planar fields (plant, model, arms, object, "
                              "reference) are then empty and coop.run() simulates the spatial "
                              "system")
+      .def_property_readonly("is_object_space", &Scenario::is_object_space,
+                             "the object-space form (space: spatial, or a planar task.object): "
+                             "recorded with the object-space columns of docs/output.md")
       .def_property_readonly("n_arms", &Scenario::n_arms, "number of arms, either form")
       .def_readonly("plant", &Scenario::plant, "the system as it is (SystemModel)")
       .def_readonly("model", &Scenario::model,
                     "the system as the controllers believe it is (SystemModel)")
-      .def_property_readonly("arms", [](const Scenario& s) { return s.plant.arms; },
-                             "the arms (PlanarArm), in file order")
-      .def_property_readonly("object", [](const Scenario& s) { return s.plant.object; },
-                             "the actual object")
+      .def_property_readonly(
+          "arms", [](const Scenario& s) { return s.plant.arms; },
+          "the arms (PlanarArm), in file order")
+      .def_property_readonly(
+          "object", [](const Scenario& s) { return s.plant.object; }, "the actual object")
       .def_property_readonly(
           "model_length", [](const Scenario& s) { return s.model.object.length; },
           "L the controllers assume [m]")
@@ -142,8 +146,7 @@ void expose_io(py::module_& m) {
         std::filesystem::create_directories(folder, ec);
         if (ec || !std::filesystem::is_directory(folder)) {
           throw std::invalid_argument(fmt::format("{}: cannot create the results folder: {}",
-                                                  folder,
-                                                  ec ? ec.message() : "not a directory"));
+                                                  folder, ec ? ec.message() : "not a directory"));
         }
         const std::filesystem::path dir(folder);
         std::vector<RunSummary> summaries;

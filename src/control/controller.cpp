@@ -311,6 +311,12 @@ class JointReferenceController : public ControllerBase<S> {
       throw std::invalid_argument(name + ": " + e.what());
     }
     object_reference_.emplace(this->setup_.model);
+    try {
+      plan_object_joint_reference(this->setup_.model, *this->setup_.task, this->setup_.inversion,
+                                  *object_reference_);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(name + ": " + e.what());
+    }
   }
 
   /// q̄(t), q̄̇(t) into q_bar(), dq_bar().

@@ -1,6 +1,8 @@
-// The object-space form of a scenario in space (`space: spatial`, docs/scenario.md "Spatial
-// scenarios"): N URDF arms, an elastic, rigid or no object, the object's reference motion in
-// SE(3) and the per-arm inverse kinematics.
+// The object-space form of a scenario (docs/scenario.md "Object-space scenarios"), in space
+// (`space: spatial`) and in the plane (a planar file whose task has `object:`), one reader over
+// S: N arms, an elastic, rigid or no object, the object's reference motion in SE(n) and the
+// per-arm inverse kinematics. What differs between the plane and space (pose syntax, vector
+// sizes, the arms' description) is in Form<S>.
 
 #include <fmt/format.h>
 
@@ -17,8 +19,6 @@ namespace coop::internal {
 
 namespace {
 
-constexpr std::string_view kMotionWhat6 =
-    "6 values (x, y, z [N/m or N s/m], about x, y, z [N m/rad or N m s/rad])";
 /// Reachability samples of the task over its duration.
 constexpr int kReachSamples = 200;
 // Hostile-input limits (as scenario.cpp's): the reachability check solves the inverse kinematics
@@ -26,70 +26,156 @@ constexpr int kReachSamples = 200;
 constexpr std::size_t kMaxWaypoints = 256;
 constexpr int kMaxIkIterations = 1000;
 
-struct SpatialArmEntry {
-  ChainModel<Spatial> arm;
+template <class S>
+struct Form;
+
+/// Space: poses {xyz, rpy} (URDF convention), URDF arms.
+template <>
+struct Form<Spatial> {
+  static constexpr std::string_view kMotionWhat =
+      "6 values (x, y, z [N/m or N s/m], about x, y, z [N m/rad or N m s/rad])";
+  static constexpr std::string_view kComWhat = "3 values (x, y, z) [m]";
+  static constexpr std::string_view kInertiaWhat =
+      "6 values (ixx, iyy, izz, ixy, ixz, iyz) [kg m^2]";
+  static constexpr std::string_view kPoseWhat = "{xyz, rpy}";
+  static std::vector<std::string_view> pose_keys() { return {"xyz", "rpy"}; }
+
+  static Pose<Spatial> read_pose(const Reader& r, const MapView& m) {
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+    if (auto f = m.get("xyz")) xyz = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");
+    if (auto f = m.get("rpy")) {
+      rpy = r.vector(*f, 3, Sign::kAny, "3 values (roll, pitch, yaw) [rad]");
+    }
+    return pose_from_xyz_rpy(xyz, rpy);
+  }
+  static Spatial::AngularInertia inertia(const Eigen::VectorXd& v) {
+    Spatial::AngularInertia I;
+    I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+    return I;
+  }
+  static Spatial::Vector gravity(const Reader& r, const Field& f) {
+    return r.vector(f, 3, Sign::kAny, "3 values (g_x, g_y, g_z) [m/s^2]");
+  }
+  static std::string describe(const Pose<Spatial>& X) {
+    const Eigen::Vector3d rpy = X.R.eulerAngles(2, 1, 0).reverse();
+    return fmt::format("xyz = [{:.4g}, {:.4g}, {:.4g}] m, rpy = [{:.4g}, {:.4g}, {:.4g}] rad",
+                       X.p.x(), X.p.y(), X.p.z(), rpy.x(), rpy.y(), rpy.z());
+  }
+  static ChainModel<Spatial> read_chain(const Reader& r, const MapView& m, const std::string& name,
+                                        const std::filesystem::path& folder) {
+    for (const char* key : {"links", "elbow"}) {
+      if (auto f = m.get(key)) {
+        r.fail(*f, fmt::format("'{}' belongs to a planar scenario; a spatial arm comes from a "
+                               "URDF file (urdf:) and a seed posture (seed:)",
+                               key));
+      }
+    }
+    return read_urdf_chain(r, m, m.require("urdf"), name, folder);
+  }
+};
+
+/// The plane: poses {xy, angle}, arms by links or planar URDF chains (as the paper's form).
+template <>
+struct Form<Planar> {
+  static constexpr std::string_view kMotionWhat =
+      "3 values (x, y [N/m or N s/m], about z [N m/rad or N m s/rad])";
+  static constexpr std::string_view kComWhat = "2 values (x, y) [m]";
+  static constexpr std::string_view kInertiaWhat = "1 value (izz) [kg m^2]";
+  static constexpr std::string_view kPoseWhat = "{xy, angle}";
+  static std::vector<std::string_view> pose_keys() { return {"xy", "angle"}; }
+
+  static Pose<Planar> read_pose(const Reader& r, const MapView& m) {
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+    double angle = 0.0;
+    if (auto f = m.get("xy")) xy = r.vector(*f, 2, Sign::kAny, "2 values (x, y) [m]");
+    if (auto f = m.get("angle")) angle = r.number(*f);
+    return planar_pose(xy.x(), xy.y(), angle);
+  }
+  static Planar::AngularInertia inertia(const Eigen::VectorXd& v) {
+    return Planar::AngularInertia(v[0]);
+  }
+  static Planar::Vector gravity(const Reader& r, const Field& f) {
+    return read_planar_gravity(r, f);
+  }
+  static std::string describe(const Pose<Planar>& X) {
+    return fmt::format("(x, y, angle) = ({:.4g} m, {:.4g} m, {:.4g} rad)", X.p.x(), X.p.y(),
+                       Planar::rotation_log(X.R)[0]);
+  }
+  static ChainModel<Planar> read_chain(const Reader& r, const MapView& m, const std::string& name,
+                                       const std::filesystem::path& folder) {
+    if (auto f = m.get("elbow")) {
+      r.fail(*f,
+             "'elbow' belongs to the paper's task (Eqs. (10)-(14)); with task.object an "
+             "arm's branch is its seed posture (seed:)");
+    }
+    return read_planar_chain(r, m, nullptr, name, folder);
+  }
+};
+
+template <class S>
+Pose<S> read_pose(const Reader& r, const Field& field) {
+  return Form<S>::read_pose(r, MapView(r, field, Form<S>::pose_keys()));
+}
+
+template <class S>
+struct ArmEntry {
+  ChainModel<S> arm;
   JointVector seed;
-  std::optional<Pose<Spatial>> stick;
+  std::optional<Pose<S>> stick;
   Field field;
   Field seed_field;
 };
 
-SpatialArmEntry read_spatial_arm(const Reader& r, const Field& field,
-                                 const std::filesystem::path& folder) {
+template <class S>
+ArmEntry<S> read_arm(const Reader& r, const Field& field, const std::filesystem::path& folder) {
   const MapView m(r, field,
                   {"name", "urdf", "tip", "tool", "base", "seed", "stick", "links", "elbow"});
   const Field name_field = m.require("name");
   const std::string name = r.name(name_field.mark, name_field.path, name_field.node);
-  for (const char* key : {"links", "elbow"}) {
-    if (auto f = m.get(key)) {
-      r.fail(*f, fmt::format("'{}' belongs to a planar scenario; a spatial arm comes from a URDF "
-                             "file (urdf:) and a seed posture (seed:)",
-                             key));
-    }
-  }
-  SpatialArmEntry out{read_urdf_chain(r, m, m.require("urdf"), name, folder),
-                      {},
-                      std::nullopt,
-                      field,
-                      m.require("seed")};
+  ArmEntry<S> out{
+      Form<S>::read_chain(r, m, name, folder), {}, std::nullopt, field, m.require("seed")};
   const auto n = static_cast<std::size_t>(out.arm.nq());
   out.seed = r.vector(out.seed_field, n, Sign::kAny,
                       fmt::format("{} values (one per joint of {})", n, name));
-  if (auto f = m.get("stick")) out.stick = read_xyz_rpy(r, *f);
+  if (auto f = m.get("stick")) out.stick = read_pose<S>(r, *f);
   return out;
 }
 
-std::vector<Pose<Spatial>> read_pose_list(const Reader& r, const Field& field, int n,
-                                          std::string_view what) {
+template <class S>
+std::vector<Pose<S>> read_pose_list(const Reader& r, const Field& field, int n,
+                                    std::string_view what) {
   if (!field.node.IsSequence() || field.node.size() != static_cast<std::size_t>(n)) {
-    r.fail(field, fmt::format("expected {} {} (one {{xyz, rpy}} per arm), got {}", n, what,
-                              field.node.IsSequence() ? fmt::format("{}", field.node.size())
-                                                      : std::string(describe(field.node))));
+    r.fail(field,
+           fmt::format("expected {} {} (one {} per arm), got {}", n, what, Form<S>::kPoseWhat,
+                       field.node.IsSequence() ? fmt::format("{}", field.node.size())
+                                               : std::string(describe(field.node))));
   }
-  std::vector<Pose<Spatial>> out;
+  std::vector<Pose<S>> out;
   for (std::size_t i = 0; i < field.node.size(); ++i) {
     const YAML::Node node = field.node[i];
-    out.push_back(read_xyz_rpy(
+    out.push_back(read_pose<S>(
         r, Field{node, index_path(field.path, i), node.IsNull() ? field.mark : node.Mark()}));
   }
   return out;
 }
 
-/// mass, com, inertia [ixx, iyy, izz, ixy, ixz, iyz] (about the centre of mass, object frame).
-void read_body(const Reader& r, const MapView& m, bool required, Inertia<Spatial>& I) {
+/// mass, com, inertia (about the centre of mass, object frame): in space [ixx, iyy, izz, ixy,
+/// ixz, iyz], in the plane [izz].
+template <class S>
+void read_body(const Reader& r, const MapView& m, bool required, Inertia<S>& I) {
   if (auto f = required ? std::optional<Field>(m.require("mass")) : m.get("mass")) {
     I.mass = r.number(*f, Sign::kPositive);
   }
-  if (auto f = m.get("com")) I.com = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");
+  if (auto f = m.get("com")) I.com = r.vector(*f, S::kLinear, Sign::kAny, Form<S>::kComWhat);
   if (auto f = required ? std::optional<Field>(m.require("inertia")) : m.get("inertia")) {
-    const Eigen::VectorXd v =
-        r.vector(*f, 6, Sign::kAny, "6 values (ixx, iyy, izz, ixy, ixz, iyz) [kg m^2]");
-    I.I_c << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+    const std::size_t n = S::kAngular == 1 ? 1 : 6;
+    I.I_c = Form<S>::inertia(r.vector(*f, n, Sign::kAny, Form<S>::kInertiaWhat));
   }
 }
 
-void read_spatial_object(const Reader& r, const Field& field, Scenario& sc) {
-  SpatialScenario& sp = *sc.spatial;
+template <class S>
+void read_object(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) {
   const int n = sp.plant.n_arms();
   const MapView m(r, field,
                   {"type", "stiffness", "length", "model_length", "rest", "mass", "com", "inertia",
@@ -106,24 +192,26 @@ void read_spatial_object(const Reader& r, const Field& field, Scenario& sc) {
       }
     }
   };
+  constexpr auto kDim = static_cast<std::size_t>(S::kDim);
   sp.plant.object.type = type;
   if (type == ObjectType::kElastic) {
     refuse({"mass", "com", "inertia", "grasps", "grasp_stiffness", "grasp_damping", "model"});
     if (n != 2) r.fail(field, fmt::format("the elastic object joins 2 arms, got {}", n));
-    SpatialElasticObjectModel& o = sp.plant.object;
-    o.stiffness = r.vector(m.require("stiffness"), 6, Sign::kNonNegative, kMotionWhat6);
+    ElasticObjectModelTpl<S>& o = sp.plant.object;
+    o.stiffness = r.vector(m.require("stiffness"), kDim, Sign::kNonNegative, Form<S>::kMotionWhat);
     o.length = r.number(m.require("length"), Sign::kPositive);
-    if (auto f = m.get("rest")) o.rest = read_xyz_rpy(r, *f);
+    if (auto f = m.get("rest")) o.rest = read_pose<S>(r, *f);
     sp.model.object = o;
     if (auto f = m.get("model_length")) sp.model.object.length = r.number(*f, Sign::kPositive);
   } else if (type == ObjectType::kRigid) {
     refuse({"stiffness", "length", "model_length", "rest"});
-    SpatialRigidObjectModel& o = sp.plant.rigid_object;
+    RigidObjectModelTpl<S>& o = sp.plant.rigid_object;
     read_body(r, m, true, o.inertia);
-    o.grasps = read_pose_list(r, m.require("grasps"), n, "grasp frames");
-    o.grasp_stiffness = r.vector(m.require("grasp_stiffness"), 6, Sign::kNonNegative, kMotionWhat6);
+    o.grasps = read_pose_list<S>(r, m.require("grasps"), n, "grasp frames");
+    o.grasp_stiffness =
+        r.vector(m.require("grasp_stiffness"), kDim, Sign::kNonNegative, Form<S>::kMotionWhat);
     if (auto f = m.get("grasp_damping")) {
-      o.grasp_damping = r.vector(*f, 6, Sign::kNonNegative, kMotionWhat6);
+      o.grasp_damping = r.vector(*f, kDim, Sign::kNonNegative, Form<S>::kMotionWhat);
     }
     sp.model.object = sp.plant.object;
     sp.model.rigid_object = o;
@@ -132,7 +220,7 @@ void read_spatial_object(const Reader& r, const Field& field, Scenario& sc) {
       const MapView mm(r, *f, {"mass", "com", "inertia", "grasps"});
       read_body(r, mm, false, sp.model.rigid_object.inertia);
       if (auto g = mm.get("grasps")) {
-        sp.model.rigid_object.grasps = read_pose_list(r, *g, n, "grasp frames");
+        sp.model.rigid_object.grasps = read_pose_list<S>(r, *g, n, "grasp frames");
       }
     }
   } else {
@@ -142,31 +230,28 @@ void read_spatial_object(const Reader& r, const Field& field, Scenario& sc) {
   }
 }
 
-void read_spatial_task(const Reader& r, const Field& field, Scenario& sc) {
-  SpatialScenario& sp = *sc.spatial;
+template <class S>
+void read_task(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) {
   const MapView m(r, field, {"object", "grasps", "inversion"});
   {
     const MapView o(r, m.require("object"), {"start", "waypoints"});
-    sp.task.trajectory.start = read_xyz_rpy(r, o.require("start"));
+    sp.task.trajectory.start = read_pose<S>(r, o.require("start"));
     if (auto f = o.get("waypoints")) {
       if (!f->node.IsSequence() || f->node.size() > static_cast<std::size_t>(kMaxWaypoints)) {
-        r.fail(*f, fmt::format("expected a sequence of at most {} waypoints {{xyz, rpy, "
-                               "duration}}, got {}",
-                               kMaxWaypoints, describe(f->node)));
+        r.fail(*f, fmt::format("expected a sequence of at most {} waypoints {{{}, duration}}, "
+                               "got {}",
+                               kMaxWaypoints,
+                               Form<S>::kPoseWhat.substr(1, Form<S>::kPoseWhat.size() - 2),
+                               describe(f->node)));
       }
       for (std::size_t k = 0; k < f->node.size(); ++k) {
         const YAML::Node node = f->node[k];
         const Field w{node, index_path(f->path, k), node.IsNull() ? f->mark : node.Mark()};
-        const MapView wm(r, w, {"xyz", "rpy", "duration"});
-        PoseWaypoint<Spatial> wp;
-        if (auto g = wm.get("xyz")) {
-          wp.pose.p = r.vector(*g, 3, Sign::kAny, "3 values (x, y, z) [m]");
-        }
-        Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-        if (auto g = wm.get("rpy")) {
-          rpy = r.vector(*g, 3, Sign::kAny, "3 values (roll, pitch, yaw) [rad]");
-        }
-        wp.pose = pose_from_xyz_rpy(wp.pose.p, rpy);
+        std::vector<std::string_view> keys = Form<S>::pose_keys();
+        keys.push_back("duration");
+        const MapView wm(r, w, keys);
+        PoseWaypoint<S> wp;
+        wp.pose = Form<S>::read_pose(r, wm);
         wp.duration = r.number(wm.require("duration"), Sign::kPositive);
         sp.task.trajectory.waypoints.push_back(wp);
       }
@@ -178,7 +263,7 @@ void read_spatial_task(const Reader& r, const Field& field, Scenario& sc) {
     }
   }
   if (auto f = m.get("grasps")) {
-    sp.task.grasps = read_pose_list(r, *f, sp.plant.n_arms(), "stick-tip poses");
+    sp.task.grasps = read_pose_list<S>(r, *f, sp.plant.n_arms(), "stick-tip poses");
   }
   if (auto f = m.get("inversion")) {
     const MapView c(r, *f,
@@ -204,63 +289,66 @@ void read_spatial_task(const Reader& r, const Field& field, Scenario& sc) {
 
 /// The task must be reachable by every arm: the inverse kinematics of each arm, warm-started
 /// along the task from its seed, at kReachSamples + 1 instants and at every waypoint.
-void check_spatial_reach(const Reader& r, const Field& task_field, const Scenario& sc) {
-  const SpatialScenario& sp = *sc.spatial;
-  const SpatialSystemModel& model = sp.model;
+template <class S>
+void check_reach(const Reader& r, const Field& task_field, const ObjectSpaceSystem<S>& sp) {
+  const SystemModelTpl<S>& model = sp.model;
   const int n = model.n_arms();
   const double T = std::max(sp.task.trajectory.duration(), 0.0);
   std::vector<double> times;
   for (int k = 0; k <= kReachSamples; ++k) times.push_back(T * k / kReachSamples);
-  std::vector<Pose<Spatial>> X_s(static_cast<std::size_t>(n));
-  std::vector<Spatial::Motion> V_s(static_cast<std::size_t>(n));
-  std::vector<ChainIkData<Spatial>> data;
+  std::vector<Pose<S>> X_s(static_cast<std::size_t>(n));
+  std::vector<typename S::Motion> V_s(static_cast<std::size_t>(n));
+  std::vector<ChainIkData<S>> data;
   std::vector<Eigen::VectorXd> q;
   for (int i = 0; i < n; ++i) {
     data.emplace_back(model.arms[static_cast<std::size_t>(i)]);
     q.push_back(sp.inversion.seeds[static_cast<std::size_t>(i)]);
   }
   for (const double t : times) {
-    stick_tip_references<Spatial>(sp.task, t, X_s, V_s);
+    stick_tip_references<S>(sp.task, t, X_s, V_s);
     for (int i = 0; i < n; ++i) {
       const auto a = static_cast<std::size_t>(i);
-      const ChainModel<Spatial>& arm = model.arms[a];
-      const Pose<Spatial> X_ref = X_s[a] * model.sticks[a].inverse();
+      const ChainModel<S>& arm = model.arms[a];
+      const Pose<S> X_ref = X_s[a] * model.sticks[a].inverse();
       const ClikResult res = solve_chain_ik(arm, data[a], X_ref, q[a], sp.inversion.ik);
       if (ok(res.status)) continue;
       // The distance from the arm's base to the hand's reference, against the sum of its
       // joint-to-joint distances at the seed: a bound on how far the arm reaches.
-      ChainData<Spatial> d(arm);
+      ChainData<S> d(arm);
       forward_kinematics(arm, d, sp.inversion.seeds[a]);
       double reach = 0.0;
-      Eigen::Vector3d prev = arm.base.p;
+      typename S::Vector prev = arm.base.p;
       for (std::size_t k = 0; k < d.X_W.size(); ++k) {
         reach += (d.X_W[k].p - prev).norm();
         prev = d.X_W[k].p;
       }
       reach += (d.X_W_tip.p - prev).norm();
-      const Eigen::Vector3d rpy = X_ref.R.eulerAngles(2, 1, 0).reverse();
       r.fail_involving(
           task_field.mark, task_field.path, {"task", "arms", "object"},
-          fmt::format("arm '{}' cannot reach its hand's reference at t = {:.4g} s: pose xyz = "
-                      "[{:.4g}, {:.4g}, {:.4g}] m, rpy = [{:.4g}, {:.4g}, {:.4g}] rad is {:.4g} m "
-                      "from the base, the arm reaches about {:.4g} m; the inverse kinematics "
-                      "ended with {} (error {:.3g} after {} iterations)",
-                      arm.name, t, X_ref.p.x(), X_ref.p.y(), X_ref.p.z(), rpy.x(), rpy.y(), rpy.z(),
-                      (X_ref.p - arm.base.p).norm(), reach, to_string(res.status), res.error_norm,
-                      res.iterations));
+          fmt::format("arm '{}' cannot reach its hand's reference at t = {:.4g} s: pose {} is "
+                      "{:.4g} m from the base, the arm reaches about {:.4g} m; the inverse "
+                      "kinematics ended with {} (error {:.3g} after {} iterations)",
+                      arm.name, t, Form<S>::describe(X_ref), (X_ref.p - arm.base.p).norm(), reach,
+                      to_string(res.status), res.error_norm, res.iterations));
     }
   }
 }
 
+template <class S>
+ControllerSetupTpl<S> controller_setup_of(const ObjectSpaceSystem<S>& sp) {
+  ControllerSetupTpl<S> setup;
+  setup.model = sp.model;
+  setup.task = sp.task;
+  setup.inversion = sp.inversion;
+  return setup;
+}
+
 }  // namespace
 
-void read_spatial_system(const Reader& r, const MapView& top, const std::filesystem::path& folder,
-                         Scenario& sc) {
-  sc.spatial.emplace();
-  SpatialScenario& sp = *sc.spatial;
-  if (auto f = top.get("gravity")) {
-    sp.plant.gravity = r.vector(*f, 3, Sign::kAny, "3 values (g_x, g_y, g_z) [m/s^2]");
-  }
+template <class S>
+void read_object_space_system(const Reader& r, const MapView& top,
+                              const std::filesystem::path& folder, ObjectSpaceSystem<S>& sp) {
+  if (auto f = top.get("gravity")) sp.plant.gravity = Form<S>::gravity(r, *f);
   const Field arms = top.require("arms");
   if (!arms.node.IsSequence()) {
     r.fail(arms, fmt::format("expected a sequence of arms, got {}", describe(arms.node)));
@@ -268,10 +356,10 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
   if (arms.node.size() < 2 || arms.node.size() > static_cast<std::size_t>(kMaxArms)) {
     r.fail(arms, fmt::format("expected 2 to {} arms, got {}", kMaxArms, arms.node.size()));
   }
-  std::vector<SpatialArmEntry> entries;
+  std::vector<ArmEntry<S>> entries;
   for (std::size_t i = 0; i < arms.node.size(); ++i) {
     const YAML::Node arm = arms.node[i];
-    entries.push_back(read_spatial_arm(
+    entries.push_back(read_arm<S>(
         r, Field{arm, index_path(arms.path, i), arm.IsNull() ? arms.mark : arm.Mark()}, folder));
     for (std::size_t j = 0; j < i; ++j) {
       if (entries[j].arm.name == entries[i].arm.name) {
@@ -284,7 +372,7 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
   }
   const int n = sp.plant.n_arms();
   // Each hand's wrench is recorded as h_<arm>_…, beside h_a_…, h_r_… (docs/output.md).
-  for (const SpatialArmEntry& e : entries) {
+  for (const ArmEntry<S>& e : entries) {
     const std::string& a = e.arm.name;
     const std::string base = a.ends_with("_obj") ? a.substr(0, a.size() - 4) : a;
     const bool internal_name =
@@ -298,17 +386,18 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
     }
   }
   const bool some_stick = std::any_of(entries.begin(), entries.end(),
-                                      [](const SpatialArmEntry& e) { return e.stick.has_value(); });
+                                      [](const ArmEntry<S>& e) { return e.stick.has_value(); });
   if (some_stick) {
-    for (const SpatialArmEntry& e : entries) {
+    for (const ArmEntry<S>& e : entries) {
       if (!e.stick) {
-        r.fail(e.field, "expected stick: {xyz, rpy} on every arm once one arm gives it");
+        r.fail(e.field, fmt::format("expected stick: {} on every arm once one arm gives it",
+                                    Form<S>::kPoseWhat));
       }
       sp.model.sticks.push_back(*e.stick);
     }
   }
   const Field object = top.require("object");
-  read_spatial_object(r, object, sc);
+  read_object(r, object, sp);
   sp.model.arms = sp.plant.arms;
   sp.model.gravity = sp.plant.gravity;
   try {
@@ -318,21 +407,20 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
     r.fail(object, e.what());
   }
   const Field task = top.require("task");
-  read_spatial_task(r, task, sc);
+  read_task(r, task, sp);
   try {
     sp.task.validate(n);
     sp.inversion.validate(sp.model);
   } catch (const std::invalid_argument& e) {
     r.fail(task, e.what());
   }
-  check_spatial_reach(r, task, sc);
+  check_reach(r, task, sp);
   if (auto f = top.get("initial")) {
     const std::vector<ArmInitial> given = read_initial(r, *f, sp.plant.arms);
-    sp.initial.q.resize(0);
     // Joints not given start on the reference (q̄(0) of the controllers' inversion).
-    SpatialSimulationSetup setup;
+    SimulationSetupTpl<S> setup;
     setup.plant = sp.plant;
-    setup.controller = sc.spatial_controller_setup();
+    setup.controller = controller_setup_of(sp);
     Eigen::VectorXd x0;
     try {
       x0 = initial_state(setup);
@@ -351,5 +439,12 @@ void read_spatial_system(const Reader& r, const MapView& top, const std::filesys
     }
   }
 }
+
+template void read_object_space_system<Planar>(const Reader&, const MapView&,
+                                               const std::filesystem::path&,
+                                               ObjectSpaceSystem<Planar>&);
+template void read_object_space_system<Spatial>(const Reader&, const MapView&,
+                                                const std::filesystem::path&,
+                                                ObjectSpaceSystem<Spatial>&);
 
 }  // namespace coop::internal

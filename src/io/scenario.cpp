@@ -73,8 +73,9 @@ bool uses_object_space(ControllerType type) {
 RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int task_dim) {
   RunSpec run;
   run.name = r.name(entry.key_mark, entry.value.path, YAML::Node(entry.key));
-  const MapView m(r, entry.value,
-                  {"controller", "kp", "kd", "null_space_kp", "null_space_kd", "weight_feedforward"});
+  const MapView m(
+      r, entry.value,
+      {"controller", "kp", "kd", "null_space_kp", "null_space_kd", "weight_feedforward"});
   run.controller.type = r.choice<ControllerType>(
       m.require("controller"), {{"none", ControllerType::kNone},
                                 {"gravity", ControllerType::kGravity},
@@ -88,8 +89,8 @@ RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int ta
   for (const char* key : {"null_space_kp", "null_space_kd"}) {
     if (auto f = m.get(key)) {
       if (type != ControllerType::kObjectSpace) {
-        r.fail(*f, fmt::format("'{}' belongs to controller object_space (docs/model.md §6.1)",
-                               key));
+        r.fail(*f,
+               fmt::format("'{}' belongs to controller object_space (docs/model.md §6.1)", key));
       }
       (std::string_view(key) == "null_space_kp" ? run.controller.null_space_kp
                                                 : run.controller.null_space_kd) =
@@ -141,6 +142,96 @@ template std::vector<ArmInitial> read_initial<Planar>(const Reader&, const Field
 template std::vector<ArmInitial> read_initial<Spatial>(const Reader&, const Field&,
                                                        const std::vector<ChainModel<Spatial>>&);
 
+namespace {
+
+constexpr std::string_view kBaseWhat = "3 values (x [m], y [m], angle [rad])";
+
+Link read_link(const Reader& r, const Field& field) {
+  const MapView m(r, field, {"length", "com", "mass", "inertia", "damping"});
+  Link link;
+  link.length = r.number(m.require("length"), Sign::kPositive);
+  const Field com = m.require("com");
+  link.com = r.number(com, Sign::kNonNegative);
+  if (link.com > link.length) {
+    r.fail(com, fmt::format("expected a number in [0, length] = [0, {:g}], got {}", link.length,
+                            com.node.Scalar()));
+  }
+  link.mass = r.number(m.require("mass"), Sign::kPositive);
+  link.inertia = r.number(m.require("inertia"), Sign::kPositive);
+  if (auto f = m.get("damping")) link.damping = r.number(*f, Sign::kNonNegative);
+  return link;
+}
+
+/// `links:` — the paper's planar arm description (docs/model.md §2).
+ChainModel<Planar> read_links(const Reader& r, const MapView& m, const Field& links,
+                              const std::string& name) {
+  ArmModel arm;
+  arm.name = name;
+  if (auto f = m.get("base")) arm.base = r.vector(*f, 3, Sign::kAny, kBaseWhat);
+  const std::string links_what = fmt::format("a sequence of 1 to {} links", kMaxJoints);
+  if (!links.node.IsSequence()) {
+    r.fail(links, fmt::format("expected {}, got {}", links_what, describe(links.node)));
+  }
+  if (links.node.size() == 0 || links.node.size() > static_cast<std::size_t>(kMaxJoints)) {
+    r.fail(links, fmt::format("expected {}, got {}", links_what, links.node.size()));
+  }
+  for (std::size_t k = 0; k < links.node.size(); ++k) {
+    const YAML::Node link = links.node[k];
+    const YAML::Mark mark = link.IsNull() ? links.mark : link.Mark();
+    arm.links.push_back(read_link(r, Field{link, index_path(links.path, k), mark}));
+  }
+  try {
+    arm.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(links, e.what());
+  }
+  return to_chain(arm);
+}
+
+/// `urdf:` (path relative to the scenario's folder), `tip:`, `tool:`, `base: {xyz, rpy}`
+/// (docs/scenario.md): a URDF chain that moves in the x–y plane.
+ChainModel<Planar> read_urdf_arm(const Reader& r, const MapView& m, const Field& urdf,
+                                 const std::string& name, const std::filesystem::path& folder) {
+  const ChainModel<Spatial> spatial = internal::read_urdf_chain(r, m, urdf, name, folder);
+  try {
+    return to_planar(spatial);
+  } catch (const std::invalid_argument& e) {
+    r.fail(urdf, fmt::format("{}: {}; a planar scenario runs arms that move in the x-y plane "
+                             "(give space: spatial for any arm, docs/scenario.md)",
+                             (folder / r.scalar(urdf, "a URDF file path")).string(), e.what()));
+  }
+}
+
+}  // namespace
+
+ChainModel<Planar> read_planar_chain(const Reader& r, const MapView& m, Field* joints,
+                                     const std::string& name, const std::filesystem::path& folder) {
+  const std::optional<Field> links = m.get("links");
+  const std::optional<Field> urdf = m.get("urdf");
+  if (links && urdf) r.fail(*urdf, "expected either links or urdf, not both");
+  if (!links && !urdf) {
+    r.fail(m.field(), "expected links (a planar arm) or urdf (a robot description file)");
+  }
+  if (joints) *joints = links ? *links : *urdf;
+  if (links) {
+    for (const char* key : {"tip", "tool"}) {
+      if (auto f = m.get(key)) {
+        r.fail(*f, fmt::format("'{}' belongs to a urdf arm; this arm is given by links", key));
+      }
+    }
+    return read_links(r, m, *links, name);
+  }
+  return read_urdf_arm(r, m, *urdf, name, folder);
+}
+
+Planar::Vector read_planar_gravity(const Reader& r, const Field& field) {
+  // 2 numbers (the plane) or 3 (space): the arms move in the x-y plane, so g_z acts across
+  // the plane of motion, is borne by the joints' bearings and does no work (docs/scenario.md).
+  constexpr std::string_view what = "2 values (g_x, g_y) or 3 values (g_x, g_y, g_z) [m/s^2]";
+  const std::size_t n = field.node.IsSequence() && field.node.size() == 3 ? 3 : 2;
+  return r.vector(field, n, Sign::kAny, what).head<2>();
+}
+
 }  // namespace internal
 
 namespace {
@@ -183,24 +274,6 @@ constexpr double kMaxRecordedValues = 1e9;
 // Each run is a whole simulation: a file may not ask for more than this many.
 constexpr std::size_t kMaxRuns = 64;
 
-constexpr std::string_view kBaseWhat = "3 values (x [m], y [m], angle [rad])";
-
-Link read_link(const Reader& r, const Field& field) {
-  const MapView m(r, field, {"length", "com", "mass", "inertia", "damping"});
-  Link link;
-  link.length = r.number(m.require("length"), Sign::kPositive);
-  const Field com = m.require("com");
-  link.com = r.number(com, Sign::kNonNegative);
-  if (link.com > link.length) {
-    r.fail(com, fmt::format("expected a number in [0, length] = [0, {:g}], got {}", link.length,
-                            com.node.Scalar()));
-  }
-  link.mass = r.number(m.require("mass"), Sign::kPositive);
-  link.inertia = r.number(m.require("inertia"), Sign::kPositive);
-  if (auto f = m.get("damping")) link.damping = r.number(*f, Sign::kNonNegative);
-  return link;
-}
-
 struct ArmEntry {
   ChainModel<Planar> arm;
   Elbow elbow = Elbow::kPositive;
@@ -209,46 +282,6 @@ struct ArmEntry {
   Field joints;  ///< `links` or `urdf`: where an error about the arm's joints points
   std::optional<Field> seed_field;
 };
-
-/// `links:` — the paper's planar arm description (docs/model.md §2).
-ChainModel<Planar> read_links(const Reader& r, const MapView& m, const Field& links,
-                              const std::string& name) {
-  ArmModel arm;
-  arm.name = name;
-  if (auto f = m.get("base")) arm.base = r.vector(*f, 3, Sign::kAny, kBaseWhat);
-  const std::string links_what = fmt::format("a sequence of 1 to {} links", kMaxJoints);
-  if (!links.node.IsSequence()) {
-    r.fail(links, fmt::format("expected {}, got {}", links_what, describe(links.node)));
-  }
-  if (links.node.size() == 0 || links.node.size() > static_cast<std::size_t>(kMaxJoints)) {
-    r.fail(links, fmt::format("expected {}, got {}", links_what, links.node.size()));
-  }
-  for (std::size_t k = 0; k < links.node.size(); ++k) {
-    const YAML::Node link = links.node[k];
-    const YAML::Mark mark = link.IsNull() ? links.mark : link.Mark();
-    arm.links.push_back(read_link(r, Field{link, index_path(links.path, k), mark}));
-  }
-  try {
-    arm.validate();
-  } catch (const std::invalid_argument& e) {
-    r.fail(links, e.what());
-  }
-  return to_chain(arm);
-}
-
-/// `urdf:` (path relative to the scenario's folder), `tip:`, `tool:`, `base: {xyz, rpy}`
-/// (docs/scenario.md): a URDF chain that moves in the x–y plane.
-ChainModel<Planar> read_urdf_arm(const Reader& r, const MapView& m, const Field& urdf,
-                                 const std::string& name, const std::filesystem::path& folder) {
-  const ChainModel<Spatial> spatial = internal::read_urdf_chain(r, m, urdf, name, folder);
-  try {
-    return to_planar(spatial);
-  } catch (const std::invalid_argument& e) {
-    r.fail(urdf, fmt::format("{}: {}; a planar scenario runs arms that move in the x-y plane "
-                             "(give space: spatial for any arm, docs/scenario.md)",
-                             (folder / r.scalar(urdf, "a URDF file path")).string(), e.what()));
-  }
-}
 
 ArmEntry read_arm(const Reader& r, const Field& field, const std::filesystem::path& folder) {
   const MapView m(r, field, {"name", "base", "elbow", "seed", "links", "urdf", "tip", "tool"});
@@ -259,24 +292,7 @@ ArmEntry read_arm(const Reader& r, const Field& field, const std::filesystem::pa
     out.elbow =
         r.choice<Elbow>(*f, {{"positive", Elbow::kPositive}, {"negative", Elbow::kNegative}});
   }
-  const std::optional<Field> links = m.get("links");
-  const std::optional<Field> urdf = m.get("urdf");
-  if (links && urdf) r.fail(*urdf, "expected either links or urdf, not both");
-  if (!links && !urdf) {
-    r.fail(field, "expected links (a planar arm) or urdf (a robot description file)");
-  }
-  if (links) {
-    for (const char* key : {"tip", "tool"}) {
-      if (auto f = m.get(key)) {
-        r.fail(*f, fmt::format("'{}' belongs to a urdf arm; this arm is given by links", key));
-      }
-    }
-    out.joints = *links;
-    out.arm = read_links(r, m, *links, name);
-  } else {
-    out.joints = *urdf;
-    out.arm = read_urdf_arm(r, m, *urdf, name, folder);
-  }
+  out.arm = internal::read_planar_chain(r, m, &out.joints, name, folder);
   out.seed_field = m.get("seed");
   if (out.seed_field) {
     const auto n = static_cast<std::size_t>(out.arm.nq());
@@ -343,10 +359,10 @@ void read_task(const Reader& r, const Field& field, Scenario& sc) {
 }
 
 void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim) {
-  const MapView m(r, field,
-                  {"duration", "integrator", "step", "tolerance", "min_step", "output_step",
-                   "control_period", "max_joint_speed", "max_force", "max_step",
-                   "max_recorded_values", "torque_limits"});
+  const MapView m(
+      r, field,
+      {"duration", "integrator", "step", "tolerance", "min_step", "output_step", "control_period",
+       "max_joint_speed", "max_force", "max_step", "max_recorded_values", "torque_limits"});
   if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
   if (auto f = m.get("integrator")) {
     sim.integrator = r.choice<IntegratorType>(*f, {{"rk4", IntegratorType::kRk4},
@@ -424,10 +440,10 @@ void check_recording_size(const Reader& r, const std::optional<Field>& simulatio
   const YAML::Mark mark = simulation ? simulation->mark : YAML::Mark::null_mark();
   const std::string path = simulation ? child_path(simulation->path, "output_step")
                                       : std::string("simulation.output_step");
-  r.fail_involving(mark, path,
-                   {"simulation.duration", "simulation.output_step",
-                    "simulation.max_recorded_values", "arms"},
-                   message);
+  r.fail_involving(
+      mark, path,
+      {"simulation.duration", "simulation.output_step", "simulation.max_recorded_values", "arms"},
+      message);
 }
 
 /// The entries of `runs`, in file order: 1 to kMaxRuns of them.
@@ -445,16 +461,15 @@ std::filesystem::path scenario_folder(const std::string& source) {
                                                  : std::filesystem::path(source).parent_path();
 }
 
-/// `space: spatial`: the system (object_space_scenario.cpp), then the simulation options and
-/// the runs, each controller configured once here so that a bad gain fails at load.
-void read_spatial_scenario(const Reader& r, const MapView& top, const std::string& source,
-                           Scenario& sc) {
-  internal::read_spatial_system(r, top, scenario_folder(source), sc);
-  const SpatialScenario& sp = *sc.spatial;
+/// The object-space form's simulation options and runs (the system is read already and is in
+/// `setup`), each run's controller configured once here so that a bad gain fails at load.
+template <class S>
+void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
+                            SimulationSetupTpl<S> setup) {
   const std::optional<Field> simulation = top.get("simulation");
   if (simulation) read_simulation(r, *simulation, sc.simulation);
+  setup.options = sc.simulation;
   const double rows = std::floor(sc.simulation.duration / sc.simulation.output_step + 0.5) + 1.0;
-  SpatialSimulationSetup setup = sc.spatial_simulation_setup();
   const double columns = static_cast<double>(recording_columns(setup).size());
   if (rows * columns > sc.simulation.max_recorded_values) {
     r.fail_involving(simulation ? simulation->mark : YAML::Mark::null_mark(),
@@ -462,41 +477,52 @@ void read_spatial_scenario(const Reader& r, const MapView& top, const std::strin
                      {"simulation.duration", "simulation.max_recorded_values", "arms"},
                      fmt::format("each run would record {:.0f} rows × {:.0f} columns = {:.4g} "
                                  "values, above simulation.max_recorded_values = {:.4g}",
-                                 rows, columns, rows * columns,
-                                 sc.simulation.max_recorded_values));
+                                 rows, columns, rows * columns, sc.simulation.max_recorded_values));
   }
   const std::vector<Entry> run_entries = run_entries_of(r, top.require("runs"));
-  const SpatialControllerSetup controllers = sc.spatial_controller_setup();
   for (const Entry& e : run_entries) {
-    sc.runs.push_back(read_run(r, e, sp.plant.n_arms(), sp.plant.nq(), Spatial::kDim));
+    sc.runs.push_back(read_run(r, e, setup.plant.n_arms(), setup.plant.nq(), S::kDim));
     try {
-      make_configured_controller<Spatial>(controllers, sc.runs.back().controller);
+      make_configured_controller<S>(setup.controller, sc.runs.back().controller);
     } catch (const std::invalid_argument& ex) {
       r.fail(e.value, ex.what());
     }
   }
 }
 
+/// Whether a planar file is in the object-space form: its task gives `object:`.
+bool has_object_task(const MapView& top) {
+  const std::optional<Field> task = top.get("task");
+  return task && task->node.IsMap() && task->node["object"];
+}
+
 Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
   Scenario sc;
   sc.source = source;
   const YAML::Mark root_mark = root.IsNull() ? YAML::Mark::null_mark() : root.Mark();
-  const MapView top(r, Field{root, "", root_mark},
-                    {"space", "gravity", "arms", "object", "task", "simulation", "runs", "initial"});
+  const MapView top(
+      r, Field{root, "", root_mark},
+      {"space", "gravity", "arms", "object", "task", "simulation", "runs", "initial"});
   if (auto f = top.get("space")) {
     if (r.choice<bool>(*f, {{"planar", false}, {"spatial", true}})) {
-      read_spatial_scenario(r, top, source, sc);
+      internal::read_object_space_system(r, top, scenario_folder(source), sc.spatial.emplace());
+      read_object_space_runs(r, top, sc, sc.spatial_simulation_setup());
       return sc;
     }
   }
-
-  if (auto f = top.get("gravity")) {
-    // 2 numbers (the plane) or 3 (space): the arms move in the x-y plane, so g_z acts across
-    // the plane of motion, is borne by the joints' bearings and does no work (docs/scenario.md).
-    constexpr std::string_view what = "2 values (g_x, g_y) or 3 values (g_x, g_y, g_z) [m/s^2]";
-    const std::size_t n = f->node.IsSequence() && f->node.size() == 3 ? 3 : 2;
-    sc.plant.gravity = r.vector(*f, n, Sign::kAny, what).head<2>();
+  if (has_object_task(top)) {
+    ObjectSpaceSystem<Planar> sp;
+    internal::read_object_space_system(r, top, scenario_folder(source), sp);
+    sc.plant = std::move(sp.plant);
+    sc.model = std::move(sp.model);
+    sc.object_task = std::move(sp.task);
+    sc.inversion = std::move(sp.inversion);
+    sc.initial = std::move(sp.initial);
+    read_object_space_runs(r, top, sc, sc.simulation_setup());
+    return sc;
   }
+
+  if (auto f = top.get("gravity")) sc.plant.gravity = internal::read_planar_gravity(r, *f);
   const std::filesystem::path folder = scenario_folder(source);
 
   // arms
@@ -510,9 +536,8 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   std::vector<ArmEntry> arm_entries;
   for (std::size_t i = 0; i < arms.node.size(); ++i) {
     const YAML::Node arm = arms.node[i];
-    arm_entries.push_back(
-        read_arm(r, Field{arm, index_path(arms.path, i), arm.IsNull() ? arms.mark : arm.Mark()},
-                 folder));
+    arm_entries.push_back(read_arm(
+        r, Field{arm, index_path(arms.path, i), arm.IsNull() ? arms.mark : arm.Mark()}, folder));
     sc.plant.arms.push_back(arm_entries.back().arm);
     sc.reference.elbows.push_back(arm_entries.back().elbow);
     sc.reference.seeds.push_back(arm_entries.back().seed);
@@ -527,7 +552,8 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   // The two-arm task of Eqs. (10)-(14) and the elastic object both need exactly two arms.
   if (sc.plant.arms.size() != 2) {
     r.fail(arms, fmt::format("expected exactly 2 arms (the task of Eqs. (10)-(14) is defined for "
-                             "two arms), got {}",
+                             "two arms; for N arms give the task in object space, task.object, "
+                             "docs/scenario.md), got {}",
                              sc.plant.arms.size()));
   }
   const int n_arms = static_cast<int>(sc.plant.arms.size());
@@ -627,6 +653,8 @@ ControllerSetup Scenario::controller_setup() const {
   ControllerSetup setup;
   setup.model = model;
   setup.reference = reference;
+  setup.task = object_task;
+  setup.inversion = inversion;
   return setup;
 }
 

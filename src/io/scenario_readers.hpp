@@ -35,9 +35,20 @@ template <class S>
 std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
                                      const std::vector<ChainModel<S>>& arms);
 
-/// The object-space form in space (`space: spatial`, docs/scenario.md): arms, object, task and
-/// initial state into sc.spatial; runs and simulation options are read by the caller.
-void read_spatial_system(const Reader& r, const MapView& top, const std::filesystem::path& folder,
-                         Scenario& sc);
+/// `links:` (the paper's planar arm, with `base: [x, y, angle]`) or `urdf:` (a chain that moves
+/// in the x–y plane, with `tip`, `tool`, `base: {xyz, rpy}`) of the arm map `m`, named `name`.
+/// @param joints if not null, receives the field an error about the arm's joints points at.
+ChainModel<Planar> read_planar_chain(const Reader& r, const MapView& m, Field* joints,
+                                     const std::string& name, const std::filesystem::path& folder);
+
+/// A planar file's `gravity`: 2 numbers, or 3 whose g_z acts across the plane of motion.
+Planar::Vector read_planar_gravity(const Reader& r, const Field& field);
+
+/// The object-space form (docs/scenario.md "Object-space scenarios"): gravity, arms, object,
+/// task and initial state of the top-level map; runs and simulation options are read by the
+/// caller.
+template <class S>
+void read_object_space_system(const Reader& r, const MapView& top,
+                              const std::filesystem::path& folder, ObjectSpaceSystem<S>& out);
 
 }  // namespace coop::internal

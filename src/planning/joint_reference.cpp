@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "coop/spatial/motion.hpp"
@@ -83,7 +85,99 @@ Status solve(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
   return status;
 }
 
+/// Cubic Hermite interpolation of the planned knots at t (held outside [0, T]).
+template <class S>
+void interpolate_knots(ObjectJointReferenceData<S>& data, double t) noexcept {
+  const Eigen::Index last = data.knots_q.cols() - 1;
+  const double T = static_cast<double>(last) * data.knot_step;
+  if (last == 0 || !(t > 0.0) || t >= T) {
+    data.q_bar = data.knots_q.col(t >= T ? last : 0);
+    data.dq_bar.setZero();
+    return;
+  }
+  const double h = data.knot_step;
+  const auto k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
+  const double s = t / h - static_cast<double>(k);
+  const double s2 = s * s;
+  const double s3 = s2 * s;
+  // q(s) = h00 q_k + h10 h q̇_k + h01 q_k+1 + h11 h q̇_k+1, and its derivative in t.
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = -d00,
+               d11 = 3 * s2 - 2 * s;
+  data.q_bar = h00 * data.knots_q.col(k) + (h10 * h) * data.knots_dq.col(k) +
+               h01 * data.knots_q.col(k + 1) + (h11 * h) * data.knots_dq.col(k + 1);
+  data.dq_bar = d00 * data.knots_q.col(k) + d10 * data.knots_dq.col(k) +
+                d01 * data.knots_q.col(k + 1) + d11 * data.knots_dq.col(k + 1);
+}
+
 }  // namespace
+
+template <class S>
+void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                                 const ObjectJointReferenceModel<S>& reference,
+                                 ObjectJointReferenceData<S>& data) {
+  data.knots_q.resize(0, 0);
+  data.knots_dq.resize(0, 0);
+  bool redundant = false;
+  for (const ChainModel<S>& arm : model.arms) redundant = redundant || arm.nq() > S::kDim;
+  if (reference.ik.objective == NullSpaceObjective::kNone || !redundant) return;
+  const double T = std::max(task.trajectory.duration(), 0.0);
+  constexpr double kKnotStep = 1e-3;
+  const int K = T > 0.0 ? std::min(kMaxReferenceKnots - 1,
+                                   std::max(1, static_cast<int>(std::ceil(T / kKnotStep))))
+                        : 0;
+  const double h = K > 0 ? T / K : 0.0;
+  // The knots solve the task alone; the objective enters through the rates.
+  ObjectJointReferenceModel<S> task_only = reference;
+  task_only.ik.objective = NullSpaceObjective::kNone;
+  Eigen::MatrixXd q(model.nq(), K + 1);
+  Eigen::MatrixXd dq(model.nq(), K + 1);
+  // q̄(0): the objective's optimum on the self-motion manifold of X̄(0) nearest the seed (the
+  // solver's ascent, repeated while it runs out of iterations before it converges), so that the
+  // reference starts at rest there.
+  data.warm = false;
+  constexpr int kMaxStartSolves = 100;
+  for (int repeat = 0; repeat < kMaxStartSolves; ++repeat) {
+    const StackedJointVector before = data.q_warm;
+    const Status status = solve(model, task, reference, data, 0.0);
+    if (!ok(status)) {
+      throw std::invalid_argument(fmt::format(
+          "joint reference: the task cannot be inverted at t = 0 s: {}", to_string(status)));
+    }
+    if (repeat > 0 && (data.q_bar - before).cwiseAbs().maxCoeff() <= 1e-12) break;
+  }
+  for (int k = 0; k <= K; ++k) {
+    const double t = h * k;
+    Status status = solve(model, task, task_only, data, t);
+    for (int i = 0; i < model.n_arms() && ok(status); ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      const int offset = model.joint_offset(i);
+      const int n = model.arms[iu].nq();
+      // Eq. (V) with the null-space term: q̄̇_i = J_i# V̄_i + (I − J_i# J_i) k ∇w_i.
+      const Pose<S> X_i = data.X_s_ref[iu] * model.sticks[iu].inverse();
+      const typename S::Motion V_i = shift_twist<S>(data.V_s_ref[iu], X_i.p - data.X_s_ref[iu].p);
+      status = chain_inverse_velocity(model.arms[iu], data.arms[iu], data.q_bar.segment(offset, n),
+                                      V_i, data.dq_bar.segment(offset, n), reference.ik);
+    }
+    if (!ok(status)) {
+      throw std::invalid_argument(fmt::format(
+          "joint reference: the task cannot be inverted at t = {:g} s: {}", t, to_string(status)));
+    }
+    q.col(k) = data.q_bar;
+    dq.col(k) = data.dq_bar;
+    // The next knot's warm start: one explicit Euler step of q̄̇; its Newton correction then
+    // restores the task (a closed-loop inverse kinematics with an infinite gain on e).
+    data.q_warm = data.q_bar + h * data.dq_bar;
+  }
+  // Held after the task: the ascent stops with the object.
+  if (K > 0) dq.col(K).setZero();
+  data.knots_q = std::move(q);
+  data.knots_dq = std::move(dq);
+  data.knot_step = h;
+  data.warm = false;
+  data.cache = ReferenceCache(model.nq());
+}
 
 template <class S>
 Status compute_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
@@ -94,6 +188,10 @@ Status compute_object_joint_reference(const SystemModelTpl<S>& model, const Obje
     data.dq_bar = e->dq_bar;
     return e->status;
   }
+  if (data.knots_q.size() > 0) {
+    interpolate_knots(data, t);
+    return Status::kOk;
+  }
   const Status status = solve(model, task, reference, data, t);
   data.cache.store(t, data.q_bar, data.dq_bar, status);
   return status;
@@ -103,6 +201,14 @@ template struct ObjectJointReferenceModel<Planar>;
 template struct ObjectJointReferenceModel<Spatial>;
 template struct ObjectJointReferenceData<Planar>;
 template struct ObjectJointReferenceData<Spatial>;
+template void plan_object_joint_reference<Planar>(const SystemModelTpl<Planar>&,
+                                                  const ObjectTask<Planar>&,
+                                                  const ObjectJointReferenceModel<Planar>&,
+                                                  ObjectJointReferenceData<Planar>&);
+template void plan_object_joint_reference<Spatial>(const SystemModelTpl<Spatial>&,
+                                                   const ObjectTask<Spatial>&,
+                                                   const ObjectJointReferenceModel<Spatial>&,
+                                                   ObjectJointReferenceData<Spatial>&);
 template Status compute_object_joint_reference<Planar>(const SystemModelTpl<Planar>&,
                                                        const ObjectTask<Planar>&,
                                                        const ObjectJointReferenceModel<Planar>&,

@@ -136,16 +136,16 @@ struct SweepReader {
     if (f.node.IsSequence()) {
       list = f;
     } else if (f.node.IsMap()) {
-      map.emplace(reader, f, std::vector<std::string_view>{"from", "to", "num", "spacing",
-                                                           "values", "scale"});
+      map.emplace(reader, f,
+                  std::vector<std::string_view>{"from", "to", "num", "spacing", "values", "scale"});
       if (const auto v = map->get("values")) {
         if (map->get("from") || map->get("to") || map->get("num")) {
           reader.fail(*v, "give either values or from/to/num, not both");
         }
         list = *v;
         if (!v->node.IsSequence()) {
-          reader.fail(*v, fmt::format("expected a list of values, got {}",
-                                      internal::describe(v->node)));
+          reader.fail(
+              *v, fmt::format("expected a list of values, got {}", internal::describe(v->node)));
         }
       }
       if (const auto s = map->get("scale")) {
@@ -153,8 +153,8 @@ struct SweepReader {
           std::vector<double> b;
           if (e.value.node.IsSequence()) {
             if (e.value.node.size() == 0) reader.fail(e.value, "expected base values, got none");
-            const Eigen::VectorXd v = reader.vector(e.value, e.value.node.size(), Sign::kAny,
-                                                    "base values");
+            const Eigen::VectorXd v =
+                reader.vector(e.value, e.value.node.size(), Sign::kAny, "base values");
             b.assign(v.data(), v.data() + v.size());
           } else {
             b.push_back(reader.number(e.value));
@@ -221,8 +221,7 @@ struct SweepReader {
       const std::vector<Entry> keys = reader.entries(s, "a map");
       for (std::size_t k = 0; k < keys.size(); ++k) {
         const std::string& o = a.overrides.front()[k];
-        check_key(keys[k].key_mark, keys[k].value.path, keys[k].key,
-                  o.substr(o.find('=') + 1));
+        check_key(keys[k].key_mark, keys[k].value.path, keys[k].key, o.substr(o.find('=') + 1));
       }
     }
     return a;
@@ -230,8 +229,7 @@ struct SweepReader {
 
   static bool is_label(const std::string& s) {
     return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-      return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-             c == '_';
+      return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
     });
   }
 
@@ -266,8 +264,8 @@ struct SweepReader {
       p.a = reader.number(low, log ? Sign::kPositive : Sign::kAny);
       p.b = reader.number(high, log ? Sign::kPositive : Sign::kAny);
       if (!(p.b >= p.a)) {
-        reader.fail(high, fmt::format("expected high >= low ({}), got {}", shortest(p.a),
-                                      shortest(p.b)));
+        reader.fail(high,
+                    fmt::format("expected high >= low ({}), got {}", shortest(p.a), shortest(p.b)));
       }
     }
     check_key(entry.key_mark, entry.value.path, entry.key,
@@ -291,8 +289,9 @@ std::string read_text_file(const std::string& path, const char* what) {
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxSweepBytes) {
-    throw ScenarioError(path, 0, 0, "",
-                        fmt::format("the {} is larger than {} bytes (1 MiB)", what, kMaxSweepBytes));
+    throw ScenarioError(
+        path, 0, 0, "",
+        fmt::format("the {} is larger than {} bytes (1 MiB)", what, kMaxSweepBytes));
   }
   return text;
 }
@@ -368,8 +367,9 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
                                     static_cast<unsigned char>(text[*at])));
   }
   if (const auto at = internal::find_excess_nesting(text)) {
-    throw ScenarioError(source, at->line, at->column, "",
-                        fmt::format("YAML nested deeper than {} levels", internal::kMaxNestingDepth));
+    throw ScenarioError(
+        source, at->line, at->column, "",
+        fmt::format("YAML nested deeper than {} levels", internal::kMaxNestingDepth));
   }
   YAML::Node root;
   try {
@@ -385,7 +385,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
     const Field top{root, "", root.Mark()};
     if (!root.IsMap()) {
       reader.fail(top, fmt::format("expected a map with keys scenario, runs, set, grid, "
-                                   "monte_carlo; got {}", internal::describe(root)));
+                                   "monte_carlo; got {}",
+                                   internal::describe(root)));
     }
     const MapView m(reader, top, {"scenario", "runs", "set", "grid", "monte_carlo"});
     SweepSpec spec;
@@ -395,8 +396,9 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
     spec.scenario = reader.scalar(scenario_field, "a scenario file path");
     const std::filesystem::path p(spec.scenario);
     spec.scenario_path =
-        p.is_absolute() ? p.string()
-                        : (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
+        p.is_absolute()
+            ? p.string()
+            : (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
     try {
       spec.scenario_text =
           scenario_text ? *scenario_text : read_text_file(spec.scenario_path, "scenario file");
@@ -425,9 +427,11 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
       }
       throw;
     }
-    if (sc.is_spatial()) {
+    if (sc.is_object_space()) {
       reader.fail(m.require("scenario"),
-                  "coop sweep runs planar scenarios for now; this one is spatial (space: spatial)");
+                  fmt::format("coop sweep runs the paper's planar two-arm form for now; this one "
+                              "is in the object-space form ({})",
+                              sc.is_spatial() ? "space: spatial" : "task.object"));
     }
     std::vector<std::string> names;
     for (const RunSpec& r : sc.runs) names.push_back(r.name);
@@ -443,8 +447,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
         const std::string name = reader.scalar(f, "a run name");
         if (std::find(names.begin(), names.end(), name) == names.end()) {
           std::vector<std::string_view> known(names.begin(), names.end());
-          reader.fail(f, fmt::format("no run named '{}' in {} (runs: {})", name,
-                                     spec.scenario_path, internal::join(known, ", ")));
+          reader.fail(f, fmt::format("no run named '{}' in {} (runs: {})", name, spec.scenario_path,
+                                     internal::join(known, ", ")));
         }
         wanted.push_back(name);
       }
@@ -458,15 +462,15 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
     std::vector<std::string> seen;
     const auto unique = [&](const Entry& e) {
       if (std::find(seen.begin(), seen.end(), e.key) != seen.end()) {
-        reader.fail(e.key_mark, e.value.path,
-                    fmt::format("parameter '{}' is swept twice", e.key));
+        reader.fail(e.key_mark, e.value.path, fmt::format("parameter '{}' is swept twice", e.key));
       }
       seen.push_back(e.key);
     };
     std::size_t points = 1;
     const auto grow = [&](std::size_t n, const Field& where) {
       if (n == 0 || points > kMaxSweepPoints / n) {
-        reader.fail(where, fmt::format("the sweep would have more than {} points", kMaxSweepPoints));
+        reader.fail(where,
+                    fmt::format("the sweep would have more than {} points", kMaxSweepPoints));
       }
       points *= n;
     };
@@ -546,8 +550,7 @@ ShardSpec parse_shard(const std::string& text) {
     return !s.empty() && ec == std::errc() && end == s.data() + s.size();
   };
   ShardSpec s;
-  if (slash == std::string::npos ||
-      !integer(std::string_view(text).substr(0, slash), s.index) ||
+  if (slash == std::string::npos || !integer(std::string_view(text).substr(0, slash), s.index) ||
       !integer(std::string_view(text).substr(slash + 1), s.count)) {
     throw std::invalid_argument(
         fmt::format("--shard: expected K/N with integers 0 <= K < N, got '{}'", text));
@@ -555,7 +558,8 @@ ShardSpec parse_shard(const std::string& text) {
   if (s.count < 1 || s.index < 0 || s.index >= s.count) {
     throw std::invalid_argument(
         fmt::format("--shard {}: expected 0 <= K < N (K is 0-based, as SLURM_ARRAY_TASK_ID with "
-                    "--array=0-(N-1))", text));
+                    "--array=0-(N-1))",
+                    text));
   }
   return s;
 }

@@ -19,7 +19,6 @@ namespace {
 // Link k of a scenario arm, read back through the reference link description.
 Link link_of(const ChainModel<Planar>& arm, std::size_t k) { return to_arm_model(arm).links[k]; }
 
-
 const std::string kSourceDir = COOP_SOURCE_DIR;
 const std::string kPaperPath = kSourceDir + "/scenarios/paper.yaml";
 
@@ -588,9 +587,10 @@ TEST(ScenarioReject, WrongNumberOfArms) {
   const std::string arm2 = kBase.substr(kBase.find("  - name: arm2"),
                                         kBase.find("object:") - kBase.find("  - name: arm2"));
   const std::string text = replace(kBase, arm2, "");
-  expect_error(
-      error_of(text), locate(text, "- name: arm1"), "arms",
-      "expected exactly 2 arms (the task of Eqs. (10)-(14) is defined for two arms), got 1");
+  expect_error(error_of(text), locate(text, "- name: arm1"), "arms",
+               "expected exactly 2 arms (the task of Eqs. (10)-(14) is defined for two arms; for N "
+               "arms give "
+               "the task in object space, task.object, docs/scenario.md), got 1");
 }
 
 TEST(ScenarioReject, GainsOnAControllerWithout) {
@@ -683,15 +683,17 @@ TEST(ScenarioReject, RecordingAboveTheSizeLimit) {
   expect_error(error_of(kBase, {"simulation.max_recorded_values=1e10"}), {},
                "simulation.max_recorded_values", "expected a number in (0, 1e+09]", "--set");
   // Just below the limit: 2e7 / 37 values → 540 540 rows.
-  EXPECT_NO_THROW(parse_scenario(kBase, "t",
-                                 {"simulation.duration=540.539", "simulation.output_step=1e-3"}));
-  EXPECT_THROW(parse_scenario(kBase, "t", {"simulation.duration=540.541",
-                                           "simulation.output_step=1e-3"}),
-               ScenarioError);
+  EXPECT_NO_THROW(
+      parse_scenario(kBase, "t", {"simulation.duration=540.539", "simulation.output_step=1e-3"}));
+  EXPECT_THROW(
+      parse_scenario(kBase, "t", {"simulation.duration=540.541", "simulation.output_step=1e-3"}),
+      ScenarioError);
 }
 
 TEST(ScenarioReject, BinaryFileIsNotEchoed) {
-  std::string binary = "\x7f" "ELF\x02\x01\x01";
+  std::string binary =
+      "\x7f"
+      "ELF\x02\x01\x01";
   binary += std::string(3, '\0');
   binary += "\xff\xfe garbage";
   const ScenarioError e = error_of(binary);
@@ -727,8 +729,7 @@ TEST(Scenario, ClikSeedsAndBranches) {
   const Scenario flipped = parse_scenario(clik, "t", {"arms.arm1.elbow=positive"});
   EXPECT_EQ(flipped.branches[0].at_start, Elbow::kPositive);
   // An explicit seed near the elbow-up solution of arm 1 wins over the elbow.
-  const Scenario seeded =
-      parse_scenario(clik, "t", {"arms.arm1.seed=[0.93, 1.57, -2.5]"});
+  const Scenario seeded = parse_scenario(clik, "t", {"arms.arm1.seed=[0.93, 1.57, -2.5]"});
   EXPECT_TRUE(seeded.branches[0].seeded);
   EXPECT_EQ(seeded.branches[0].at_start, Elbow::kPositive);
   // A seed has the arm's size and needs CLIK.

@@ -52,6 +52,7 @@ inline void eigen_assert_failed(const char* expr, const char* file, int line) {
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
 #include "coop/cooperative/object_variables.hpp"
+#include "coop/io/scenario.hpp"
 #include "coop/planning/chain_inverse_kinematics.hpp"
 #include "coop/planning/object_trajectory.hpp"
 #include "coop/sim/plant.hpp"
@@ -272,6 +273,29 @@ TEST(RealTime, ControllerUpdateDoesNotAllocate) {
       EXPECT_EQ(g.frees(), 0) << to_string(type);
       EXPECT_EQ(g.eigen_violations(), 0) << to_string(type);
     }
+  }
+}
+
+// The planned joint reference of a redundant arm with a null-space objective
+// (scenarios/redundant_planar.yaml, docs/model.md §5.4): interpolating the knots allocates
+// nothing, inside the task and after it.
+TEST(RealTime, PlannedJointReferenceUpdateDoesNotAllocate) {
+  const Scenario sc =
+      load_scenario(std::string(COOP_SOURCE_DIR) + "/scenarios/redundant_planar.yaml");
+  ASSERT_EQ(sc.inversion.ik.objective, NullSpaceObjective::kManipulability);
+  const ControllerSetup setup = sc.controller_setup();
+  for (const RunSpec& run : sc.runs) {
+    if (run.controller.type == ControllerType::kObjectSpace) continue;  // uses no joint reference
+    auto c = make_configured_controller(setup, run.controller);
+    const Eigen::VectorXd x0 = initial_state(sc.simulation_setup());
+    Eigen::VectorXd q = x0.head(8);
+    const Eigen::VectorXd dq = Eigen::VectorXd::Constant(8, 0.1);
+    Eigen::VectorXd tau(8);
+    AllocationGuard g;
+    for (int k = 0; k < 3000; ++k) c->update(1e-3 * k + 3e-4, q, dq, tau);
+    g.stop();
+    EXPECT_EQ(g.allocations(), 0) << run.name;
+    EXPECT_EQ(g.eigen_violations(), 0) << run.name;
   }
 }
 

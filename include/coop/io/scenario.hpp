@@ -12,8 +12,8 @@
 #include "coop/planning/reference_check.hpp"
 #include "coop/planning/task_reference.hpp"
 #include "coop/sim/plant.hpp"
-#include "coop/sim/simulator.hpp"
 #include "coop/sim/simulation_options.hpp"
+#include "coop/sim/simulator.hpp"
 
 namespace coop {
 
@@ -48,19 +48,23 @@ struct InitialState {
   Eigen::VectorXd dq;  ///< stacked, size nq, or empty
 };
 
-/// A scenario in space (`space: spatial`, docs/scenario.md "Spatial scenarios"): the system
+/// The object-space form of a scenario (docs/scenario.md "Object-space scenarios"): the system
 /// as it is and as the controllers believe it (arms, object, sticks, gravity), the task in
-/// object space and its per-arm inversion (one seed posture per arm).
-struct SpatialScenario {
-  SpatialSystemModel plant;
-  SpatialSystemModel model;
-  ObjectTask<Spatial> task;
-  ObjectJointReferenceModel<Spatial> inversion;
+/// object space and its per-arm inversion (one seed posture per arm). In space
+/// (`space: spatial`) or in the plane (a planar file whose task has `object:`).
+template <class S>
+struct ObjectSpaceSystem {
+  SystemModelTpl<S> plant;
+  SystemModelTpl<S> model;
+  ObjectTask<S> task;
+  ObjectJointReferenceModel<S> inversion;
   InitialState initial;
 };
 
+using SpatialScenario = ObjectSpaceSystem<Spatial>;
+
 struct Scenario {
-  std::string source;             ///< file the scenario came from
+  std::string source;  ///< file the scenario came from
   /// The effective scenario as YAML: the file's text, or, after `--set` overrides, the
   /// overridden tree re-emitted (loading it again gives the same Scenario).
   std::string text;
@@ -72,13 +76,21 @@ struct Scenario {
   JointReferenceModel reference;  ///< task reference, elbows (one per arm), CLIK options
   InitialState initial;
   SimulationOptions simulation;
-  std::vector<RunSpec> runs;  ///< in file order
+  std::vector<RunSpec> runs;              ///< in file order
   std::vector<ReferenceBranch> branches;  ///< one per arm, from check_reference()
+  /// Set for a planar file in the object-space form (`task.object`): the task and its per-arm
+  /// inversion; plant, model and initial above hold the rest of the system, `reference` and
+  /// `branches` are then empty.
+  std::optional<ObjectTask<Planar>> object_task;
+  ObjectJointReferenceModel<Planar> inversion;
   /// Set for `space: spatial`; the planar fields above (plant, model, reference, initial,
-  /// branches) are then empty.
+  /// branches, object_task) are then empty.
   std::optional<SpatialScenario> spatial;
 
   bool is_spatial() const { return spatial.has_value(); }
+  /// Whether the file is in the object-space form (spatial, or a planar `task.object`): the
+  /// paper's task of Eqs. (10)–(14) and its analysis do not apply.
+  bool is_object_space() const { return spatial.has_value() || object_task.has_value(); }
   /// Number of arms of either form.
   int n_arms() const { return spatial ? spatial->plant.n_arms() : plant.n_arms(); }
 

@@ -7,6 +7,15 @@
 /// q̄_i(t) = solve_chain_ik(X̄_i(t)) warm-started from the last solution (from the seed at the
 /// first call), and q̄̇_i = J_i# V̄_i (chain_inverse_velocity() without the null-space term: the
 /// task-consistent joint rate, minimum-norm on a redundant arm).
+///
+/// With a null-space objective on a redundant arm, the reference is planned once instead
+/// (plan_object_joint_reference()): the closed-loop inverse kinematics with the gradient
+/// projection of the objective [Liégeois 1977],
+///   q̄̇_i = J_i# V̄_i + (I − J_i# J_i) k ∇w_i(q̄_i),
+/// integrated from the seed over knots t_k = k h of the task (h ≤ 1 ms; each knot an Euler step
+/// of q̄̇ corrected onto X̄_i(t_k) by the solver), then q̄(t), q̄̇(t) are the cubic Hermite
+/// interpolant of (q̄_k, q̄̇_k): C¹ and a function of t alone, so the right-hand side carries no
+/// solver noise. After the task the reference holds its last knot (docs/model.md §5.4).
 
 #include <vector>
 
@@ -39,7 +48,22 @@ struct ObjectJointReferenceData {
   bool warm = false;
   ClikResult last;       ///< the last solve of the arm that did worst
   ReferenceCache cache;  ///< the last few (t, q̄, q̄̇, status)
+  /// The planned reference (plan_object_joint_reference()): q̄ and q̄̇ at the knots t_k = k
+  /// knot_step, one column per knot; empty when the reference is solved at every t.
+  Eigen::MatrixXd knots_q, knots_dq;
+  double knot_step = 0.0;
 };
+
+/// Most knots of a planned reference (20 s of task at 1 ms); a longer task spaces them wider.
+inline constexpr int kMaxReferenceKnots = 20000;
+
+/// Plans the reference at knots when the inversion has a null-space objective and some arm is
+/// redundant (nq_i > kDim); otherwise leaves data as it is (solved at every t). Allocates.
+/// @throws std::invalid_argument naming the time and status when a knot cannot be solved.
+template <class S>
+void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                                 const ObjectJointReferenceModel<S>& reference,
+                                 ObjectJointReferenceData<S>& data);
 
 /// Writes data.q_bar, data.dq_bar for time t (the file comment); cached for the last
 /// ReferenceCache::kSize distinct times. @return kOk, kDamped (a velocity inversion was damped), or
