@@ -221,7 +221,7 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       code = kExitSimulation;
     }
   }
-  coop::write_file_atomically(dir / "scenario.yaml", sc.text);
+  coop::write_file_atomically(dir / "scenario.yaml", coop::relocated_text(sc, dir));
   coop::write_file_atomically(
       dir / "summary.json",
       coop::to_summary_json(sc.source, summaries, failures, interrupted, sc.branches));

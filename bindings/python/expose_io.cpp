@@ -173,7 +173,7 @@ void expose_io(py::module_& m) {
           }
         }
         if (scenario != nullptr) {
-          write_file_atomically(dir / "scenario.yaml", scenario->text);
+          write_file_atomically(dir / "scenario.yaml", relocated_text(*scenario, dir));
           written.push_back((dir / "scenario.yaml").string());
         }
         write_file_atomically(

@@ -741,6 +741,47 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   }
 }
 
+std::string relocated_text(const Scenario& sc, const std::filesystem::path& folder) {
+  namespace fs = std::filesystem;
+  const YAML::Node root = YAML::Load(sc.text);
+  const YAML::Node arms = root["arms"];
+  if (!arms || !arms.IsSequence()) return sc.text;
+  const fs::path from = scenario_folder(sc.source);
+  std::error_code ec;
+  const fs::path to = fs::weakly_canonical(fs::absolute(folder, ec), ec);
+  // (position, length) of each scalar to replace, and its new text; replaced back to front.
+  struct Edit {
+    std::size_t at, length;
+    std::string text;
+  };
+  std::vector<Edit> edits;
+  for (const YAML::Node& arm : arms) {
+    const YAML::Node urdf = arm.IsMap() ? arm["urdf"] : YAML::Node();
+    if (!urdf || !urdf.IsScalar() || fs::path(urdf.Scalar()).is_absolute()) continue;
+    const fs::path target = fs::weakly_canonical(fs::absolute(from / urdf.Scalar(), ec), ec);
+    fs::path rel = target.lexically_relative(to);
+    if (rel.empty()) rel = target;
+    const auto at = static_cast<std::size_t>(urdf.Mark().pos);
+    if (at >= sc.text.size()) return sc.text;
+    std::size_t length = urdf.Scalar().size();
+    const char quote = sc.text[at];
+    if (quote == '"' || quote == '\'') {
+      const std::size_t end = sc.text.find(quote, at + 1);
+      if (end == std::string::npos) return sc.text;
+      length = end + 1 - at;
+    } else if (sc.text.compare(at, length, urdf.Scalar()) != 0) {
+      return sc.text;  // a block or escaped scalar: left as written
+    }
+    YAML::Emitter e;
+    e << YAML::DoubleQuoted << rel.generic_string();
+    edits.push_back({at, length, e.c_str()});
+  }
+  std::string out = sc.text;
+  std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.at > b.at; });
+  for (const Edit& e : edits) out.replace(e.at, e.length, e.text);
+  return out;
+}
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {

@@ -106,7 +106,7 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, std::size_t index
   const fs::path pdir = keep_dir.empty() ? fs::path() : keep_dir / fmt::format("point_{}", index);
   if (!pdir.empty()) {
     fs::create_directories(pdir);
-    write_file_atomically(pdir / "scenario.yaml", sc.text);
+    write_file_atomically(pdir / "scenario.yaml", relocated_text(sc, pdir));
   }
   std::vector<RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;
@@ -203,8 +203,8 @@ namespace {
 
 /// status,failed_at,reason,<metrics>
 std::string result_text(const PointResult& r) {
-  std::string s = fmt::format("{},{},{}", to_string(r.status), number_text(r.failed_at),
-                              csv_field(r.reason));
+  std::string s =
+      fmt::format("{},{},{}", to_string(r.status), number_text(r.failed_at), csv_field(r.reason));
   for (const std::string& f : metric_fields(r.metrics)) s += "," + f;
   return s;
 }
@@ -225,7 +225,7 @@ std::string record_lines(const std::vector<PointResult>& results) {
 }
 
 std::map<std::pair<std::size_t, std::string>, Record> read_records(const fs::path& dir,
-                                                                  std::uint64_t hash) {
+                                                                   std::uint64_t hash) {
   std::map<std::pair<std::size_t, std::string>, Record> out;
   const fs::path rdir = dir / "records";
   std::error_code ec;
@@ -253,7 +253,8 @@ std::map<std::pair<std::size_t, std::string>, Record> read_records(const fs::pat
       const std::string line = text.substr(pos, end - pos);
       pos = end + 1;
       const std::size_t comma = line.rfind(',');
-      if (comma == std::string::npos || line.substr(comma + 1) != hex(fnv1a64(line.substr(0, comma)))) {
+      if (comma == std::string::npos ||
+          line.substr(comma + 1) != hex(fnv1a64(line.substr(0, comma)))) {
         continue;
       }
       const std::vector<std::string> fields = split_csv(line.substr(0, comma));
@@ -281,14 +282,14 @@ RecordWriter::RecordWriter(const fs::path& path, std::uint64_t hash) : path_(pat
   std::string text = fs::exists(path) ? read_file(path) : std::string();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) {
-    throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
   }
   // Cut a torn last line (or a torn header) off before appending.
   const std::size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-  if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 ||
-      ::lseek(fd_, 0, SEEK_END) < 0) {
-    throw std::runtime_error(fmt::format("{}: cannot truncate: {}", path.string(),
-                                         std::strerror(errno)));
+  if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot truncate: {}", path.string(), std::strerror(errno)));
   }
   if (keep == 0) append(kRecordsHeader + hex(hash) + "\n");
 }
@@ -304,14 +305,14 @@ void RecordWriter::append(const std::string& lines) {
     const ssize_t n = ::write(fd_, lines.data() + done, lines.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
-      throw std::runtime_error(fmt::format("{}: write failed: {}", path_.string(),
-                                           std::strerror(errno)));
+      throw std::runtime_error(
+          fmt::format("{}: write failed: {}", path_.string(), std::strerror(errno)));
     }
     done += static_cast<std::size_t>(n);
   }
   if (::fdatasync(fd_) != 0) {
-    throw std::runtime_error(fmt::format("{}: fdatasync failed: {}", path_.string(),
-                                         std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: fdatasync failed: {}", path_.string(), std::strerror(errno)));
   }
 }
 
@@ -458,9 +459,9 @@ SweepOutcome run_sweep(const SweepSpec& spec, const fs::path& dir, const SweepOp
   outcome.resumed = session.resumed();
   const std::vector<std::size_t>& pending = session.pending();
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min<std::size_t>(
-      options.jobs > 0 ? static_cast<std::size_t>(options.jobs) : cores,
-      std::max<std::size_t>(1, pending.size()));
+  const std::size_t jobs =
+      std::min<std::size_t>(options.jobs > 0 ? static_cast<std::size_t>(options.jobs) : cores,
+                            std::max<std::size_t>(1, pending.size()));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> interrupted{false};
   std::atomic<bool> failed{false};
@@ -475,7 +476,8 @@ SweepOutcome run_sweep(const SweepSpec& spec, const fs::path& dir, const SweepOp
       const std::size_t k = next.fetch_add(1);
       if (k >= pending.size()) return;
       try {
-        session.record(internal::record_lines(evaluate_point(spec, pending[k], options.stop, keep)));
+        session.record(
+            internal::record_lines(evaluate_point(spec, pending[k], options.stop, keep)));
       } catch (const SimulationInterrupted&) {
         interrupted.store(true);
         return;
@@ -506,11 +508,12 @@ SweepOutcome run_sweep(const SweepSpec& spec, const fs::path& dir, const SweepOp
 SweepSpec merge_sweep(const fs::path& dir) {
   const fs::path input = dir / "input";
   if (!fs::is_regular_file(input / "sweep.yaml") || !fs::is_regular_file(input / "scenario.yaml")) {
-    throw SweepFolderError(fmt::format("{}: not a sweep folder (no input/sweep.yaml)", dir.string()));
+    throw SweepFolderError(
+        fmt::format("{}: not a sweep folder (no input/sweep.yaml)", dir.string()));
   }
   std::string source = (input / "sweep.yaml").string();
-  const nlohmann::json sources = nlohmann::json::parse(read_file(input / "sources.json"), nullptr,
-                                                       false);
+  const nlohmann::json sources =
+      nlohmann::json::parse(read_file(input / "sources.json"), nullptr, false);
   if (sources.is_object() && sources.contains("sweep") && sources["sweep"].is_string()) {
     source = sources["sweep"].get<std::string>();
   }

@@ -1,23 +1,21 @@
 // End-to-end tests of the `coop` executable: outputs, CSV header, exit codes, atomic files.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <sstream>
-#include <thread>
-
-#include <fcntl.h>
-
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include "support/cli.hpp"
 
@@ -195,9 +193,9 @@ TEST(Cli, SigintKeepsFinishedRunsDropsTheRunInProgressAndExits130) {
   const fs::path out = fresh_dir("sigint");
   // With the explicit integrator joint_space takes ~0.6 s of an 8 s horizon, object_space ~2 s:
   // interrupt the second.
-  const pid_t pid = spawn_run(out, {"--run", "joint_space", "--run", "object_space", "--set",
-                                    "simulation.duration=8", "--set",
-                                    "simulation.integrator=adaptive"});
+  const pid_t pid =
+      spawn_run(out, {"--run", "joint_space", "--run", "object_space", "--set",
+                      "simulation.duration=8", "--set", "simulation.integrator=adaptive"});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(out / "joint_space.csv") && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -242,8 +240,8 @@ TEST(Cli, SameScenarioGivesByteIdenticalResults) {
   for (const fs::path& d : {a, b}) {
     ASSERT_EQ(run("run " + kPaper + " --out " + d.string()).code, 0);
   }
-  for (const char* name : {"object_space.csv", "joint_space.csv", "object_space_task_spec.csv",
-                           "scenario.yaml"}) {
+  for (const char* name :
+       {"object_space.csv", "joint_space.csv", "object_space_task_spec.csv", "scenario.yaml"}) {
     const std::string x = slurp(a / name);
     EXPECT_GT(x.size(), 100u) << name;
     EXPECT_TRUE(x == slurp(b / name)) << name << " differs between two runs";
@@ -255,7 +253,6 @@ TEST(Cli, SameScenarioGivesByteIdenticalResults) {
   }
   EXPECT_EQ(ja, jb);
 }
-
 
 // --- what a new user tripped over (issue 8) -----------------------------------------------
 
@@ -294,11 +291,10 @@ TEST(Cli, OutNeverOverwritesTheInputScenario) {
   const fs::path input = dir / "scenario.yaml";
   fs::copy_file(kPaper, input);
   const std::uintmax_t size = fs::file_size(input);
-  const Result r = run("run " + input.string() + " --out " + dir.string() +
-                       " --set simulation.duration=0.01");
+  const Result r =
+      run("run " + input.string() + " --out " + dir.string() + " --set simulation.duration=0.01");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("would overwrite the scenario file being read"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("would overwrite the scenario file being read"), std::string::npos) << r.out;
   EXPECT_EQ(fs::file_size(input), size);
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   // A run named like the input file: the same refusal, through a relative path.
@@ -350,9 +346,9 @@ TEST(Cli, StartFarFromTheRestShapeIsWarned) {
       << r.out;
   // The paper's own start (100 N, exactly the modelling error) and a 2π-shifted joint, the same
   // physical pose, are not warned.
-  for (const std::string& set : {std::string(),
-                                 std::string(" --set 'initial.arm2.q=[7.2104805251811985, "
-                                             "1.5707963267948966, 0.6435011087932844]'")}) {
+  for (const std::string& set :
+       {std::string(), std::string(" --set 'initial.arm2.q=[7.2104805251811985, "
+                                   "1.5707963267948966, 0.6435011087932844]'")}) {
     const Result quiet = run("run " + kPaper + " --run joint_space --out " + out.string() +
                              " --set simulation.duration=0.001" + set);
     EXPECT_EQ(quiet.code, 0) << quiet.out;
@@ -372,6 +368,20 @@ TEST(Cli, SummaryReportsTheReferenceBranches) {
   EXPECT_EQ(ref["arm2"]["elbow_at_start"], "positive");
   EXPECT_TRUE(ref["arm1"]["branch_changes_at"].is_null());
   EXPECT_FALSE(ref["arm1"]["seeded"].get<bool>());
+}
+
+// The results folder's scenario.yaml runs again from there, URDF arms included (their relative
+// urdf: paths are rewritten relative to the folder, docs/output.md).
+TEST(Cli, ResultsScenarioOfUrdfArmsRunsAgainFromTheResultsFolder) {
+  const fs::path out = fresh_dir("relocated");
+  const std::string urdf = std::string(COOP_SOURCE_DIR) + "/scenarios/paper_urdf.yaml";
+  const Result r = run("run " + urdf + " --run joint_space --out " + out.string() +
+                       " --set simulation.duration=0.01");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Result again =
+      run("run " + (out / "scenario.yaml").string() + " --out " + (out / "again").string());
+  EXPECT_EQ(again.code, 0) << again.out;
+  EXPECT_EQ(first_line(out / "joint_space.csv"), first_line(out / "again" / "joint_space.csv"));
 }
 
 }  // namespace

@@ -54,9 +54,10 @@ std::string paper_with(const std::string& arm1, const std::string& arm2) {
 class UrdfScenario : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("coop_urdf_scenario_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        fs::temp_directory_path() /
+        ("coop_urdf_scenario_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_ / "robots");
     fs::copy_file(kRobots + "/paper_3r.urdf", dir_ / "robots" / "paper_3r.urdf",
                   fs::copy_options::overwrite_existing);
@@ -191,8 +192,8 @@ TEST_F(UrdfScenario, BadUrdfArmsNameTheKeyAndTheFile) {
     EXPECT_NE(e.message().find("{xyz"), std::string::npos) << e.what();
   }
   {
-    const ScenarioError e = error(paper_with("    urdf: robots/paper_3r.urdf\n    tip: link9\n",
-                                             kUrdfArm2));
+    const ScenarioError e =
+        error(paper_with("    urdf: robots/paper_3r.urdf\n    tip: link9\n", kUrdfArm2));
     EXPECT_EQ(e.key(), "arms[0].urdf") << e.what();
     EXPECT_NE(e.message().find("link9"), std::string::npos) << e.what();
   }
@@ -201,15 +202,56 @@ TEST_F(UrdfScenario, BadUrdfArmsNameTheKeyAndTheFile) {
 TEST_F(UrdfScenario, ToolAndBaseRotationMoveTheTip) {
   // A tool 0.05 m further along the hand and the same arm: arm 1's reach grows by 0.05 m.
   const Scenario plain = load(paper_with(kUrdfArm1, kUrdfArm2));
-  const Scenario tooled = load(paper_with(
-      kUrdfArm1 + "    tool: {xyz: [0.05, 0.0, 0.0]}\n", kUrdfArm2),
-      {"task.inversion=clik"});
+  const Scenario tooled =
+      load(paper_with(kUrdfArm1 + "    tool: {xyz: [0.05, 0.0, 0.0]}\n", kUrdfArm2),
+           {"task.inversion=clik"});
   EXPECT_NEAR(chain_reach(tooled.plant.arms[0]) - chain_reach(plain.plant.arms[0]), 0.05, 1e-15);
   // A base turned about z by yaw: θ_0 = yaw.
-  const Scenario turned =
-      load(paper_with(kUrdfArm1, replace(kUrdfArm2, "rpy: [0.0, 0.0, 0.0]", "rpy: [0.0, 0.0, 0.25]")),
-           {"task.inversion=clik"});
+  const Scenario turned = load(
+      paper_with(kUrdfArm1, replace(kUrdfArm2, "rpy: [0.0, 0.0, 0.0]", "rpy: [0.0, 0.0, 0.25]")),
+      {"task.inversion=clik"});
   EXPECT_NEAR(turned.plant.tip_angle_offsets[1], 0.25, 1e-15);
+}
+
+}  // namespace
+}  // namespace coop
+
+namespace coop {
+namespace {
+
+// A results folder's scenario.yaml must load from that folder: relocated_text() rewrites the
+// relative urdf: paths (the shipped dual-arm scenario, whose arms are ../robots/panda.urdf) and
+// keeps every other byte, comments included; a scenario without URDF arms is returned as is.
+TEST(RelocatedText, ScenarioLoadsAgainFromAnotherFolder) {
+  namespace fs = std::filesystem;
+  const std::string path = std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml";
+  const Scenario sc = load_scenario(path);
+  const fs::path dir = fs::temp_directory_path() / "coop_relocated_text_test" / "deeper";
+  fs::create_directories(dir);
+  const std::string text = relocated_text(sc, dir);
+  EXPECT_NE(text, sc.text);
+  EXPECT_EQ(sc.text.find("urdf: ../robots/panda.urdf"), sc.text.find("urdf: "));
+  EXPECT_EQ(text.find("../robots/panda.urdf"), std::string::npos);
+  // Only the paths changed: the text outside them (here the first comment line) is kept.
+  EXPECT_EQ(text.substr(0, text.find('\n')), sc.text.substr(0, sc.text.find('\n')));
+  {
+    std::ofstream out(dir / "scenario.yaml");
+    out << text;
+  }
+  const Scenario again = load_scenario((dir / "scenario.yaml").string());
+  ASSERT_TRUE(again.is_spatial());
+  ASSERT_EQ(again.spatial->plant.n_arms(), sc.spatial->plant.n_arms());
+  for (int i = 0; i < sc.spatial->plant.n_arms(); ++i) {
+    const auto a = static_cast<std::size_t>(i);
+    EXPECT_EQ(again.spatial->plant.arms[a].nq(), sc.spatial->plant.arms[a].nq());
+    EXPECT_EQ(again.spatial->plant.arms[a].base.p, sc.spatial->plant.arms[a].base.p);
+  }
+  // Relocating the relocated text to its own folder changes nothing.
+  EXPECT_EQ(relocated_text(again, dir), text);
+  fs::remove_all(dir.parent_path());
+
+  const Scenario paper = load_scenario(std::string(COOP_SOURCE_DIR) + "/scenarios/paper.yaml");
+  EXPECT_EQ(relocated_text(paper, fs::temp_directory_path()), paper.text);
 }
 
 }  // namespace

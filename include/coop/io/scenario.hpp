@@ -3,6 +3,7 @@
 /// Scenario files (YAML): parse, validate, apply `--set` overrides. The schema is documented in
 /// docs/scenario.md.
 
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -104,6 +105,12 @@ struct Scenario {
   /// options and initial state.
   SimulationSetup simulation_setup() const;
 };
+
+/// The effective scenario text (`sc.text`) as it reads from `folder`: every relative `urdf:` path
+/// of an arm rewritten relative to `folder`, the rest byte for byte (comments included), so that
+/// a results folder's scenario.yaml loads again from there. `sc.text` when there is nothing to
+/// rewrite.
+std::string relocated_text(const Scenario& sc, const std::filesystem::path& folder);
 
 /// Reads, overrides and validates a scenario file.
 /// @param overrides "key.path=value" strings (`--set`), applied in order before validation;
