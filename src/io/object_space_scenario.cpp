@@ -40,15 +40,7 @@ struct Form<Spatial> {
   static constexpr std::string_view kPoseWhat = "{xyz, rpy}";
   static std::vector<std::string_view> pose_keys() { return {"xyz", "rpy"}; }
 
-  static Pose<Spatial> read_pose(const Reader& r, const MapView& m) {
-    Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
-    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-    if (auto f = m.get("xyz")) xyz = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");
-    if (auto f = m.get("rpy")) {
-      rpy = r.vector(*f, 3, Sign::kAny, "3 values (roll, pitch, yaw) [rad]");
-    }
-    return pose_from_xyz_rpy(xyz, rpy);
-  }
+  static Pose<Spatial> read_pose(const Reader& r, const MapView& m) { return read_xyz_rpy(r, m); }
   static Spatial::AngularInertia inertia(const Eigen::VectorXd& v) {
     Spatial::AngularInertia I;
     I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];

@@ -28,9 +28,11 @@ namespace coop {
 
 namespace internal {
 
-/// A pose {xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF convention), both keys optional.
 Pose<Spatial> read_xyz_rpy(const Reader& r, const Field& field) {
-  const MapView m(r, field, {"xyz", "rpy"});
+  return read_xyz_rpy(r, MapView(r, field, {"xyz", "rpy"}));
+}
+
+Pose<Spatial> read_xyz_rpy(const Reader& r, const MapView& m) {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   if (auto f = m.get("xyz")) xyz = r.vector(*f, 3, Sign::kAny, "3 values (x, y, z) [m]");

@@ -14,6 +14,8 @@ namespace coop::internal {
 
 /// A pose {xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF convention), both keys optional.
 Pose<Spatial> read_xyz_rpy(const Reader& r, const Field& field);
+/// The same from a map that may hold other keys as well (a waypoint's `duration`).
+Pose<Spatial> read_xyz_rpy(const Reader& r, const MapView& m);
 
 /// `urdf:` (path relative to the scenario's folder), `tip:`, `tool:`, `base: {xyz, rpy}` of the
 /// arm map `m`: the chain as loaded, named `name`.
