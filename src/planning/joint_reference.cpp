@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "coop/spatial/motion.hpp"
 
@@ -43,6 +44,16 @@ ObjectJointReferenceData<S>::ObjectJointReferenceData(const SystemModelTpl<S>& m
 
 namespace {
 
+/// Arm i's hand reference from its stick tip's (data.X_s_ref, data.V_s_ref):
+/// X̄_i = X̄_is stick_i⁻¹, V̄_i = v̄_is shifted to p̄_i.
+template <class S>
+std::pair<Pose<S>, typename S::Motion> hand_reference(const SystemModelTpl<S>& model,
+                                                      const ObjectJointReferenceData<S>& data,
+                                                      std::size_t i) noexcept {
+  const Pose<S> X_i = data.X_s_ref[i] * model.sticks[i].inverse();
+  return {X_i, shift_twist<S>(data.V_s_ref[i], X_i.p - data.X_s_ref[i].p)};
+}
+
 template <class S>
 Status solve(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
              const ObjectJointReferenceModel<S>& reference, ObjectJointReferenceData<S>& data,
@@ -62,9 +73,7 @@ Status solve(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
     const ChainModel<S>& arm = model.arms[iu];
     const int offset = model.joint_offset(i);
     const int n = arm.nq();
-    // X̄_i = X̄_is stick_i⁻¹ ; V̄_i = v̄_is shifted to p̄_i
-    const Pose<S> X_i = data.X_s_ref[iu] * model.sticks[iu].inverse();
-    const typename S::Motion V_i = shift_twist<S>(data.V_s_ref[iu], X_i.p - data.X_s_ref[iu].p);
+    const auto [X_i, V_i] = hand_reference(model, data, iu);
     const ClikResult r =
         solve_chain_ik(arm, data.arms[iu], X_i, data.q_bar.segment(offset, n), reference.ik);
     if (r.error_norm >= data.last.error_norm) data.last = r;
@@ -155,8 +164,7 @@ void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTas
       const int offset = model.joint_offset(i);
       const int n = model.arms[iu].nq();
       // Eq. (V) with the null-space term: q̄̇_i = J_i# V̄_i + (I − J_i# J_i) k ∇w_i.
-      const Pose<S> X_i = data.X_s_ref[iu] * model.sticks[iu].inverse();
-      const typename S::Motion V_i = shift_twist<S>(data.V_s_ref[iu], X_i.p - data.X_s_ref[iu].p);
+      const typename S::Motion V_i = hand_reference(model, data, iu).second;
       status = chain_inverse_velocity(model.arms[iu], data.arms[iu], data.q_bar.segment(offset, n),
                                       V_i, data.dq_bar.segment(offset, n), reference.ik);
     }
