@@ -86,6 +86,11 @@ target_link_libraries(coop PUBLIC Eigen3::Eigen PRIVATE Boost::boost yaml-cpp fm
                       nlohmann_json::nlohmann_json urdfdom::urdfdom_model
                       $<BUILD_INTERFACE:coop_warnings>)
 target_compile_definitions(coop PRIVATE COOP_VERSION="${PROJECT_VERSION}")
+# Compile options for coop's own code only (the library and the CLI), not for the tests:
+# scripts/sanitize puts UndefinedBehaviorSanitizer here and AddressSanitizer everywhere.
+set(COOP_OWN_COMPILE_OPTIONS "" CACHE STRING
+    "Extra compile options (a ;-list) for the coop library and the coop CLI only")
+target_compile_options(coop PRIVATE ${COOP_OWN_COMPILE_OPTIONS})
 
 # The MPI engine of `coop sweep` (src/sweep/sweep_mpi.cpp): AUTO builds it when MPI is found.
 set(COOP_WITH_MPI AUTO CACHE STRING "Build the MPI sweep engine: AUTO, ON or OFF")
@@ -115,6 +120,7 @@ add_executable(coop_cli apps/coop/main.cpp)
 set_target_properties(coop_cli PROPERTIES OUTPUT_NAME coop)
 target_link_libraries(coop_cli PRIVATE coop CLI11::CLI11 fmt::fmt coop_warnings)
 target_compile_definitions(coop_cli PRIVATE COOP_VERSION="${PROJECT_VERSION}")
+target_compile_options(coop_cli PRIVATE ${COOP_OWN_COMPILE_OPTIONS})
 
 install(TARGETS coop EXPORT coopTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

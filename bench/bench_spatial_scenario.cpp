@@ -39,12 +39,12 @@ struct BoxStates {
     const int nq = setup.plant.nq();
     for (std::size_t r = 0; r < rec.rows(); ++r) {
       // Recorded: t, q, dq, τ, then p_o and the quaternion, then the body twist.
-      Eigen::VectorXd x(n);
-      for (int k = 0; k < 2 * nq; ++k) x[k] = rec.at(r, 1 + static_cast<std::size_t>(k));
+      Eigen::VectorXd state(n);
+      for (int k = 0; k < 2 * nq; ++k) state[k] = rec.at(r, 1 + static_cast<std::size_t>(k));
       const std::size_t o = 1 + 3 * static_cast<std::size_t>(nq);
-      for (int k = 0; k < 13; ++k) x[2 * nq + k] = rec.at(r, o + static_cast<std::size_t>(k));
+      for (int k = 0; k < 13; ++k) state[2 * nq + k] = rec.at(r, o + static_cast<std::size_t>(k));
       t.push_back(rec.at(r, 0));
-      this->x.push_back(x);
+      x.push_back(state);
     }
   }
 };
@@ -120,9 +120,8 @@ std::string ring_scenario(int n) {
         "  - {{name: arm{}, urdf: ../robots/ur5e.urdf, tip: tool0, seed: [0.21, -1.99, -1.54, "
         "-1.19, 1.57, 1.78], base: {{xyz: [{}, {}, 0.0], rpy: [0.0, 0.0, {}]}}}}\n",
         i, 0.9 * std::cos(th), 0.9 * std::sin(th), th + kPi);
-    grasps +=
-        fmt::format("    - {{xyz: [{}, {}, 0.005], rpy: [3.141592653589793, 0.0, {}]}}\n",
-                    0.25 * std::cos(th), 0.25 * std::sin(th), th);
+    grasps += fmt::format("    - {{xyz: [{}, {}, 0.005], rpy: [3.141592653589793, 0.0, {}]}}\n",
+                          0.25 * std::cos(th), 0.25 * std::sin(th), th);
   }
   const double m = 2.0, r = 0.25;
   return fmt::format(

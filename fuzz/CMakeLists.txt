@@ -3,7 +3,7 @@
 # the top-level CMakeLists.txt when COOP_BUILD_FUZZERS=ON; configure with CC=clang CXX=clang++
 # in a build folder of its own (scripts/fuzz uses build-fuzz).
 #
-# coop's sources are compiled again into coop_fuzz_lib with coverage instrumentation
+# coop's loader sources are compiled again into coop_fuzz_lib with coverage instrumentation
 # (-fsanitize=fuzzer-no-link) plus ASan/UBSan, so that libFuzzer sees coverage inside the loader.
 # yaml-cpp, fmt, urdfdom etc. are Debian's (gcc-built, uninstrumented) libraries: clang on
 # Debian uses libstdc++ too, so they link as is.
@@ -17,8 +17,10 @@ endif()
 get_target_property(coop_sources coop SOURCES)
 list(TRANSFORM coop_sources PREPEND "${PROJECT_SOURCE_DIR}/"
      REGEX "^[^/]")  # relative to the top-level directory
-# The MPI sweep engine is not on any fuzzed path (and clang would need MPI's include paths).
-list(FILTER coop_sources EXCLUDE REGEX "sweep_mpi\\.cpp$")
+# Only what the loaders reach: not the sweeps (nor the MPI engine, for which clang would need
+# MPI's include paths), the analyses or the results writer. A loader that comes to need one of
+# them fails to link here.
+list(FILTER coop_sources EXCLUDE REGEX "/src/(sweep|analysis)/|/src/io/results\\.cpp$")
 
 set(COOP_FUZZ_SANITIZERS address,undefined)
 

@@ -26,11 +26,16 @@ struct DampedNormalMatrix {
   Status compute(const Jacobian& J, const VelocityInversionOptions& opt, double* sigma_min) {
     Square A = J * J.transpose();
     ldlt.compute(A);
-    // σ_min² = λ_min(J Jᵀ) ≥ det / trace^(m−1): when that bound clears ε², no eigenvalue solve.
+    // σ_min² = λ_min(J Jᵀ) ≥ det / trace^(m−1), and ≥ 1 / trace((J Jᵀ)⁻¹) (within a factor m of
+    // it): when either bound clears ε², no eigenvalue solve.
     const double det = ldlt.vectorD().prod();
     const double trace = A.trace();
     const double eps2 = opt.singular_threshold * opt.singular_threshold;
-    const bool clearly_regular = det >= eps2 * std::pow(trace, Rows - 1);
+    bool clearly_regular = det >= eps2 * std::pow(trace, Rows - 1);
+    if (!clearly_regular && det > 0.0) {
+      const double trace_inverse = ldlt.solve(Square::Identity()).trace();
+      clearly_regular = trace_inverse > 0.0 && 1.0 / trace_inverse >= eps2;
+    }
     double sigma = opt.singular_threshold;
     if (!clearly_regular || sigma_min != nullptr) {
       const Eigen::SelfAdjointEigenSolver<Square> eig(A, Eigen::EigenvaluesOnly);

@@ -120,31 +120,21 @@ void interpolate_knots(ObjectJointReferenceData<S>& data, double t) noexcept {
                 d01 * data.knots_q.col(k + 1) + d11 * data.knots_dq.col(k + 1);
 }
 
-}  // namespace
-
 template <class S>
-void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
-                                 const ObjectJointReferenceModel<S>& reference,
-                                 ObjectJointReferenceData<S>& data) {
-  data.knots_q.resize(0, 0);
-  data.knots_dq.resize(0, 0);
+bool has_redundant_arm(const SystemModelTpl<S>& model) {
   bool redundant = false;
   for (const ChainModel<S>& arm : model.arms) redundant = redundant || arm.nq() > S::kDim;
-  if (reference.ik.objective == NullSpaceObjective::kNone || !redundant) return;
-  const double T = std::max(task.trajectory.duration(), 0.0);
-  constexpr double kKnotStep = 1e-3;
-  const int K = T > 0.0 ? std::min(kMaxReferenceKnots - 1,
-                                   std::max(1, static_cast<int>(std::ceil(T / kKnotStep))))
-                        : 0;
-  const double h = K > 0 ? T / K : 0.0;
-  // The knots solve the task alone; the objective enters through the rates.
-  ObjectJointReferenceModel<S> task_only = reference;
-  task_only.ik.objective = NullSpaceObjective::kNone;
-  Eigen::MatrixXd q(model.nq(), K + 1);
-  Eigen::MatrixXd dq(model.nq(), K + 1);
-  // q̄(0): the objective's optimum on the self-motion manifold of X̄(0) nearest the seed (the
-  // solver's ascent, repeated while it runs out of iterations before it converges), so that the
-  // reference starts at rest there.
+  return redundant;
+}
+
+// q̄(0) of a planned reference: the objective's optimum on the self-motion manifold of X̄(0)
+// nearest the seed (the solver's ascent, repeated while it runs out of iterations before it
+// converges), so that the reference starts at rest there; without an objective, the solution
+// from the seed.
+template <class S>
+void start_planned(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                   const ObjectJointReferenceModel<S>& reference,
+                   ObjectJointReferenceData<S>& data) {
   data.warm = false;
   constexpr int kMaxStartSolves = 100;
   for (int repeat = 0; repeat < kMaxStartSolves; ++repeat) {
@@ -156,6 +146,45 @@ void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTas
     }
     if (repeat > 0 && (data.q_bar - before).cwiseAbs().maxCoeff() <= 1e-12) break;
   }
+}
+
+}  // namespace
+
+template <class S>
+void start_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                                  const ObjectJointReferenceModel<S>& reference,
+                                  ObjectJointReferenceData<S>& data) {
+  if (has_redundant_arm(model)) {
+    start_planned(model, task, reference, data);
+    data.warm = false;
+    return;
+  }
+  const Status status = compute_object_joint_reference(model, task, reference, data, 0.0);
+  if (!ok(status)) {
+    throw std::invalid_argument(fmt::format(
+        "joint reference: the task cannot be inverted at t = 0 s: {}", to_string(status)));
+  }
+}
+
+template <class S>
+void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                                 const ObjectJointReferenceModel<S>& reference,
+                                 ObjectJointReferenceData<S>& data) {
+  data.knots_q.resize(0, 0);
+  data.knots_dq.resize(0, 0);
+  if (!has_redundant_arm(model)) return;
+  const double T = std::max(task.trajectory.duration(), 0.0);
+  constexpr double kKnotStep = 1e-3;
+  const int K = T > 0.0 ? std::min(kMaxReferenceKnots - 1,
+                                   std::max(1, static_cast<int>(std::ceil(T / kKnotStep))))
+                        : 0;
+  const double h = K > 0 ? T / K : 0.0;
+  // The knots solve the task alone; the objective enters through the rates.
+  ObjectJointReferenceModel<S> task_only = reference;
+  task_only.ik.objective = NullSpaceObjective::kNone;
+  Eigen::MatrixXd q(model.nq(), K + 1);
+  Eigen::MatrixXd dq(model.nq(), K + 1);
+  start_planned(model, task, reference, data);
   for (int k = 0; k <= K; ++k) {
     const double t = h * k;
     Status status = solve(model, task, task_only, data, t);
@@ -217,6 +246,14 @@ template void plan_object_joint_reference<Spatial>(const SystemModelTpl<Spatial>
                                                    const ObjectTask<Spatial>&,
                                                    const ObjectJointReferenceModel<Spatial>&,
                                                    ObjectJointReferenceData<Spatial>&);
+template void start_object_joint_reference<Planar>(const SystemModelTpl<Planar>&,
+                                                   const ObjectTask<Planar>&,
+                                                   const ObjectJointReferenceModel<Planar>&,
+                                                   ObjectJointReferenceData<Planar>&);
+template void start_object_joint_reference<Spatial>(const SystemModelTpl<Spatial>&,
+                                                    const ObjectTask<Spatial>&,
+                                                    const ObjectJointReferenceModel<Spatial>&,
+                                                    ObjectJointReferenceData<Spatial>&);
 template Status compute_object_joint_reference<Planar>(const SystemModelTpl<Planar>&,
                                                        const ObjectTask<Planar>&,
                                                        const ObjectJointReferenceModel<Planar>&,

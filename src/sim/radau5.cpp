@@ -78,6 +78,7 @@ void Radau5::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcep
   jacobian_fresh_ = false;
   jacobian_valid_ = false;
   have_decomposition_ = false;
+  f0_current_ = false;
   first_ = true;
   last_rejected_ = false;
   faccon_ = 1.0;
@@ -89,14 +90,21 @@ void Radau5::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcep
 }
 
 void Radau5::restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
-  t_ = t_old_ = t;
+  // Continuing from the end of the last step: the solution is continuous across the jump of
+  // its derivative, so the last collocation polynomial still gives the Newton starting values.
+  const bool continues = t == t_ && x == x_ && h_old_ > 0.0;
+  if (!continues) {
+    t_old_ = t;
+    x_old_ = x;
+    h_old_ = 0.0;
+    cont_.setZero();
+  }
+  t_ = t;
   x_ = x;
-  x_old_ = x;
-  h_old_ = 0.0;
   jacobian_fresh_ = false;
+  f0_current_ = false;
   first_ = true;
   last_rejected_ = false;
-  cont_.setZero();
 }
 
 void Radau5::evaluate(OdeSystem& system, double t, const Eigen::VectorXd& x,
@@ -148,9 +156,10 @@ double Radau5::scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept 
 
 Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
   const double fnewt = std::max(10.0 * kUround / rtol_, std::min(0.03, std::sqrt(rtol_)));
-  if (first_) {
+  if (!f0_current_) {
     evaluate(system, t_, x_, f0_);
     if (!f0_.allFinite()) return Radau5Status::kNotFinite;
+    f0_current_ = true;
   }
   while (true) {
     const double remaining = t_limit - t_;
@@ -159,14 +168,16 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
     if (h < remaining && remaining < 1.05 * h) h = remaining;
     if (h < options_.h_min && h < remaining) return Radau5Status::kStepTooSmall;
     if (!jacobian_valid_) compute_jacobian(system);
-    if (!have_decomposition_ || h != h_old_decomposed_) {
+    // A step that differs from the factorized one by round-off only (sample instants are
+    // t₀ + k T, so T − (t_k − t) wobbles in the last bits) keeps the simplified-Newton matrix.
+    if (!have_decomposition_ || std::abs(h - h_old_decomposed_) > 1e-10 * h_old_decomposed_) {
       decompose(h);
       h_old_decomposed_ = h;
     }
     scal_ = (atol_ + rtol_ * x_.array().abs()).matrix();
 
     // Starting values: the previous collocation polynomial extrapolated, or zero.
-    if (first_ || h_old_ <= 0.0) {
+    if (h_old_ <= 0.0) {
       Z_.setZero();
     } else {
       for (int i = 0; i < 3; ++i) {
@@ -252,7 +263,8 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
       err = std::max(scaled_norm(err_, 1), 1e-10);
     }
     // h_new = h / quot, with a safety factor that accounts for the Newton effort.
-    const double fac = std::min(kSafe, kSafe * (1.0 + 2.0 * kMaxNewton) / (newt + 2.0 * kMaxNewton));
+    const double fac =
+        std::min(kSafe, kSafe * (1.0 + 2.0 * kMaxNewton) / (newt + 2.0 * kMaxNewton));
     double quot = std::max(kFacMin, std::min(kFacMax, std::pow(err, 0.25) / fac));
     double h_new = h / quot;
     if (err < 1.0) {
@@ -275,8 +287,10 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
       if (t_limit - t_ <= 1e-14 * std::max(1.0, std::abs(t_limit))) t_ = t_limit;
       cont_ = Z_;
       h_old_ = h;
-      evaluate(system, t_, x_, f0_);
-      if (!f0_.allFinite() || !x_.allFinite()) return Radau5Status::kNotFinite;
+      // f(t, x) at the new point is evaluated by the next step, after a restart() if the
+      // right-hand side jumps here.
+      f0_current_ = false;
+      if (!x_.allFinite()) return Radau5Status::kNotFinite;
       if (last_rejected_) h_new = std::min(h_new, h);
       last_rejected_ = false;
       // Keep h (and the factorization) when the change would be small.

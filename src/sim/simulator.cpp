@@ -361,13 +361,8 @@ Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup) {
     c.task->validate(c.model.n_arms());
     c.inversion.validate(c.model);
     ObjectJointReferenceData<S> ref(c.model);
-    // q̄(0) as the controllers' reference has it (planned with a null-space objective).
-    plan_object_joint_reference(c.model, *c.task, c.inversion, ref);
-    const Status s = compute_object_joint_reference(c.model, *c.task, c.inversion, ref, 0.0);
-    if (!ok(s)) {
-      throw std::invalid_argument(
-          fmt::format("the task reference cannot be inverted at t = 0: {}", to_string(s)));
-    }
+    // q̄(0) as the controllers' reference has it (docs/model.md §5.4).
+    start_object_joint_reference(c.model, *c.task, c.inversion, ref);
     x.head(nq) = ref.q_bar;
   } else if constexpr (std::is_same_v<S, Planar>) {
     JointReferenceData ref(setup.controller.model);

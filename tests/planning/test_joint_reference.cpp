@@ -90,8 +90,9 @@ TEST(ObjectJointReference, RepeatedTimesGiveTheSameReference) {
 }
 
 // At the start of the task the seeds are the solution (the sticks were built from them), and
-// scheme 2 at rest there commands g(q); an object moved out of reach makes the controllers
-// report it with τ = g(q).
+// scheme 2 at rest there commands g(q). The Pandas are redundant, so their reference is planned
+// at configure (docs/model.md §5.4): an object moved out of reach is refused there, naming the
+// first knot that cannot be solved.
 TEST(ObjectJointReference, SchemesTwoAndThreeInSpace) {
   SpatialControllerSetup s = test::two_pandas_setup();
   const Eigen::VectorXd q0 = test::two_pandas().q_nominal;
@@ -110,10 +111,14 @@ TEST(ObjectJointReference, SchemesTwoAndThreeInSpace) {
     EXPECT_GT((tau - tau_g).norm(), 1.0) << to_string(p.type);
   }
   s.task->trajectory.waypoints[0].pose.p += Spatial::Vector(3.0, 0.0, 0.0);
-  auto c = make_configured_controller(s, test::spatial_joint_space_params());
-  Eigen::VectorXd tau(14);
-  EXPECT_EQ(c->update(1.9, q0, zero, tau), Status::kUnreachable);
-  EXPECT_MATRIX_NEAR(tau, tau_g, 1e-12);
+  try {
+    make_configured_controller(s, test::spatial_joint_space_params());
+    ADD_FAILURE() << "an unreachable task was planned";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cannot be inverted at t = 0."), std::string::npos) << what;
+    EXPECT_NE(what.find("unreachable"), std::string::npos) << what;
+  }
 }
 
 }  // namespace

@@ -1,13 +1,12 @@
 // Radau IIA (order 5) on problems with exact solutions, and against the explicit integrator on
 // the paper's stiff closed loop.
 
-#include "coop/sim/radau5.hpp"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "coop/sim/radau5.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/paper_fixture.hpp"
 
@@ -98,6 +97,58 @@ TEST(Radau5, NotFiniteRightHandSideIsReported) {
   Radau5 radau(1, {});
   radau.reset(0.0, Eigen::VectorXd::Zero(1));
   EXPECT_EQ(radau.step(sys, 1.0), Radau5Status::kNotFinite);
+}
+
+// ẋ = A x + b_k on [t_k, t_{k+1}), t_k = k T: the stiff system above under a zero-order hold,
+// whose exact samples are x_{k+1} = e^{AT} x_k + A⁻¹ (e^{AT} − I) b_k.
+class HeldInput final : public OdeSystem {
+ public:
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+    dx = plant.A() * x + b;
+  }
+  Eigen::Vector2d next_sample(const Eigen::Vector2d& x, double T) const {
+    const Eigen::Matrix2d R = plant.R();
+    const Eigen::Vector2d lambda(-1.0, -1e4);
+    const Eigen::Vector2d e(std::exp(lambda[0] * T), std::exp(lambda[1] * T));
+    const Eigen::Vector2d phi((e[0] - 1.0) / lambda[0], (e[1] - 1.0) / lambda[1]);
+    return R * (e.asDiagonal() * (R.transpose() * x) + phi.asDiagonal() * (R.transpose() * b));
+  }
+  StiffLinear plant{1e4};
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+};
+
+// A sampled-data run restarts the integrator at every sample (docs/model.md §6, zero-order hold).
+// The samples are k T, so the step lengths T − (t_k − t) differ in their last bits: they must not
+// cost a new factorization each, and the Newton iterations start from the last collocation
+// polynomial (the state is continuous across the sample) rather than from zero.
+TEST(Radau5, ZeroOrderHoldRestartsKeepTheNewtonMatrixAndStayExact) {
+  HeldInput sys;
+  const double T = 1e-3;
+  const int samples = 2000;
+  Radau5 radau(2, {1e-8, 1e-8, 1e-4, 1e-14, 0.1});
+  Eigen::Vector2d x(1.0, 2.0), exact = x;
+  radau.reset(0.0, x);
+  double worst = 0.0, x_max = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    // Along the slow mode, so that one step per sample suffices once the fast transient of
+    // x(0) has decayed, as in a sampled closed loop whose torque varies little per sample.
+    sys.b = sys.plant.R() * Eigen::Vector2d(5.0 * std::cos(0.003 * k), 0.0);
+    if (k > 0) radau.restart(radau.time(), radau.state());
+    const double t_next = static_cast<double>(k + 1) * T;
+    while (radau.time() < t_next) ASSERT_EQ(radau.step(sys, t_next), Radau5Status::kOk);
+    exact = sys.next_sample(exact, T);
+    worst = std::max(worst, (radau.state() - exact).norm());
+    x_max = std::max(x_max, exact.norm());
+  }
+  // Measured 2.9e-9 x_max at tolerance 1e-8; a sample applied one step late errs by ~|Δb| T.
+  EXPECT_LT(worst, 1e-8 * x_max);
+  // Measured: 18 factorizations (the transient of x(0)) and 4.9 evaluations per sample; with a
+  // factorization per round-off change of the step and Newton from zero at every sample,
+  // 1,063 and 7.4.
+  const Radau5Stats& st = radau.stats();
+  EXPECT_LE(st.decompositions, 50);
+  EXPECT_LE(st.evaluations, 6 * samples);
 }
 
 // The paper's closed loop: radau at its default tolerance against Dormand–Prince 1000× tighter,

@@ -8,9 +8,9 @@
 /// first call), and q̄̇_i = J_i# V̄_i (chain_inverse_velocity() without the null-space term: the
 /// task-consistent joint rate, minimum-norm on a redundant arm).
 ///
-/// With a null-space objective on a redundant arm, the reference is planned once instead
-/// (plan_object_joint_reference()): the closed-loop inverse kinematics with the gradient
-/// projection of the objective [Liégeois 1977],
+/// When some arm is redundant (nq_i > kDim), the reference is planned once instead
+/// (plan_object_joint_reference()): the closed-loop inverse kinematics, with the gradient
+/// projection of the null-space objective if there is one [Liégeois 1977],
 ///   q̄̇_i = J_i# V̄_i + (I − J_i# J_i) k ∇w_i(q̄_i),
 /// integrated from the seed over knots t_k = k h of the task (h ≤ 1 ms; each knot an Euler step
 /// of q̄̇ corrected onto X̄_i(t_k) by the solver), then q̄(t), q̄̇(t) are the cubic Hermite
@@ -57,13 +57,21 @@ struct ObjectJointReferenceData {
 /// Most knots of a planned reference (20 s of task at 1 ms); a longer task spaces them wider.
 inline constexpr int kMaxReferenceKnots = 20000;
 
-/// Plans the reference at knots when the inversion has a null-space objective and some arm is
-/// redundant (nq_i > kDim); otherwise leaves data as it is (solved at every t). Allocates.
+/// Plans the reference at knots when some arm is redundant (nq_i > kDim); otherwise leaves
+/// data as it is (solved at every t). Allocates.
 /// @throws std::invalid_argument naming the time and status when a knot cannot be solved.
 template <class S>
 void plan_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
                                  const ObjectJointReferenceModel<S>& reference,
                                  ObjectJointReferenceData<S>& data);
+
+/// q̄(0) into data.q_bar, as the reference starts (planned or not), without planning the knots:
+/// the arms' initial posture. Allocates.
+/// @throws std::invalid_argument naming the status when the task cannot be inverted at t = 0.
+template <class S>
+void start_object_joint_reference(const SystemModelTpl<S>& model, const ObjectTask<S>& task,
+                                  const ObjectJointReferenceModel<S>& reference,
+                                  ObjectJointReferenceData<S>& data);
 
 /// Writes data.q_bar, data.dq_bar for time t (the file comment); cached for the last
 /// ReferenceCache::kSize distinct times. @return kOk, kDamped (a velocity inversion was damped), or

@@ -23,10 +23,10 @@ class OdeSystem {
 };
 
 struct Radau5Options {
-  double rtol = 1e-6;     ///< relative tolerance (user scale; transformed as in RADAU5)
-  double atol = 1e-6;     ///< absolute tolerance
+  double rtol = 1e-6;  ///< relative tolerance (user scale; transformed as in RADAU5)
+  double atol = 1e-6;  ///< absolute tolerance
   double h_initial = 1e-4;
-  double h_min = 1e-12;   ///< a step below this is a failure
+  double h_min = 1e-12;  ///< a step below this is a failure
   double h_max = 0.1;
 };
 
@@ -52,8 +52,10 @@ class Radau5 {
   void reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
 
   /// Continues from (t, x) after a jump of the right-hand side (a new zero-order-hold sample):
-  /// keeps the statistics, the step size and the Jacobian (as a Newton matrix), drops the step
-  /// history.
+  /// keeps the statistics, the step size, the Jacobian and its factorization (as the Newton
+  /// matrix) and, when (t, x) is the end of the last step, that step's collocation polynomial
+  /// for the Newton starting values (x is continuous across the jump; ẋ is not). f(t, x) is
+  /// evaluated again.
   void restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
 
   /// One accepted step from time() towards, but not beyond, t_limit (possibly after rejected
@@ -71,7 +73,8 @@ class Radau5 {
   void set_options(const Radau5Options& o) { options_ = o; }
 
  private:
-  void evaluate(OdeSystem& system, double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) noexcept;
+  void evaluate(OdeSystem& system, double t, const Eigen::VectorXd& x,
+                Eigen::VectorXd& dx) noexcept;
   void compute_jacobian(OdeSystem& system) noexcept;
   void decompose(double h) noexcept;
   double scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept;
@@ -88,6 +91,7 @@ class Radau5 {
   bool jacobian_fresh_ = false;  // J evaluated at the current x_
   bool jacobian_valid_ = false;  // J may be used (fresh, or reused after a fast Newton)
   bool have_decomposition_ = false;
+  bool f0_current_ = false;  // f0_ = f(t_, x_)
   bool first_ = true;
   bool last_rejected_ = false;
   double faccon_ = 1.0;
