@@ -89,6 +89,55 @@ TEST(ObjectJointReference, RepeatedTimesGiveTheSameReference) {
   EXPECT_MATRIX_NEAR(data.dq_bar, dq, 0.0);
 }
 
+// The controllers plan a redundant arm's reference (docs/model.md §5.4). Between the 1 ms knots
+// the cubic Hermite interpolant leaves the task by O(h⁴ |q̄⁽⁴⁾|); at every t it is the same,
+// whatever was asked before (solved at every t, a Panda's solution on its self-motion manifold
+// would depend on the warm start, i.e. on the times asked before).
+TEST(ObjectJointReference, PlannedReferenceOfRedundantArmsFollowsTheTaskAtEveryTime) {
+  const SpatialControllerSetup s = test::two_pandas_setup();
+  ASSERT_EQ(s.inversion.ik.objective, NullSpaceObjective::kNone);
+  ObjectJointReferenceData<Spatial> data(s.model);
+  plan_object_joint_reference(s.model, *s.task, s.inversion, data);
+  ASSERT_GT(data.knots_q.cols(), 1000);
+  SpatialSystemData sys(s.model);
+  std::vector<Pose<Spatial>> X_ref(2);
+  std::vector<Spatial::Motion> V_ref(2);
+  double worst_pose = 0.0, worst_twist = 0.0;
+  for (int k = 0; k < 3000; k += 7) {
+    const double t = (k + 0.37) * data.knot_step;  // between knots
+    ASSERT_TRUE(ok(compute_object_joint_reference(s.model, *s.task, s.inversion, data, t)));
+    compute_stick_kinematics(s.model, sys, data.q_bar);
+    stick_tip_references<Spatial>(*s.task, t, X_ref, V_ref);
+    StackedMotion<Spatial> v_s(12);
+    stick_velocities(s.model, sys, data.dq_bar, v_s);
+    for (int i = 0; i < 2; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      worst_pose = std::max(worst_pose,
+                            pose_difference<Spatial>(sys.X_s[iu], X_ref[iu]).cwiseAbs().maxCoeff());
+      worst_twist =
+          std::max(worst_twist, (v_s.segment<6>(6 * i) - V_ref[iu]).cwiseAbs().maxCoeff());
+    }
+  }
+  RecordProperty("worst_pose", fmt_g(worst_pose));
+  RecordProperty("worst_twist", fmt_g(worst_twist));
+  // Measured 5.6e-13 m (rad): the knots' solver tolerance 1e-12 dominates; and 1.3e-9 m/s
+  // (rad/s). Linear interpolation (O(h² |q̄̈|)) or a rate off by a factor would be far above.
+  EXPECT_LT(worst_pose, 2e-12);
+  EXPECT_LT(worst_twist, 1e-8);
+  // A function of t alone: the same bits after other times, and from a second plan.
+  ObjectJointReferenceData<Spatial> other(s.model);
+  plan_object_joint_reference(s.model, *s.task, s.inversion, other);
+  for (double t : {2.5, 0.3, 4.0, 1.0}) {
+    ASSERT_TRUE(ok(compute_object_joint_reference(s.model, *s.task, s.inversion, other, t)));
+  }
+  for (double t : {1.2345, 0.0, 2.999, 5.0}) {
+    ASSERT_TRUE(ok(compute_object_joint_reference(s.model, *s.task, s.inversion, data, t)));
+    ASSERT_TRUE(ok(compute_object_joint_reference(s.model, *s.task, s.inversion, other, t)));
+    EXPECT_MATRIX_NEAR(data.q_bar, other.q_bar, 0.0) << "t = " << t;
+    EXPECT_MATRIX_NEAR(data.dq_bar, other.dq_bar, 0.0) << "t = " << t;
+  }
+}
+
 // At the start of the task the seeds are the solution (the sticks were built from them), and
 // scheme 2 at rest there commands g(q). The Pandas are redundant, so their reference is planned
 // at configure (docs/model.md §5.4): an object moved out of reach is refused there, naming the
