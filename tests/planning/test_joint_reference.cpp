@@ -20,15 +20,32 @@ std::string fmt_g(double x) {
   return buf;
 }
 
+// The largest stick-tip pose and twist errors of data's q̄, q̄̇ against the task at t, folded
+// into worst_pose and worst_twist.
+void accumulate_task_errors(const SpatialControllerSetup& s,
+                            const ObjectJointReferenceData<Spatial>& data, double t,
+                            double& worst_pose, double& worst_twist) {
+  SpatialSystemData sys(s.model);
+  std::vector<Pose<Spatial>> X_ref(2);
+  std::vector<Spatial::Motion> V_ref(2);
+  compute_stick_kinematics(s.model, sys, data.q_bar);
+  stick_tip_references<Spatial>(*s.task, t, X_ref, V_ref);
+  StackedMotion<Spatial> v_s(12);
+  stick_velocities(s.model, sys, data.dq_bar, v_s);
+  for (int i = 0; i < 2; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    worst_pose = std::max(worst_pose,
+                          pose_difference<Spatial>(sys.X_s[iu], X_ref[iu]).cwiseAbs().maxCoeff());
+    worst_twist = std::max(worst_twist, (v_s.segment<6>(6 * i) - V_ref[iu]).cwiseAbs().maxCoeff());
+  }
+}
+
 // Along the task, every arm's q̄ puts its stick tip on X̄_is(t), and q̄̇ moves it with v̄_is:
 // catches a stick applied on the wrong side, a twist not shifted to the hand, or a warm start
 // that jumps branch. q̄̇ is also the time derivative of the sequence of solutions.
 TEST(ObjectJointReference, StickTipsFollowTheTaskAndRatesAreTheDerivatives) {
   const SpatialControllerSetup s = test::two_pandas_setup();
   ObjectJointReferenceData<Spatial> data(s.model);
-  SpatialSystemData sys(s.model);
-  std::vector<Pose<Spatial>> X_ref(2);
-  std::vector<Spatial::Motion> V_ref(2);
   double worst_pose = 0.0;
   double worst_twist = 0.0;
   double worst_rate = 0.0;
@@ -40,17 +57,7 @@ TEST(ObjectJointReference, StickTipsFollowTheTaskAndRatesAreTheDerivatives) {
     for (double at : {t, t + h}) {
       ASSERT_TRUE(ok(compute_object_joint_reference(s.model, *s.task, s.inversion, data, at)))
           << "t = " << at;
-      compute_stick_kinematics(s.model, sys, data.q_bar);
-      stick_tip_references<Spatial>(*s.task, at, X_ref, V_ref);
-      StackedMotion<Spatial> v_s(12);
-      stick_velocities(s.model, sys, data.dq_bar, v_s);
-      for (int i = 0; i < 2; ++i) {
-        const auto iu = static_cast<std::size_t>(i);
-        worst_pose = std::max(
-            worst_pose, pose_difference<Spatial>(sys.X_s[iu], X_ref[iu]).cwiseAbs().maxCoeff());
-        worst_twist =
-            std::max(worst_twist, (v_s.segment<6>(6 * i) - V_ref[iu]).cwiseAbs().maxCoeff());
-      }
+      accumulate_task_errors(s, data, at, worst_pose, worst_twist);
       if (at == t) {
         q_prev = data.q_bar;
         dq_prev = data.dq_bar;
@@ -99,24 +106,11 @@ TEST(ObjectJointReference, PlannedReferenceOfRedundantArmsFollowsTheTaskAtEveryT
   ObjectJointReferenceData<Spatial> data(s.model);
   plan_object_joint_reference(s.model, *s.task, s.inversion, data);
   ASSERT_GT(data.knots_q.cols(), 1000);
-  SpatialSystemData sys(s.model);
-  std::vector<Pose<Spatial>> X_ref(2);
-  std::vector<Spatial::Motion> V_ref(2);
   double worst_pose = 0.0, worst_twist = 0.0;
   for (int k = 0; k < 3000; k += 7) {
     const double t = (k + 0.37) * data.knot_step;  // between knots
     ASSERT_TRUE(ok(compute_object_joint_reference(s.model, *s.task, s.inversion, data, t)));
-    compute_stick_kinematics(s.model, sys, data.q_bar);
-    stick_tip_references<Spatial>(*s.task, t, X_ref, V_ref);
-    StackedMotion<Spatial> v_s(12);
-    stick_velocities(s.model, sys, data.dq_bar, v_s);
-    for (int i = 0; i < 2; ++i) {
-      const auto iu = static_cast<std::size_t>(i);
-      worst_pose = std::max(worst_pose,
-                            pose_difference<Spatial>(sys.X_s[iu], X_ref[iu]).cwiseAbs().maxCoeff());
-      worst_twist =
-          std::max(worst_twist, (v_s.segment<6>(6 * i) - V_ref[iu]).cwiseAbs().maxCoeff());
-    }
+    accumulate_task_errors(s, data, t, worst_pose, worst_twist);
   }
   RecordProperty("worst_pose", fmt_g(worst_pose));
   RecordProperty("worst_twist", fmt_g(worst_twist));
