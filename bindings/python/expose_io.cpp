@@ -64,6 +64,26 @@ void expose_io(py::module_& m) {
       .def_property_readonly(
           "model_length", [](const Scenario& s) { return s.model.object.length; },
           "L the controllers assume [m]")
+      .def_property_readonly(
+          "effort_limits",
+          [](const Scenario& s) {
+            // One list per arm, in file order: each joint's effort limit [N·m or N], inf
+            // where the arm's description gives none.
+            std::vector<std::vector<double>> limits;
+            const auto collect = [&](const auto& arms) {
+              for (const auto& arm : arms) {
+                std::vector<double>& row = limits.emplace_back();
+                for (const auto& joint : arm.joints) row.push_back(joint.limits.effort);
+              }
+            };
+            if (s.spatial) {
+              collect(s.spatial->plant.arms);
+            } else {
+              collect(s.plant.arms);
+            }
+            return limits;
+          },
+          "each arm's joint effort limits (list per arm, file order; inf where none is given)")
       .def_readonly("reference", &Scenario::reference)
       .def_readonly("simulation", &Scenario::simulation)
       .def_readonly("runs", &Scenario::runs)

@@ -200,9 +200,9 @@ def load_summary(results_dir):
     return summary
 
 
-def load_run(results_dir, run, controller=None, failure=None):
+def load_run(results_dir, run, controller=None, failure=None, required=REQUIRED_COLUMNS):
     """Read ``results_dir/<run>.csv`` (``<run>.partial.csv`` when ``failure`` is given) into a
-    :class:`RunData`.
+    :class:`RunData`; ``required``: the columns it must have.
 
     Raises:
         ResultsError: the file is missing, has no data rows, lacks a required column or holds a
@@ -223,7 +223,7 @@ def load_run(results_dir, run, controller=None, failure=None):
     if data.shape[1] != len(header):
         raise ResultsError(f"{path}: malformed: {data.shape[1]} values per row, "
                            f"{len(header)} header fields")
-    missing = [c for c in REQUIRED_COLUMNS if c not in header]
+    missing = [c for c in required if c not in header]
     if missing:
         raise ResultsError(f"{path}: malformed: missing column(s) {', '.join(missing)}")
     columns = {name: data[:, i] for i, name in enumerate(header)}
@@ -237,7 +237,8 @@ def default_runs(summary):
                                     if r not in summary["runs"]]
 
 
-def load_runs(results_dir, runs=None, summary=None, controllers=None):
+def load_runs(results_dir, runs=None, summary=None, controllers=None,
+              required=REQUIRED_COLUMNS):
     """Read the CSV of each run and give each run its colour (:func:`assign_colours`).
 
     Args:
@@ -246,6 +247,7 @@ def load_runs(results_dir, runs=None, summary=None, controllers=None):
         summary: parsed summary.json; default read from the folder.
         controllers: run name -> controller name, for runs summary.json does not describe
             (those that stopped early).
+        required: the columns every CSV must have (:func:`load_run`).
 
     Returns:
         dict run name -> :class:`RunData`, in the order of ``runs``; a run listed under
@@ -261,7 +263,7 @@ def load_runs(results_dir, runs=None, summary=None, controllers=None):
         info = summary["runs"].get(run) or {}
         controller = info.get("controller") or controllers.get(run)
         failure = failed.get(run) if run not in summary["runs"] else None
-        out[run] = load_run(results_dir, run, controller, failure)
+        out[run] = load_run(results_dir, run, controller, failure, required)
     return _set_colours(out)
 
 
@@ -494,8 +496,11 @@ def fit_to_canvas(fig, pad=0.04, rounds=4):
         if over_x <= 1e-3 and over_y <= 1e-3:
             break
         fig.set_size_inches(width + over_x, height + over_y)
-    if not fixed_aspect:
+    if not fixed_aspect or over_x > 1e-3 or over_y > 1e-3:
         fig.canvas.draw()
+    # Drawing places the fixed-aspect axes (apply_aspect), which marks the figure stale although
+    # the canvas holds it as it is: any later change marks it stale again.
+    fig.stale = False
     return fig
 
 
@@ -506,7 +511,7 @@ def _drawn_canvas(fig):
     if renderer is None or fig.stale or not isinstance(fig.canvas, FigureCanvasAgg):
         return False
     width, height = fig.bbox.size
-    return (renderer.width, renderer.height) == (int(width), int(height)) and fig.dpi == DPI
+    return (renderer.width, renderer.height) == (width, height) and fig.dpi == DPI
 
 
 def save_figure(fig, results_dir, stem):
@@ -527,6 +532,12 @@ def save_figure(fig, results_dir, stem):
             # What savefig(dpi=DPI) writes, without drawing the figure a second time.
             matplotlib.image.imsave(tmp, fig.canvas.buffer_rgba(), format="png",
                                     origin="upper", dpi=DPI, metadata=_metadata(ext))
+            # The SVG keeps the layout the PNG shows: without its layout engine the figure is
+            # not laid out again by savefig (twice for SVG, a dry run and the drawing), which
+            # was half the cost of a figure; the SVG's own text metrics would have moved
+            # artists by up to 2 pt.
+            if fig.get_layout_engine() is not None:
+                fig.set_layout_engine("none")
         else:
             fig.savefig(tmp, format=ext, dpi=DPI, metadata=_metadata(ext))
         os.replace(tmp, path)
@@ -882,7 +893,6 @@ def make_figures(results_dir, runs, arms=None, kinematics=None, jobs=1):
     Returns:
         dict figure stem -> PNG path, in report order.
     """
-    global _FIGURE_JOBS
     t_f = motion_end_time(_reference_run(runs))
     tasks = []
     if arms is not None:
@@ -892,19 +902,30 @@ def make_figures(results_dir, runs, arms=None, kinematics=None, jobs=1):
     tasks.append(("tracking", lambda: tracking_figure(runs, t_f)))
     for name, data in runs.items():
         tasks.append((f"internal_{name}", (lambda d: lambda: internal_figure(d, t_f))(data)))
+    return draw_figures(results_dir, tasks, jobs, first="tracking")
+
+
+def draw_figures(results_dir, tasks, jobs=1, first=None):
+    """Build and save each figure of ``tasks``, a list of ``(stem, build)`` with ``build()``
+    returning the figure, in ``jobs`` forked processes (1: in this one); ``first``: the stem
+    to start with (the most expensive, so that the processes finish together).
+
+    Returns:
+        dict stem -> PNG path, in the order of ``tasks``.
+    """
+    global _FIGURE_JOBS
     _FIGURE_JOBS = (results_dir, tasks)
     if jobs > 1 and len(tasks) > 1 and "fork" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("fork")
         with concurrent.futures.ProcessPoolExecutor(min(jobs, len(tasks)), context) as pool:
-            # The most expensive first, so that the processes finish together.
-            order = sorted(range(len(tasks)), key=lambda i: tasks[i][0] != "tracking")
+            order = sorted(range(len(tasks)), key=lambda i: tasks[i][0] != first)
             paths = dict(zip(order, pool.map(_draw_task, order)))
         return {tasks[i][0]: paths[i] for i in range(len(tasks))}
     return {stem: _draw_task(i) for i, (stem, _) in enumerate(tasks)}
 
 
 _FIGURE_JOBS = None
-"""(results_dir, [(stem, build)]) of the current :func:`make_figures` (read by forked
+"""(results_dir, [(stem, build)]) of the current :func:`draw_figures` (read by forked
 workers)."""
 
 
@@ -925,5 +946,5 @@ __all__ = [
     "internal_bias", "bias_statement", "failure_statement", "motion_end_time", "legend_row",
     "fit_to_canvas", "save_figure", "internal_figure", "comparison_figure", "tracking_figure",
     "arm_geometry", "draw_base", "draw_arms", "object_segment", "path_instants",
-    "motion_figure", "make_figures",
+    "motion_figure", "make_figures", "draw_figures",
 ]

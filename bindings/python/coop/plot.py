@@ -3,8 +3,10 @@
 Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b]``
 
 Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` when ffmpeg is
-installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. Runs that stopped early are drawn from their
-``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR or one of its files is
+installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. A
+folder in the object-space form (spatial runs, N arms) gets the figures of
+:mod:`coop.object_figures` and its report, without animation and view. Runs that stopped early
+are drawn from their ``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR or one of its files is
 missing or malformed, 1 on any other failure (among them three.js missing: the report is then
 written without the interactive view).
 """
@@ -17,7 +19,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import figures
+from . import figures, object_figures
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -171,11 +173,6 @@ def load_folder(results_dir, runs_option=None):
         _Usage: an empty ``--runs`` list.
     """
     summary = figures.load_summary(results_dir)
-    if any("internal_wrenches" in r for r in summary.get("runs", {}).values()):
-        raise figures.ResultsError(
-            f"{results_dir}: these runs are recorded in the object-space form (a spatial or "
-            "N-arm system, docs/output.md); coop plot draws the planar two-arm form for now: "
-            "read the CSV files (numpy, pandas) for these")
     api = _coop_api()
     arms = None
     scenario = None
@@ -191,10 +188,44 @@ def load_folder(results_dir, runs_option=None):
     controllers = ({r.name: r.controller.type.name for r in scenario.runs}
                    if scenario is not None else None)
     selected = _select_runs(summary, runs_option, results_dir, order)
+    if object_figures.is_object_space(summary):
+        runs = object_figures.load_runs(results_dir, selected, summary, controllers)
+        if scenario is not None:
+            _check_arm_count(scenario, runs, scenario_path)
+        return summary, scenario, None, runs
     runs = figures.load_runs(results_dir, selected, summary, controllers)
     if arms is not None:
         _check_arms(arms, runs, scenario_path)
     return summary, scenario, arms, runs
+
+
+def _check_arm_count(scenario, runs, scenario_path):
+    limits = scenario.effort_limits
+    for run in runs.values():
+        if len(run.arm_names) != len(limits):
+            raise figures.ResultsError(
+                f"{run.path}: {len(run.arm_names)} arms ({', '.join(run.arm_names)}), "
+                f"{scenario_path} has {len(limits)}")
+
+
+def _plot_object_space(results_dir, summary, scenario, runs, say):
+    """Figures and report of an object-space folder (spatial or N arms): the figures of
+    :mod:`coop.object_figures`; no animation, no interactive view yet (docs/view.md)."""
+    t0 = time.perf_counter()
+    ref = next(iter(runs.values()))
+    arm_limits = (list(zip(ref.arm_names, scenario.effort_limits))
+                  if scenario is not None else None)
+    tasks = object_figures.figure_tasks(summary, runs, arm_limits)
+    images = figures.draw_figures(results_dir, tasks, _idle_cpus(), first="comparison")
+    say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
+        f"({time.perf_counter() - t0:.1f} s)")
+    from . import report
+    viewer = report.ViewMissing("the interactive view draws planar two-arm runs; the "
+                                "object-space form (spatial or N arms) is not drawn yet")
+    path = report.write_report(results_dir, summary, images, None, runs, None, viewer,
+                               object_space=True)
+    say(f"report: {path}")
+    return EXIT_OK if scenario is not None else EXIT_FAILURE
 
 
 def main(argv=None):
@@ -215,6 +246,16 @@ def main(argv=None):
     except (figures.ResultsError, _Usage) as e:
         print(f"coop.plot: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+    if object_figures.is_object_space(summary):
+        try:
+            if scenario is None:
+                print("coop.plot: the coop extension module is not importable (is PYTHONPATH "
+                      "<build>/python?): the torque figures are skipped", file=sys.stderr)
+            return _plot_object_space(results_dir, summary, scenario, runs, say)
+        except Exception as e:  # noqa: BLE001
+            print(f"coop.plot: failed: {type(e).__name__}: {e}", file=sys.stderr)
+            return EXIT_FAILURE
 
     try:
         from . import animation, report, view

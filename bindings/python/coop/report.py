@@ -8,6 +8,7 @@ event, how many images decoded in ``document.body.dataset.imagesLoaded`` ("ok/to
 import base64
 import datetime
 import html
+import math
 import os
 from pathlib import Path
 
@@ -164,8 +165,59 @@ def _scenario_text(results_dir, summary):
     return path.read_text(encoding="utf-8", errors="replace"), name
 
 
+def object_space_table(summary, runs):
+    """HTML table of the per-run summary fields of an object-space summary.json: per internal
+    wrench its force and moment norms at T and the peak of each component's magnitude, the
+    object's position and orientation errors, the peak torque demand and the counters.
+
+    Args:
+        summary: parsed summary.json.
+        runs: dict run name -> :class:`coop.figures.RunData` (their colours are used).
+    """
+    from . import object_figures
+    wrenches = object_figures.internal_wrenches(summary)
+    head = ["<tr><th>run<br>(controller)</th>"]
+    for name, _ in wrenches:
+        sub = html.escape(name[2:])
+        head.append(f"<th>|f<sub>{sub}</sub>(T)|<br>[N]</th><th>|m<sub>{sub}</sub>(T)|<br>"
+                    f"[N\u00b7m]</th><th>peak |f<sub>{sub}</sub>|<br>[N]</th>")
+    head.append("<th>position error<br>RMS [mm]</th><th>position error<br>max [mm]</th>"
+                "<th>orientation error<br>max [mrad]</th><th>peak demanded<br>|\u03c4| / "
+                "\u03c4<sub>max</sub></th>"
+                "<th>steps<br>(rejected)</th><th>rhs<br>evaluations</th><th>wall time<br>[s]</th>"
+                "</tr>")
+    rows = []
+    for name in [r for r in runs if r in summary["runs"]]:
+        info = summary["runs"][name]
+        cells = [f"<td class=\"name\"><span class=\"swatch\" style=\"background:"
+                 f"{runs[name].colour}\"></span>{html.escape(name)}<br><span class=\"ctrl\">"
+                 f"{html.escape(str(info.get('controller', '')))}</span></td>"]
+        for wrench, components in wrenches:
+            w = info.get("internal_wrenches", {}).get(wrench, {})
+            final = dict(zip(components, w.get("final", [])))
+            peak = dict(zip(components, w.get("peak_abs", [])))
+            force, moment = object_figures.split_components(components)
+            norm = (lambda parts, values: math.sqrt(sum(values[c] ** 2 for c in parts))
+                    if all(c in values for c in parts) else None)
+            cells.append(f"<td>{_num(norm(force, final))}</td><td>{_num(norm(moment, final))}"
+                         f"</td><td>{_num(norm(force, peak))}</td>")
+        peak_tau = (info.get("peak_torque_over_limit") or {}).get("ratio")
+        steps_text = _int(info.get("steps"))
+        if info.get("rejected_steps") is not None:
+            steps_text += f" ({int(info['rejected_steps'])})"
+        cells.append(f"<td>{_num(_mm(info.get('tracking_error_rms')))}</td>"
+                     f"<td>{_num(_mm(info.get('tracking_error_max')))}</td>"
+                     f"<td>{_num(_mm(info.get('orientation_error_max')))}</td>"
+                     f"<td>{_num(peak_tau, digits=3)}</td><td>{steps_text}</td>"
+                     f"<td>{_int(info.get('rhs_evaluations'))}</td>"
+                     f"<td>{_num(info.get('wall_time'))}</td>")
+        rows.append("<tr>" + "".join(cells) + "</tr>")
+    return ("<div class=\"scroll\"><table>\n" + "".join(head) + "\n" + "\n".join(rows)
+            + "\n</table></div>")
+
+
 def build_report(results_dir, summary, images, animation=None, runs=None, mp4=None,
-                 viewer=None):
+                 viewer=None, object_space=False):
     """The report's HTML text.
 
     Args:
@@ -177,9 +229,26 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         mp4: MP4 path, or None (mentioned, not embedded).
         viewer: the interactive view as an HTML fragment (:func:`coop.view.viewer_section`),
             or None; a str is shown as the reason why there is no view.
+        object_space: the runs are in the object-space form (spatial or N arms): their table
+            (:func:`object_space_table`) and the captions of :mod:`coop.object_figures`.
     """
     results_dir = Path(results_dir)
     runs = runs or {}
+    if object_space:
+        from . import object_figures
+        n_arms = len(next(iter(runs.values())).arm_names) if runs else 0
+        heading = f"Cooperative control of {n_arms} arms: results"
+        table = object_space_table(summary, runs)
+        legend = ("Internal wrenches at the object centre, world frame; position and "
+                  "orientation errors of the object against its reference (the orientation "
+                  "error is the angle of the log map); steps, rhs evaluations and wall time "
+                  "are measured by the simulator.")
+    else:
+        heading = "Cooperative two-arm control: results"
+        table = summary_table(summary, runs or None)
+        legend = ("h<sub>r</sub>: internal wrench, tension positive; tracking: "
+                  "norm of p\u0304<sub>a</sub> \u2212 p<sub>a</sub>; steps, rhs evaluations and "
+                  "wall time are measured by the simulator.")
     parts = [
         "<!DOCTYPE html>",
         "<html lang=\"en\"><head><meta charset=\"utf-8\">",
@@ -188,7 +257,7 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         "<style>" + CSS + "</style>",
         "<script>" + SCRIPT + "</script>",
         "</head><body>",
-        "<h1>Cooperative two-arm control: results</h1>",
+        f"<h1>{html.escape(heading)}</h1>",
         "<p class=\"meta\">Scenario "
         f"<code>{html.escape(str(summary.get('scenario', '?')))}</code>, "
         f"{len(runs) or len(summary['runs'])} run(s), coop "
@@ -197,16 +266,14 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}.</p>",
         "<p id=\"status\">images: checking\u2026</p>",
         "<h2>Summary</h2>",
-        summary_table(summary, runs or None),
+        table,
     ]
     failed = summary.get("failed") or {}
     if failed:
         parts.append("<p class=\"failed\">Runs that stopped early: " + "; ".join(
             f"<b>{html.escape(k)}</b>: {html.escape(str(v))}" for k, v in failed.items())
             + "</p>")
-    parts.append("<p class=\"meta\">h<sub>r</sub>: internal wrench, tension positive; tracking: "
-                 "norm of p\u0304<sub>a</sub> \u2212 p<sub>a</sub>; steps, rhs evaluations and "
-                 "wall time are measured by the simulator.</p>")
+    parts.append(f"<p class=\"meta\">{legend}</p>")
     if viewer is not None:
         parts.append("<h2>Interactive view</h2>")
         if isinstance(viewer, ViewMissing):
@@ -222,7 +289,9 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         parts.append(_figure(animation, caption, "animation"))
     parts.append("<h2>Figures</h2>")
     for stem, path in images.items():
-        if stem.startswith("internal_"):
+        if object_space:
+            caption = object_figures.caption(stem, runs)
+        elif stem.startswith("internal_"):
             name = stem[len("internal_"):]
             data = runs.get(name)
             title = figures.scheme_title(data) if data is not None else name
@@ -249,14 +318,15 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
 
 
 def write_report(results_dir, summary, images, animation=None, runs=None, mp4=None,
-                 viewer=None):
+                 viewer=None, object_space=False):
     """Write ``results_dir/report.html`` atomically; arguments as :func:`build_report`.
 
     Returns:
         the report's Path.
     """
     results_dir = Path(results_dir)
-    text = build_report(results_dir, summary, images, animation, runs, mp4, viewer)
+    text = build_report(results_dir, summary, images, animation, runs, mp4, viewer,
+                        object_space)
     path = results_dir / "report.html"
     tmp = results_dir / ".report.html.tmp"
     with open(tmp, "w", encoding="utf-8") as f:
@@ -265,4 +335,5 @@ def write_report(results_dir, summary, images, animation=None, runs=None, mp4=No
     return path
 
 
-__all__ = ["ViewMissing", "data_uri", "summary_table", "build_report", "write_report"]
+__all__ = ["ViewMissing", "data_uri", "summary_table", "object_space_table", "build_report",
+           "write_report"]

@@ -365,13 +365,3 @@ def test_report_renders_in_headless_chromium(plotted, tmp_path):
     assert grey.std() > 10.0
     assert (grey < 200).mean() > 0.02
     assert len(np.unique(colours)) > 8
-
-
-def test_plot_refuses_a_spatial_folder_with_exit_2_and_says_why(tmp_path, capsys):
-    # Figures for the object-space form are issue 13's; until then a clear refusal, no traceback.
-    from support import coop_cli
-    coop_cli("run", ROOT / "scenarios" / "paper_spatial.yaml", "--out", tmp_path, "--run",
-             "object_space", "--set", "simulation.duration=0.05")
-    assert plot.main([str(tmp_path)]) == 2
-    err = capsys.readouterr().err
-    assert "object-space form" in err and str(tmp_path) in err
