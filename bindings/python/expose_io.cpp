@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "coop/arm/chain_algorithms.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
@@ -84,6 +85,72 @@ void expose_io(py::module_& m) {
             return limits;
           },
           "each arm's joint effort limits (list per arm, file order; inf where none is given)")
+      .def(
+          "arm_frames",
+          [](const Scenario& s, int arm, const Eigen::MatrixXd& Q) {
+            // Per row of Q (one arm's joint positions): the world positions of the arm's
+            // base, of each joint frame and of its tip, and the tip frame's orientation as a
+            // unit quaternion (w, x, y, z). In the plane z = 0 and the tip turns about z.
+            const auto frames = [&]<class S>(const std::vector<ChainModel<S>>& arms) {
+              using Chain = ChainModel<S>;
+              if (arm < 0 || arm >= static_cast<int>(arms.size())) {
+                throw py::index_error(
+                    fmt::format("arm {}: the scenario has {} arms", arm, arms.size()));
+              }
+              const Chain& model = arms[static_cast<std::size_t>(arm)];
+              if (Q.cols() != model.nq()) {
+                throw py::value_error(fmt::format("Q has {} columns, arm {} has {} joints",
+                                                  Q.cols(), arm, model.nq()));
+              }
+              ChainData<S> data(model);
+              const Eigen::Index n = model.nq() + 2;
+              Eigen::MatrixXd points = Eigen::MatrixXd::Zero(Q.rows(), 3 * n);
+              Eigen::MatrixXd quats(Q.rows(), 4);
+              for (Eigen::Index r = 0; r < Q.rows(); ++r) {
+                forward_kinematics(model, data, Q.row(r).transpose());
+                for (Eigen::Index k = 0; k + 1 < n; ++k) {
+                  points.row(r).segment(3 * k, S::kLinear) =
+                      data.X_W[static_cast<std::size_t>(k)].p.transpose();
+                }
+                points.row(r).segment(3 * (n - 1), S::kLinear) = data.X_W_tip.p.transpose();
+                Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+                R.topLeftCorner<S::kLinear, S::kLinear>() = data.X_W_tip.R;
+                const Eigen::Quaterniond q(R);
+                quats.row(r) << q.w(), q.x(), q.y(), q.z();
+              }
+              return py::make_tuple(points, quats);
+            };
+            return s.spatial ? frames(s.spatial->plant.arms) : frames(s.plant.arms);
+          },
+          py::arg("arm"), py::arg("Q"),
+          "(points, quaternions) of arm `arm` (file order) at each row of Q (rows × nq): "
+          "points rows × 3(nq + 2), base, joint frames and tip [m]; quaternions rows × 4 "
+          "(w, x, y, z) of the tip frame, world frame")
+      .def_property_readonly(
+          "rigid_body",
+          [](const Scenario& s) -> py::object {
+            if (!s.spatial || s.spatial->plant.object.type != ObjectType::kRigid) {
+              return py::none();
+            }
+            const Inertia<Spatial>& body = s.spatial->plant.rigid_object.inertia;
+            py::dict d;
+            d["mass"] = body.mass;
+            d["com"] = Eigen::Vector3d(body.com);
+            d["inertia"] = Eigen::Matrix3d(body.I_c);
+            return d;
+          },
+          "the plant's rigid object of a spatial scenario, else None: dict of mass [kg], com "
+          "and inertia about the centre of mass, object frame")
+      .def_property_readonly(
+          "up",
+          [](const Scenario& s) {
+            // −g/|g|; in the plane, or without gravity, the paper's y.
+            Eigen::Vector3d g = Eigen::Vector3d::Zero();
+            if (s.spatial) g = s.spatial->plant.gravity;
+            if (g.norm() == 0.0) return Eigen::Vector3d(Eigen::Vector3d::UnitY());
+            return Eigen::Vector3d(-g.normalized());
+          },
+          "the world's up direction, −g/|g| (planar scenarios: y)")
       .def_readonly("reference", &Scenario::reference)
       .def_readonly("simulation", &Scenario::simulation)
       .def_readonly("runs", &Scenario::runs)

@@ -5,7 +5,7 @@ Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b]``
 Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` when ffmpeg is
 installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. A
 folder in the object-space form (spatial runs, N arms) gets the figures of
-:mod:`coop.object_figures` and its report, without animation and view. Runs that stopped early
+:mod:`coop.object_figures`, the view and its report, without animation. Runs that stopped early
 are drawn from their ``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR or one of its files is
 missing or malformed, 1 on any other failure (among them three.js missing: the report is then
 written without the interactive view).
@@ -209,8 +209,8 @@ def _check_arm_count(scenario, runs, scenario_path):
 
 
 def _plot_object_space(results_dir, summary, scenario, runs, say):
-    """Figures and report of an object-space folder (spatial or N arms): the figures of
-    :mod:`coop.object_figures`; no animation, no interactive view yet (docs/view.md)."""
+    """Figures, interactive view and report of an object-space folder (spatial or N arms): the
+    figures of :mod:`coop.object_figures`, the view of :mod:`coop.view`; no animation."""
     t0 = time.perf_counter()
     ref = next(iter(runs.values()))
     arm_limits = (list(zip(ref.arm_names, scenario.effort_limits))
@@ -219,13 +219,24 @@ def _plot_object_space(results_dir, summary, scenario, runs, say):
     images = figures.draw_figures(results_dir, tasks, _idle_cpus(), first="comparison")
     say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
         f"({time.perf_counter() - t0:.1f} s)")
-    from . import report
-    viewer = report.ViewMissing("the interactive view draws planar two-arm runs; the "
-                                "object-space form (spatial or N arms) is not drawn yet")
+    from . import report, view
+    status = EXIT_OK
+    viewer = None
+    if scenario is not None:
+        t0 = time.perf_counter()
+        try:
+            viewer = view.viewer_section(runs, None, scenario)
+            say(f"view: {len(viewer) / 1e6:.2f} MB of HTML ({time.perf_counter() - t0:.1f} s)")
+        except view.ViewError as e:
+            print(f"coop.plot: no interactive view in the report: {e}", file=sys.stderr)
+            viewer = report.ViewMissing(str(e))
+            status = EXIT_FAILURE
+    else:
+        status = EXIT_FAILURE
     path = report.write_report(results_dir, summary, images, None, runs, None, viewer,
                                object_space=True)
     say(f"report: {path}")
-    return EXIT_OK if scenario is not None else EXIT_FAILURE
+    return status
 
 
 def main(argv=None):
@@ -258,7 +269,7 @@ def main(argv=None):
             return EXIT_FAILURE
 
     try:
-        from . import animation, report, view
+        from . import report, view
 
         status = EXIT_OK
         if arms is None:

@@ -46,7 +46,7 @@ THREE_FILES = ("three.min.js", "examples/js/controls/OrbitControls.js")
 VIEWER_JS = Path(__file__).with_name("viewer.js")
 
 LAYERS = (("arms", "arms", True), ("object", "object", True), ("frames", "contact frames", True),
-          ("paths", "paths p\u0304_a, p_a", True), ("internal", "internal forces", True),
+          ("paths", "paths (reference, actual)", True), ("internal", "internal forces", True),
           ("external", "external forces", False))
 """(layer, label, shown at start) of the layer checkboxes."""
 
@@ -105,32 +105,100 @@ def _fk(arm, q):
     return np.asarray(joint_positions(arm, np.ascontiguousarray(q, dtype=float)), dtype=float)
 
 
-def run_frames(data, arms, max_frames=MAX_FRAMES, kinematics=None):
-    """The viewer's data of one run (a JSON-ready dict).
+def _pad3(points):
+    """(…, 2) or (…, 3) points as (…, 3), z = 0 in the plane."""
+    points = np.asarray(points, dtype=float)
+    if points.shape[-1] == 3:
+        return points
+    return np.concatenate([points, np.zeros(points.shape[:-1] + (1,))], axis=-1)
+
+
+def _columns(data, prefix, axes):
+    """The columns ``prefix + a`` for a in ``axes`` that exist, as (n, k), or None."""
+    keys = [prefix + a for a in axes]
+    if not all(k in data.columns for k in keys):
+        return None
+    return np.column_stack([data[k] for k in keys])
+
+
+def _planar_arm_frames(data, arms, idx, kinematics):
+    """Per arm: points (frames, nq+1, 3) — base, joints, tip — and the tip quaternions."""
+    fk = kinematics or _fk
+    out = []
+    for arm in arms:
+        q = data.q(arm.name)[idx]
+        points = _pad3(np.stack([fk(arm, qk) for qk in q]))
+        angle = float(arm.base[2]) + q.sum(axis=1)
+        quats = np.column_stack([np.cos(angle / 2), np.zeros_like(angle), np.zeros_like(angle),
+                                 np.sin(angle / 2)])
+        out.append((points, quats))
+    return out
+
+
+def _object_space_arm_frames(data, scenario, idx):
+    out = []
+    for k, name in enumerate(data.arm_names):
+        points, quats = scenario.arm_frames(k, np.ascontiguousarray(data.q(name)[idx]))
+        out.append((np.reshape(points, (len(idx), -1, 3)), np.asarray(quats)))
+    return out
+
+
+def run_frames(data, arms, max_frames=MAX_FRAMES, kinematics=None, scenario=None):
+    """The viewer's data of one run (a JSON-ready dict), either form.
 
     Args:
         data: :class:`coop.figures.RunData`.
-        arms: ``Scenario.arms`` in CSV order.
+        arms: ``Scenario.arms`` in CSV order (the planar two-arm form), or None for a run in
+            the object-space form (then ``scenario`` gives the kinematics).
         max_frames: at most this many intervals (:func:`decimation`).
-        kinematics: ``f(arm, q) -> ndarray (nq+1, 2)``; default ``coop.joint_positions``.
+        kinematics: ``f(arm, q) -> ndarray (nq+1, 2)`` of a planar arm; default
+            ``coop.joint_positions``.
+        scenario: the :class:`coop.Scenario` (``Scenario.arm_frames`` of the object-space form).
 
     Returns:
         dict with ``name``, ``controller``, ``colour``, ``partial``, ``failure``, ``rows`` (CSV
-        rows), ``stride``, ``t`` (frames,) [s]; ``joints``: per arm, the flat (frames × (nq+1)
-        × 2) joint positions [m], base first, tip last; ``tip_angle``: per arm (frames,) [rad],
-        base angle + Σq; ``p_a``, ``p_a_ref``: flat (frames × 2) [m]; ``h_r``, ``h_a``: flat
-        (frames × 3) [N, N, N·m]; ``err``: |p̄_a − p_a| (frames,) [m].
+        rows), ``stride``, ``t`` (frames,) [s]; per arm ``points``: flat (frames × points × 3)
+        world positions [m] (planar: base, joints, tip, z = 0; spatial: base, each joint frame,
+        tip) and ``tip_quat``: flat (frames × 4) tip-frame quaternions (w, x, y, z); ``p``,
+        ``p_ref``: the object's position and its reference (planar two-arm: p_a, p̄_a), flat
+        (frames × 3) [m]; ``quat``: the rigid object's orientation, flat (frames × 4), or None;
+        ``forces``: per arm the force it exerts on the object, flat (frames × 3) [N] (planar
+        two-arm: ½f_a ∓ f_r, docs/model.md §8; else ``h_<arm>_f*``); ``tension``: the internal
+        force along a two-contact object (``h_r_fx``, ``h_r_obj_fx``) or None; ``wrench``: the
+        internal wrenches of :func:`wrench_layout`, flat (frames × components); ``err``: the
+        position error [m]; ``err_R``: the orientation error [rad] or None.
     """
     idx = decimation(len(data.t), max_frames)
-    fk = kinematics or _fk
-    joints, angles = [], []
-    for arm in arms:
-        q = data.q(arm.name)[idx]
-        joints.append(_round(np.stack([fk(arm, qk) for qk in q])))
-        angles.append(_round(float(arm.base[2]) + q.sum(axis=1)))
     cols = data.columns
-    zero = np.zeros(len(data.t))
-    h_a = np.column_stack([cols.get(c, zero) for c in ("h_a_fx", "h_a_fy", "h_a_m")])
+    planar = arms is not None
+    if planar:
+        frames = _planar_arm_frames(data, arms, idx, kinematics)
+        p = _pad3(np.column_stack([cols["p_a_x"], cols["p_a_y"]]))
+        p_ref = _pad3(np.column_stack([cols["p_a_ref_x"], cols["p_a_ref_y"]]))
+        zero = np.zeros(len(data.t))
+        f_a = np.column_stack([cols.get(c, zero) for c in ("h_a_fx", "h_a_fy")])
+        f_r = np.column_stack([cols["h_r_fx"], cols["h_r_fy"]])
+        forces = [_pad3(0.5 * f_a - f_r), _pad3(0.5 * f_a + f_r)]
+        quat = None
+        tension = cols["h_r_fx"]
+        wrench = data.h_r()
+        err, err_R = data.tracking_error(), None
+    else:
+        frames = _object_space_arm_frames(data, scenario, idx)
+        p = _pad3(_columns(data, "p_o_", "xyz") if "p_o_z" in cols else
+                  _columns(data, "p_o_", "xy"))
+        p_ref = _pad3(_columns(data, "p_o_ref_", "xyz") if "p_o_ref_z" in cols else
+                      _columns(data, "p_o_ref_", "xy"))
+        forces = []
+        for name in data.arm_names:
+            f = _columns(data, f"h_{name}_", ("fx", "fy", "fz"))
+            forces.append(_pad3(f if f is not None else
+                                _columns(data, f"h_{name}_", ("fx", "fy"))))
+        quat = _columns(data, "quat_o_", "wxyz")
+        tension = cols.get("h_r_obj_fx") if len(data.arm_names) == 2 else None
+        layout = wrench_layout(data)
+        wrench = np.column_stack([cols[f"{n}_{c}"] for n, comps in layout for c in comps])
+        err, err_R = cols["e_p_o"], cols["e_R_o"]
     return {
         "name": data.name,
         "controller": data.controller,
@@ -140,14 +208,37 @@ def run_frames(data, arms, max_frames=MAX_FRAMES, kinematics=None):
         "rows": int(len(data.t)),
         "stride": int(idx[1] - idx[0]) if len(idx) > 1 else 1,
         "t": _round(data.t[idx]),
-        "joints": joints,
-        "tip_angle": angles,
-        "p_a": _round(np.column_stack([cols["p_a_x"], cols["p_a_y"]])[idx]),
-        "p_a_ref": _round(np.column_stack([cols["p_a_ref_x"], cols["p_a_ref_y"]])[idx]),
-        "h_r": _round(data.h_r()[idx]),
-        "h_a": _round(h_a[idx]),
-        "err": _round(data.tracking_error()[idx]),
+        "points": [_round(points) for points, _ in frames],
+        "tip_quat": [_round(quats) for _, quats in frames],
+        "p": _round(p[idx]),
+        "p_ref": _round(p_ref[idx]),
+        "quat": _round(quat[idx]) if quat is not None else None,
+        "forces": [_round(f[idx]) for f in forces],
+        "tension": _round(np.asarray(tension)[idx]) if tension is not None else None,
+        "wrench": _round(wrench[idx]),
+        "err": _round(np.asarray(err)[idx]),
+        "err_R": _round(np.asarray(err_R)[idx]) if err_R is not None else None,
     }
+
+
+def wrench_layout(data):
+    """The internal wrenches a run records: list of (name, components): ``[("h_r", ["fx",
+    "fy", "m"])]`` in the planar two-arm form, else from the ``h_r…`` columns (``h_r`` or
+    ``h_r1`` … ``h_r(N−1)``; fx … mz in space, fx, fy, m in the plane)."""
+    layout = []
+    for key in data.columns:
+        if not key.startswith("h_r") or "_obj_" in key:
+            continue
+        name, _, component = key.rpartition("_")
+        if name != "h_r" and not name[3:].isdigit():
+            continue
+        for entry in layout:
+            if entry[0] == name:
+                entry[1].append(component)
+                break
+        else:
+            layout.append((name, [component]))
+    return layout
 
 
 def _arrow_scale(peak, length=0.12):
@@ -155,40 +246,89 @@ def _arrow_scale(peak, length=0.12):
     return length / peak if peak > 1e-9 else 0.0
 
 
+def equivalent_box(body):
+    """The box of uniform density with the body's mass and principal moments of inertia:
+    ``(size (3,), rotation (3, 3))``, its edges along the principal axes (columns of the
+    rotation, object frame), as MuJoCo draws inertia boxes. None without a positive mass."""
+    if body is None or body["mass"] <= 0:
+        return None
+    moments, axes = np.linalg.eigh(np.asarray(body["inertia"], dtype=float))
+    total = moments.sum()
+    # I_1 = m/12 (b² + c²), …: a² = 6 (I_2 + I_3 − I_1) / m.
+    size = np.sqrt(np.maximum(6.0 * (total - 2.0 * moments) / body["mass"], 0.0))
+    if np.linalg.det(axes) < 0:
+        axes[:, 0] = -axes[:, 0]
+    return size, axes
+
+
 def view_data(runs, arms, scenario=None, max_frames=MAX_FRAMES, kinematics=None):
     """Everything the viewer draws, as a JSON-ready dict.
 
     Args:
         runs: dict run name -> :class:`coop.figures.RunData`.
-        arms: ``Scenario.arms`` (``coop.ArmModel``), in CSV order.
-        scenario: the :class:`coop.Scenario` (for the object's lengths), or None.
+        arms: ``Scenario.arms`` (``coop.ArmModel``), in CSV order, for runs in the planar
+            two-arm form; None for the object-space form (spatial, N arms), drawn from
+            ``scenario``.
+        scenario: the :class:`coop.Scenario` (the object's lengths, the object-space form's
+            kinematics, body and up direction), or None.
         max_frames, kinematics: as :func:`run_frames`.
 
     Returns:
-        dict with ``arms`` (name, base (x, y, angle), link lengths), ``object``, ``runs``
-        (:func:`run_frames` of each, with its legend ``label``) and ``scales``: ``internal`` and
-        ``external`` [m/N] (the largest force of the layer drawn 0.12 m long), ``force_span``
-        [N] (the object's colour saturates at ±force_span of h_r,x).
+        dict with ``planar`` (the scene lies in the x–y plane), ``up`` (−g/|g|), ``arms`` (name,
+        points per frame), ``object`` (``kind``: ``bar`` between the first and last contact,
+        or ``box``: the rigid body's equivalent box, ``size`` [m], ``axes`` (rotation in the
+        object frame, row-major) and ``com``), ``wrenches`` (:func:`wrench_layout`), ``runs``
+        (:func:`run_frames` of each, with its legend ``label``) and ``scales``: ``internal``
+        and ``external`` [m/N] (the largest force of the layer drawn 0.12 m long; per contact,
+        internal = f_i − mean f, external = mean f), ``force_span`` [N] (the object's colour
+        saturates at ±force_span of its tension).
     """
     labels = figures.run_labels(runs)
     frames = []
     for data in runs.values():
-        entry = run_frames(data, arms, max_frames, kinematics)
+        entry = run_frames(data, arms, max_frames, kinematics, scenario)
         entry["label"] = labels[data.name]
         frames.append(entry)
-    internal = max(float(np.max(np.hypot(d["h_r_fx"], d["h_r_fy"]))) for d in runs.values())
-    external = max(float(np.max(0.5 * np.hypot(d["h_a_fx"], d["h_a_fy"])))
-                   if "h_a_fx" in d else 0.0 for d in runs.values())
-    span = max(float(np.max(np.abs(d["h_r_fx"]))) for d in runs.values())
-    obj = None
-    if scenario is not None:
-        obj = {"length": float(getattr(scenario.object, "length", float("nan"))),
-               "model_length": float(getattr(scenario, "model_length", float("nan")))}
+    internal = external = span = 0.0
+    for entry in frames:
+        forces = np.stack([np.reshape(f, (-1, 3)) for f in entry["forces"]])
+        mean = forces.mean(axis=0)
+        internal = max(internal, float(np.max(np.linalg.norm(forces - mean, axis=2))))
+        external = max(external, float(np.max(np.linalg.norm(mean, axis=1))))
+        if entry["tension"] is not None:
+            span = max(span, float(np.max(np.abs(entry["tension"]))))
+    first = next(iter(runs.values()))
+    planar = arms is not None
+    obj = {"kind": "bar"}
+    if planar and scenario is not None:
+        obj.update(length=float(getattr(scenario.object, "length", float("nan"))),
+                   model_length=float(getattr(scenario, "model_length", float("nan"))))
+    if not planar and scenario is not None:
+        box = equivalent_box(scenario.rigid_body)
+        if box is not None and frames[0]["quat"] is not None:
+            obj = {"kind": "box", "size": _round(box[0]), "axes": _round(box[1]),
+                   "com": _round(scenario.rigid_body["com"])}
+    if planar:
+        arm_info = [{"name": a.name, "points": a.nq + 1} for a in arms]
+        up = [0.0, 1.0, 0.0]
+    else:
+        arm_info = [{"name": name, "points": len(entry) // (3 * len(frames[0]["t"]))}
+                    for name, entry in zip(first.arm_names, frames[0]["points"])]
+        up = [float(v) for v in scenario.up] if scenario is not None else [0.0, 0.0, 1.0]
+        # A planar file in the object-space form lies in the x–y plane too.
+        planar = all(abs(v) < 1e-12 for v in frames[0]["points"][0][2::3])
+        if planar:
+            up = [0.0, 1.0, 0.0]
     return {
-        "format": 1,
-        "arms": [{"name": a.name, "base": [float(v) for v in a.base],
-                  "links": [float(link.length) for link in a.links]} for a in arms],
+        "format": 2,
+        "planar": planar,
+        "up": up,
+        "arms": arm_info,
         "object": obj,
+        "position_error": ("|p\u0304_a \u2212 p_a|" if arms is not None
+                           else "|p\u0304_o \u2212 p_o|"),
+        "wrenches": [[name, comps] for name, comps in (
+            [("h_r", ["fx", "fy", "m"])] if arms is not None else wrench_layout(first))],
         "runs": frames,
         "scales": {"internal": _arrow_scale(internal), "external": _arrow_scale(external),
                    "internal_peak": internal, "external_peak": external,
@@ -223,17 +363,31 @@ def viewer_section(runs, arms, scenario=None, max_frames=MAX_FRAMES, kinematics=
         f"{' checked' if shown else ''}> {html.escape(label)}</label>"
         for name, label, shown in LAYERS)
     scales = payload["scales"]
+    two_arm = arms is not None
+    if two_arm:
+        arms_text, tension = "arms (flat links, joints)", "h<sub>r,x</sub>"
+        internal_text, external_text = "\u2213h<sub>r</sub>", "\u00bdh<sub>a</sub>"
+        path_text = "p\u0304<sub>a</sub> dashed, p<sub>a</sub>"
+    else:
+        arms_text = ("arms (flat links, joints)" if payload["planar"]
+                     else "arms (capsules between the joint frames)")
+        tension = "h<sub>r,x</sub> in the object frame, two contacts"
+        internal_text = "f<sub>i</sub> \u2212 mean f"
+        external_text = "mean f = f<sub>a</sub>/N"
+        path_text = "p\u0304<sub>o</sub> dashed, p<sub>o</sub>"
+    body = ("the rigid body's equivalent box (its mass and principal inertia)"
+            if payload["object"]["kind"] == "box" else "object")
     legend = (
         "<div class=\"legend\">"
-        "<div><span style=\"background:#555\"></span>arms (flat links, joints)</div>"
+        f"<div><span style=\"background:#555\"></span>{arms_text}</div>"
         "<div><span style=\"background:linear-gradient(90deg,#2166ac,#4d4d4d,#b2182b)\">"
-        "</span>object: compression \u2013 0 \u2013 tension (h<sub>r,x</sub>)</div>"
+        f"</span>{body}: compression \u2013 0 \u2013 tension ({tension})</div>"
         "<div><span style=\"background:#c2185b\"></span>internal force per contact "
-        f"(\u2213h<sub>r</sub>): {_scale_text(scales['internal_peak'])}</div>"
+        f"({internal_text}): {_scale_text(scales['internal_peak'])}</div>"
         "<div><span style=\"background:#00897b\"></span>external force per contact "
-        f"(\u00bdh<sub>a</sub>): {_scale_text(scales['external_peak'])}</div>"
-        "<div>contact frames: x red, y green, z blue; paths: p\u0304<sub>a</sub> dashed, "
-        "p<sub>a</sub> in the run's colour</div></div>")
+        f"({external_text}): {_scale_text(scales['external_peak'])}</div>"
+        f"<div>contact frames: x red, y green, z blue; paths: {path_text} in the run's "
+        "colour</div></div>")
     frames = payload["runs"][0]
     note = (f"{len(frames['t'])} frames per run: every {frames['stride']}th of "
             f"{frames['rows']} samples")
@@ -303,7 +457,7 @@ def write_view(results_dir, out=None, runs=None):
         _, scenario, arms, data = plot.load_folder(results_dir, option)
     except plot._Usage as e:
         raise figures.ResultsError(str(e)) from None
-    if arms is None:
+    if scenario is None:
         raise ViewError("the coop extension module is not importable (is PYTHONPATH "
                         "<build>/python?): the arms cannot be drawn")
     text = view_page(data, arms, scenario, title=f"coop view \u2013 {results_dir.name}")

@@ -84,6 +84,7 @@ def test_view_data_holds_decimated_csv_rows_and_their_kinematics(paper):
     runs = figures.load_runs(paper)
     data = view.view_data(runs, sc.arms, sc)
     assert [r["name"] for r in data["runs"]] == RUNS
+    assert data["planar"] and data["up"] == [0.0, 1.0, 0.0] and data["object"]["kind"] == "bar"
     for entry in data["runs"]:
         csv = read_csv(paper / f"{entry['name']}.csv")
         assert entry["rows"] == 4001 and entry["stride"] == 10
@@ -91,22 +92,33 @@ def test_view_data_holds_decimated_csv_rows_and_their_kinematics(paper):
         assert len(entry["t"]) == len(rows) == view.MAX_FRAMES + 1
         np.testing.assert_allclose(entry["t"], csv["t"][rows], rtol=1e-6, atol=1e-12)
         h_r = np.column_stack([csv[c] for c in ("h_r_fx", "h_r_fy", "h_r_m")])[rows]
-        np.testing.assert_allclose(np.reshape(entry["h_r"], (-1, 3)), h_r, rtol=1e-5,
+        np.testing.assert_allclose(np.reshape(entry["wrench"], (-1, 3)), h_r, rtol=1e-5,
                                    atol=1e-9)
         err = np.hypot(csv["p_a_ref_x"] - csv["p_a_x"], csv["p_a_ref_y"] - csv["p_a_y"])[rows]
         np.testing.assert_allclose(entry["err"], err, rtol=1e-5, atol=1e-12)
+        # Per contact the force on the object: h_1s = ½h_a − h_r, h_2s = ½h_a + h_r (§8).
+        f_r = np.column_stack([csv["h_r_fx"], csv["h_r_fy"], 0 * csv["t"]])[rows]
+        f_a = np.column_stack([csv["h_a_fx"], csv["h_a_fy"], 0 * csv["t"]])[rows]
+        np.testing.assert_allclose(np.reshape(entry["forces"][0], (-1, 3)), 0.5 * f_a - f_r,
+                                   rtol=1e-5, atol=1e-9)
+        np.testing.assert_allclose(np.reshape(entry["forces"][1], (-1, 3)), 0.5 * f_a + f_r,
+                                   rtol=1e-5, atol=1e-9)
         for k, arm in enumerate(sc.arms):
             q = np.column_stack([csv[f"q_{arm.name}_{j + 1}"] for j in range(arm.nq)])[rows]
-            joints = np.reshape(entry["joints"][k], (len(rows), arm.nq + 1, 2))
+            points = np.reshape(entry["points"][k], (len(rows), arm.nq + 1, 3))
+            assert not points[:, :, 2].any()
             lengths = [link.length for link in arm.links]
             for i in (0, 100, 200, 400):
-                np.testing.assert_allclose(joints[i], planar_fk(arm.base, lengths, q[i]),
+                np.testing.assert_allclose(points[i, :, :2], planar_fk(arm.base, lengths, q[i]),
                                            atol=2e-6)
-            np.testing.assert_allclose(entry["tip_angle"][k], arm.base[2] + q.sum(axis=1),
-                                       rtol=2e-6, atol=1e-9)
+            # The tip frame turns about z by base angle + Σq.
+            angle = arm.base[2] + q.sum(axis=1)
+            quat = np.reshape(entry["tip_quat"][k], (-1, 4))
+            np.testing.assert_allclose(quat, np.column_stack(
+                [np.cos(angle / 2), 0 * angle, 0 * angle, np.sin(angle / 2)]), atol=2e-6)
         # The object's ends are the tips: their midpoint is the recorded p_a.
-        tips = [np.reshape(entry["joints"][k], (len(rows), -1, 2))[:, -1] for k in (0, 1)]
-        p_a = np.reshape(entry["p_a"], (-1, 2))
+        tips = [np.reshape(entry["points"][k], (len(rows), -1, 3))[:, -1] for k in (0, 1)]
+        p_a = np.reshape(entry["p"], (-1, 3))
         np.testing.assert_allclose(0.5 * (tips[0] + tips[1]), p_a, atol=2e-6)
 
 
@@ -297,3 +309,127 @@ def test_run_selector_switches_runs(browser, paper):
     assert browser.execute_script("return coopView.shownRuns();") == RUNS
     assert all(r in _values(browser) for r in RUNS)
     assert _changed(first, _shot(canvas)).sum() > 2000
+
+
+# ---- spatial, N arms: scenarios/three_arms.yaml ---------------------------------------------
+
+THREE_ARMS = ROOT / "scenarios" / "three_arms.yaml"
+
+
+@pytest.fixture(scope="module")
+def three_arms(tmp_path_factory):
+    """three_arms.yaml (three UR5e, a rigid plate, 3 s) after `coop plot` and `coop view`."""
+    out = tmp_path_factory.mktemp("view") / "three_arms"
+    for args in (("run", THREE_ARMS, "--out", out), ("plot", out),
+                 ("view", out, "--out", out / "alone.html")):
+        proc = _cli(*args)
+        assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def _rpy_matrix(r, p, y):
+    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y),
+                              math.sin(y))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def _quat_matrix(w, x, y, z):
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def test_spatial_view_data_puts_each_hand_on_its_grasp_of_the_recorded_object(three_arms):
+    import yaml
+    spec = yaml.safe_load(THREE_ARMS.read_text())
+    grasps = [np.array(g["xyz"]) for g in spec["object"]["grasps"]]
+    sc = coop.load_scenario(str(three_arms / "scenario.yaml"))
+    runs = figures.load_runs(three_arms, required=("t", "e_p_o"))
+    data = view.view_data(runs, None, sc)
+    assert not data["planar"] and data["up"] == [0.0, 0.0, 1.0]
+    assert [a["points"] for a in data["arms"]] == [8, 8, 8]  # base, 6 joints, tool0
+    assert data["wrenches"] == [["h_r1", ["fx", "fy", "fz", "mx", "my", "mz"]],
+                                ["h_r2", ["fx", "fy", "fz", "mx", "my", "mz"]]]
+    # The plate's equivalent box: side a with I_z = m a²/12 · 2 …, 1 cm thick.
+    size = sorted(data["object"]["size"])
+    assert size[0] == pytest.approx(0.01, rel=0.05) and size[1] == pytest.approx(size[2])
+    worst = 0.0
+    for entry in data["runs"]:
+        csv = read_csv(three_arms / f"{entry['name']}.csv")
+        rows = view.decimation(len(csv["t"]))
+        p = np.reshape(entry["p"], (-1, 3))
+        np.testing.assert_allclose(p, np.column_stack([csv[f"p_o_{a}"] for a in "xyz"])[rows],
+                                   rtol=1e-5, atol=1e-9)
+        quat = np.reshape(entry["quat"], (-1, 4))
+        for k, name in enumerate(runs[entry["name"]].arm_names):
+            f = np.reshape(entry["forces"][k], (-1, 3))
+            np.testing.assert_allclose(
+                f, np.column_stack([csv[f"h_{name}_f{a}"] for a in "xyz"])[rows], rtol=1e-5,
+                atol=1e-9)
+            tips = np.reshape(entry["points"][k], (len(rows), -1, 3))[:, -1]
+            for i in range(0, len(rows), 50):
+                grasp = p[i] + _quat_matrix(*quat[i]) @ grasps[k]
+                worst = max(worst, float(np.linalg.norm(tips[i] - grasp)))
+        # The first point of each arm is its base, where the file puts it.
+        for k, arm in enumerate(spec["arms"]):
+            base = np.reshape(entry["points"][k], (len(rows), -1, 3))[:, 0]
+            np.testing.assert_allclose(base, np.tile(arm["base"]["xyz"], (len(rows), 1)),
+                                       atol=1e-6)  # the page's 6 significant digits
+    # Each hand is held to its grasp by a 5000 N/m spring: the tips lie on the grasps to within
+    # the springs' stretch. Measured 2.000 mm, at t = 0: the hands start where the controllers'
+    # grasps (2 mm farther out) put them, and the few newtons each spring carries later stretch
+    # it by about 1 mm. A wrong base, arm order or kinematics puts them decimetres away.
+    print(f"largest distance tip - grasp: {worst * 1e3:.3f} mm")
+    assert worst < 3e-3
+
+
+def test_spatial_arm_frames_match_the_urdf_loaded_alone(three_arms):
+    sc = coop.load_scenario(str(three_arms / "scenario.yaml"))
+    import yaml
+    spec = yaml.safe_load(THREE_ARMS.read_text())
+    csv = read_csv(three_arms / "joint_space.csv")
+    for k, arm in enumerate(spec["arms"]):
+        base = np.eye(4)
+        base[:3, :3] = _rpy_matrix(*arm["base"]["rpy"])
+        base[:3, 3] = arm["base"]["xyz"]
+        alone = coop.load_arm(str(ROOT / "robots" / "ur5e.urdf"), "tool0", base=base)
+        q = np.column_stack([csv[f"q_{arm['name']}_{j + 1}"] for j in range(6)])[::700]
+        points, quats = sc.arm_frames(k, q)
+        for row in range(len(q)):
+            T = alone.tip_pose(q[row])
+            np.testing.assert_allclose(points[row, -3:], T[:3, 3], atol=1e-12)
+            np.testing.assert_allclose(_quat_matrix(*quats[row]), T[:3, :3], atol=1e-12)
+    with pytest.raises(ValueError, match="columns"):
+        sc.arm_frames(0, np.zeros((1, 5)))
+    with pytest.raises(IndexError):
+        sc.arm_frames(3, np.zeros((1, 6)))
+
+
+def test_spatial_page_loads_draws_and_follows_the_slider(browser, three_arms):
+    canvas = _open(browser, three_arms / "report.html")
+    severe = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert severe == [], severe
+    _set_frame(browser, 0)
+    before = _shot(canvas)
+    grey = np.asarray(before.convert("L"), dtype=float)
+    x0, y0, x1, y1 = browser.execute_script("return coopView.armsScreenBox();")
+    dark = grey < 160
+    assert dark[int(y0):int(y1) + 1, int(x0):int(x1) + 1].mean() > 0.02, "no arm drawn"
+    box0 = (x0, y0, x1, y1)
+    _set_frame(browser, 300)  # t = 2.25 s: the plate lifted 0.2 m
+    after = _shot(canvas)
+    box1 = browser.execute_script("return coopView.armsScreenBox();")
+    changed = _changed(before, after)
+    lo_x, lo_y = int(min(box0[0], box1[0])) - 5, int(min(box0[1], box1[1])) - 5
+    hi_x, hi_y = int(max(box0[2], box1[2])) + 5, int(max(box0[3], box1[3])) + 5
+    inside = changed[max(0, lo_y):hi_y, max(0, lo_x):hi_x].sum()
+    assert inside > 300, f"only {inside} pixels changed where the arms are"
+    csv = read_csv(three_arms / "object_space.csv")
+    i = view.decimation(len(csv["t"]))[300]
+    text = _values(browser)
+    assert "h_r2" in text and f"{csv['h_r2_fz'][i]:+.3f}".replace("-", "\u2212") in text, text
+    _select_run(browser, "all")
+    assert browser.execute_script("return coopView.shownRuns();") == RUNS
+    assert _changed(after, _shot(canvas)).sum() > 2000
