@@ -496,12 +496,25 @@ def fit_to_canvas(fig, pad=0.04, rounds=4):
         if over_x <= 1e-3 and over_y <= 1e-3:
             break
         fig.set_size_inches(width + over_x, height + over_y)
-    if not fixed_aspect or over_x > 1e-3 or over_y > 1e-3:
+    converged = over_x <= 1e-3 and over_y <= 1e-3
+    if not fixed_aspect and converged:
+        # Laid out at this size just now: drawing would lay it out again, to the same places.
+        freeze_layout(fig)
+    if not fixed_aspect or not converged:
         fig.canvas.draw()
     # Drawing places the fixed-aspect axes (apply_aspect), which marks the figure stale although
     # the canvas holds it as it is: any later change marks it stale again.
     fig.stale = False
     return fig
+
+
+def freeze_layout(fig):
+    """Keep the axes where the layout engine put them: drop the engine, so that neither a draw
+    nor ``savefig`` lays the figure out again (``savefig`` would also draw it once more, without
+    rendering, for the engine's sake)."""
+    with matplotlib.rc_context({"figure.autolayout": False,
+                                "figure.constrained_layout.use": False}):
+        fig.set_layout_engine(None)
 
 
 def _drawn_canvas(fig):
@@ -536,8 +549,7 @@ def save_figure(fig, results_dir, stem):
             # not laid out again by savefig (twice for SVG, a dry run and the drawing), which
             # was half the cost of a figure; the SVG's own text metrics would have moved
             # artists by up to 2 pt.
-            if fig.get_layout_engine() is not None:
-                fig.set_layout_engine("none")
+            freeze_layout(fig)
         else:
             fig.savefig(tmp, format=ext, dpi=DPI, metadata=_metadata(ext))
         os.replace(tmp, path)
@@ -944,7 +956,7 @@ __all__ = [
     "RunData", "load_summary", "load_run", "default_runs", "load_runs", "runs_from_results",
     "run_palette", "assign_colours", "run_colour", "scheme_title", "short_name", "run_labels",
     "internal_bias", "bias_statement", "failure_statement", "motion_end_time", "legend_row",
-    "fit_to_canvas", "save_figure", "internal_figure", "comparison_figure", "tracking_figure",
+    "fit_to_canvas", "freeze_layout", "save_figure", "internal_figure", "comparison_figure", "tracking_figure",
     "arm_geometry", "draw_base", "draw_arms", "object_segment", "path_instants",
     "motion_figure", "make_figures", "draw_figures",
 ]
