@@ -5,8 +5,11 @@
 #include <type_traits>
 
 // Hot loops: every call inside is inlined (GCC/Clang `flatten`), the small spatial-algebra
-// templates (cross products, momenta, pose products) included.
-#if defined(__GNUC__)
+// templates (cross products, momenta, pose products) included. Not under AddressSanitizer:
+// the instrumented, flattened passes for 1 … 8 joints took GCC 13 minutes and 4.5 GB to compile
+// (points-to analysis and register allocation are super-linear in a function's size), the
+// longest step of scripts/sanitize; the code is the same, only less inlined.
+#if defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define COOP_FLATTEN __attribute__((flatten))
 #else
 #define COOP_FLATTEN
