@@ -956,7 +956,7 @@ __all__ = [
     "RunData", "load_summary", "load_run", "default_runs", "load_runs", "runs_from_results",
     "run_palette", "assign_colours", "run_colour", "scheme_title", "short_name", "run_labels",
     "internal_bias", "bias_statement", "failure_statement", "motion_end_time", "legend_row",
-    "fit_to_canvas", "freeze_layout", "save_figure", "internal_figure", "comparison_figure", "tracking_figure",
-    "arm_geometry", "draw_base", "draw_arms", "object_segment", "path_instants",
+    "fit_to_canvas", "freeze_layout", "save_figure", "internal_figure", "comparison_figure",
+    "tracking_figure", "arm_geometry", "draw_base", "draw_arms", "object_segment", "path_instants",
     "motion_figure", "make_figures", "draw_figures",
 ]

@@ -66,8 +66,10 @@ def wrench_symbol(prefix):
     return f"${base}_{{{index}}}$"
 
 
-def _norm(data, prefix, components):
+def force_norm(data, prefix, components):
+    """|(prefix_c for c in components)| of every sample of a run, ndarray (n,)."""
     return np.sqrt(sum(data[f"{prefix}_{c}"] ** 2 for c in components))
+
 
 
 def motion_end_time(data):
@@ -183,7 +185,7 @@ def comparison_figure(runs, wrenches, t_f=None):
         label = wrench_symbol(name)
         for ax, part, unit in zip(row, (force, moment), ("N", r"N$\cdot$m")):
             for data in runs:
-                ax.plot(data.t, _norm(data, name, part), color=data.colour, lw=1.3,
+                ax.plot(data.t, force_norm(data, name, part), color=data.colour, lw=1.3,
                         marker="o" if len(data.t) < figures.FEW_SAMPLES else None, ms=3)
             what = "force" if part is force else "moment"
             ax.set_ylabel(f"|{what} of {label}| [{unit}]")
@@ -191,8 +193,8 @@ def comparison_figure(runs, wrenches, t_f=None):
     handles = []
     for data in runs:
         ends = ", ".join(
-            f"{name}: {_num(_norm(data, name, split_components(c)[0])[-1], 3)} N, "
-            f"{_num(_norm(data, name, split_components(c)[1])[-1], 3)} N·m"
+            f"{name}: {_num(force_norm(data, name, split_components(c)[0])[-1], 3)} N, "
+            f"{_num(force_norm(data, name, split_components(c)[1])[-1], 3)} N·m"
             for name, c in wrenches)
         handles.append(Line2D([], [], color=data.colour, lw=2,
                               label=f"{labels[data.name]} at t = {data.t_end:g} s: {ends}"))
@@ -363,6 +365,6 @@ def caption(stem, runs):
 
 
 __all__ = ["REQUIRED_COLUMNS", "is_object_space", "internal_wrenches", "split_components",
-           "wrench_symbol",
+           "wrench_symbol", "force_norm",
            "motion_end_time", "load_runs", "tracking_figure", "comparison_figure",
            "internal_figure", "external_figure", "torques_figure", "figure_tasks", "caption"]

@@ -6,9 +6,9 @@ Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` wh
 installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. A
 folder in the object-space form (spatial runs, N arms) gets the figures of
 :mod:`coop.object_figures`, the view and its report, without animation. Runs that stopped early
-are drawn from their ``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR or one of its files is
-missing or malformed, 1 on any other failure (among them three.js missing: the report is then
-written without the interactive view).
+are drawn from their ``<run>.partial.csv`` and marked as such. Exit code 0 on success, 2 if DIR
+or one of its files is missing or malformed, 1 on any other failure (among them three.js
+missing: the report is then written without the interactive view).
 """
 
 import argparse

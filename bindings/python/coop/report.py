@@ -12,6 +12,8 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
+
 from . import figures
 
 MIME = {".png": "image/png", ".gif": "image/gif", ".jpg": "image/jpeg", ".svg": "image/svg+xml"}
@@ -195,12 +197,14 @@ def object_space_table(summary, runs):
         for wrench, components in wrenches:
             w = info.get("internal_wrenches", {}).get(wrench, {})
             final = dict(zip(components, w.get("final", [])))
-            peak = dict(zip(components, w.get("peak_abs", [])))
             force, moment = object_figures.split_components(components)
             norm = (lambda parts, values: math.sqrt(sum(values[c] ** 2 for c in parts))
                     if all(c in values for c in parts) else None)
+            # The largest |f| over the run, from the CSV (summary.json has per-component peaks,
+            # which can come from different instants).
+            peak = float(np.max(object_figures.force_norm(runs[name], wrench, force)))
             cells.append(f"<td>{_num(norm(force, final))}</td><td>{_num(norm(moment, final))}"
-                         f"</td><td>{_num(norm(force, peak))}</td>")
+                         f"</td><td>{_num(peak)}</td>")
         peak_tau = (info.get("peak_torque_over_limit") or {}).get("ratio")
         steps_text = _int(info.get("steps"))
         if info.get("rejected_steps") is not None:

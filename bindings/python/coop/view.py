@@ -347,6 +347,15 @@ def _json_script(payload):
     return text.replace("</", "<\\/")
 
 
+def _every(stride):
+    """"every sample", "every 2nd", "every 13th", … (of the CSV rows)."""
+    if stride == 1:
+        return "every sample"
+    suffix = "th" if 10 <= stride % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(stride % 10,
+                                                                                  "th")
+    return f"every {stride}{suffix}"
+
+
 def viewer_section(runs, arms, scenario=None, max_frames=MAX_FRAMES, kinematics=None):
     """The viewer as an HTML fragment (``<style>``, markup, data and scripts), for a page's
     ``<body>``; three.js is inlined, nothing is fetched.
@@ -389,7 +398,7 @@ def viewer_section(runs, arms, scenario=None, max_frames=MAX_FRAMES, kinematics=
         f"<div>contact frames: x red, y green, z blue; paths: {path_text} in the run's "
         "colour</div></div>")
     frames = payload["runs"][0]
-    note = (f"{len(frames['t'])} frames per run: every {frames['stride']}th of "
+    note = (f"{len(frames['t'])} frames per run: {_every(frames['stride'])} of "
             f"{frames['rows']} samples")
     return "\n".join([
         "<style>" + CSS + "</style>",

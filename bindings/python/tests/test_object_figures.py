@@ -91,12 +91,15 @@ def test_every_figure_and_the_report_are_written(three_arms):
     parser.feed(text)
     header, body = parser.rows[0], parser.rows[1:]
     assert [row[0] for row in body] == [f"{r}{r}" for r in THREE_ARMS_RUNS]  # name, controller
-    # |f_r1(T)| of each run in the table is the norm of the CSV's last h_r1 force.
-    column = header.index("|fr1(T)|[N]")
+    # |f_r1(T)| and peak |f_r2| of each run in the table: the norms of the CSV's h_r1 force at
+    # the last sample and of h_r2's largest over the run (4 significant digits).
+    end, peak = header.index("|fr1(T)|[N]"), header.index("peak |fr2|[N]")
     for run, row in zip(THREE_ARMS_RUNS, body):
         csv = read_csv(three_arms / f"{run}.csv")
         expected = math.sqrt(sum(csv[f"h_r1_f{a}"][-1] ** 2 for a in "xyz"))
-        assert float(row[column].replace("\u2212", "-")) == pytest.approx(expected, rel=1e-3)
+        assert float(row[end].replace("\u2212", "-")) == pytest.approx(expected, rel=1e-3)
+        largest = np.max(np.sqrt(sum(csv[f"h_r2_f{a}"] ** 2 for a in "xyz")))
+        assert float(row[peak]) == pytest.approx(largest, rel=1e-3)
 
 
 def test_internal_figure_holds_each_component_of_each_internal_wrench(three_arms):
