@@ -2,11 +2,14 @@
 # its centre of mass uniform within +-5 % of the paper's value (docs/model.md §2), 200 samples,
 # seed 1: the spread of the internal force and of the tracking error over a family of arms.
 #
-# The draws change the arms of both the plant and the controllers' model (their gravity
-# compensation g(q)): Scenario::plant and Scenario::model are two SystemModels, but a scenario
-# file has one set of arms for both, so this is a study of the schemes over a family of arms, not
-# of a mass modelling error (docs/sweep.md, "Shipped sweeps").
+# The draws change the plant's arms only: `set` pins the controllers' model of each arm to the
+# paper's values (arms[i].model.links, docs/scenario.md), so each sample is a mass modelling
+# error of up to 5 % per link in the controllers' gravity compensation g(q) (docs/sweep.md,
+# "Shipped sweeps").
 scenario: ../paper.yaml
+set:
+  - "arms[0].model.links=[{mass: 15, inertia: 0.228}, {mass: 10, inertia: 0.080}, {mass: 5, inertia: 0.019}]"
+  - "arms[1].model.links=[{mass: 15, inertia: 0.228}, {mass: 10, inertia: 0.080}, {mass: 5, inertia: 0.019}]"
 monte_carlo:
   samples: 200
   seed: 1

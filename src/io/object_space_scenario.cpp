@@ -117,16 +117,24 @@ struct ArmEntry {
   std::optional<Pose<S>> stick;
   Field field;
   Field seed_field;
+  std::optional<Field> model;  ///< `model`: the arm as the controllers believe it
+  bool by_links = false;
 };
 
 template <class S>
 ArmEntry<S> read_arm(const Reader& r, const Field& field, const std::filesystem::path& folder) {
-  const MapView m(r, field,
-                  {"name", "urdf", "tip", "tool", "base", "seed", "stick", "links", "elbow"});
+  const MapView m(
+      r, field,
+      {"name", "urdf", "tip", "tool", "base", "seed", "stick", "links", "elbow", "model"});
   const Field name_field = m.require("name");
   const std::string name = r.name(name_field.mark, name_field.path, name_field.node);
-  ArmEntry<S> out{
-      Form<S>::read_chain(r, m, name, folder), {}, std::nullopt, field, m.require("seed")};
+  ArmEntry<S> out{Form<S>::read_chain(r, m, name, folder),
+                  {},
+                  std::nullopt,
+                  field,
+                  m.require("seed"),
+                  m.get("model"),
+                  m.get("links").has_value()};
   const auto n = static_cast<std::size_t>(out.arm.nq());
   out.seed = r.vector(out.seed_field, n, Sign::kAny,
                       fmt::format("{} values (one per joint of {})", n, name));
@@ -391,6 +399,10 @@ void read_object_space_system(const Reader& r, const MapView& top,
   const Field object = top.require("object");
   read_object(r, object, sp);
   sp.model.arms = sp.plant.arms;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const ArmEntry<S>& e = entries[i];
+    if (e.model) sp.model.arms[i] = read_arm_model(r, *e.model, e.arm, e.by_links);
+  }
   sp.model.gravity = sp.plant.gravity;
   try {
     sp.plant.finalize();

@@ -139,6 +139,78 @@ std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
   return out;
 }
 
+namespace {
+
+// Link k's length of a planar chain read from links: the next joint's offset, or the tip's.
+double link_length(const ChainModel<Planar>& arm, std::size_t k) {
+  return k + 1 < arm.joints.size() ? arm.joints[k + 1].placement.p.norm() : arm.tip.p.norm();
+}
+
+void read_model_links(const Reader& r, const Field& field, ChainModel<Planar>& arm) {
+  const std::size_t n = arm.bodies.size();
+  const std::string what = fmt::format("{} maps (one per link, each any of mass, com, inertia)", n);
+  if (!field.node.IsSequence() || field.node.size() != n) {
+    r.fail(field, fmt::format("expected {}, got {}", what,
+                              field.node.IsSequence() ? fmt::format("{}", field.node.size())
+                                                      : std::string(describe(field.node))));
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const YAML::Node node = field.node[k];
+    const Field entry{node, index_path(field.path, k), node.IsNull() ? field.mark : node.Mark()};
+    if (node.IsNull()) continue;  // `{}` or `~`: the plant's link
+    const MapView m(r, entry, {"mass", "com", "inertia"});
+    Inertia<Planar>& body = arm.bodies[k];
+    if (auto f = m.get("mass")) body.mass = r.number(*f, Sign::kPositive);
+    if (auto f = m.get("inertia")) body.I_c(0, 0) = r.number(*f, Sign::kPositive);
+    if (auto f = m.get("com")) {
+      const double com = r.number(*f, Sign::kNonNegative);
+      const double length = link_length(arm, k);
+      if (com > length) {
+        r.fail(*f, fmt::format("expected a number in [0, length] = [0, {:g}], got {}", length,
+                               f->node.Scalar()));
+      }
+      body.com = Planar::Vector(com, 0.0);
+    }
+  }
+}
+
+void read_model_links(const Reader& r, const Field& field, ChainModel<Spatial>&) {
+  r.fail(field, "'links' belongs to an arm given by links; a urdf arm's model takes mass_scale");
+}
+
+}  // namespace
+
+template <class S>
+ChainModel<S> read_arm_model(const Reader& r, const Field& field, const ChainModel<S>& plant,
+                             bool by_links) {
+  const MapView m(r, field, {"mass_scale", "links"});
+  ChainModel<S> model = plant;
+  if (auto f = m.get("links")) {
+    if (!by_links) {
+      r.fail(*f, "'links' belongs to an arm given by links; a urdf arm's model takes mass_scale");
+    }
+    read_model_links(r, *f, model);
+  }
+  if (auto f = m.get("mass_scale")) {
+    const double s = r.number(*f, Sign::kPositive);
+    for (Inertia<S>& body : model.bodies) {
+      body.mass *= s;
+      body.I_c *= s;
+    }
+  }
+  try {
+    model.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(field, e.what());
+  }
+  return model;
+}
+
+template ChainModel<Planar> read_arm_model<Planar>(const Reader&, const Field&,
+                                                   const ChainModel<Planar>&, bool);
+template ChainModel<Spatial> read_arm_model<Spatial>(const Reader&, const Field&,
+                                                     const ChainModel<Spatial>&, bool);
+
 template std::vector<ArmInitial> read_initial<Planar>(const Reader&, const Field&,
                                                       const std::vector<ChainModel<Planar>>&);
 template std::vector<ArmInitial> read_initial<Spatial>(const Reader&, const Field&,
@@ -283,11 +355,16 @@ struct ArmEntry {
   Field name;
   Field joints;  ///< `links` or `urdf`: where an error about the arm's joints points
   std::optional<Field> seed_field;
+  std::optional<Field> model;  ///< `model`: the arm as the controllers believe it
+  bool by_links = false;
 };
 
 ArmEntry read_arm(const Reader& r, const Field& field, const std::filesystem::path& folder) {
-  const MapView m(r, field, {"name", "base", "elbow", "seed", "links", "urdf", "tip", "tool"});
+  const MapView m(r, field,
+                  {"name", "base", "elbow", "seed", "links", "urdf", "tip", "tool", "model"});
   ArmEntry out;
+  out.model = m.get("model");
+  out.by_links = m.get("links").has_value();
   out.name = m.require("name");
   const std::string name = r.name(out.name.mark, out.name.path, out.name.node);
   if (auto f = m.get("elbow")) {
@@ -613,9 +690,14 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const std::optional<Field> initial_field = top.get("initial");
   if (initial_field) initial = read_initial(r, *initial_field, sc.plant.arms);
 
-  // The system as it is and as the controllers believe it: the same arms and gravity; the
-  // object's length differs when model_length is given (docs/model.md §4).
+  // The system as it is and as the controllers believe it: the same gravity; the same arms
+  // unless an arm gives its model; the object's length differs when model_length is given
+  // (docs/model.md §4).
   sc.model.arms = sc.plant.arms;
+  for (std::size_t i = 0; i < arm_entries.size(); ++i) {
+    const ArmEntry& e = arm_entries[i];
+    if (e.model) sc.model.arms[i] = internal::read_arm_model(r, *e.model, e.arm, e.by_links);
+  }
   sc.model.gravity = sc.plant.gravity;
   try {
     sc.plant.object.validate();

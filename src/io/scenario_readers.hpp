@@ -43,6 +43,14 @@ std::vector<ArmInitial> read_initial(const Reader& r, const Field& field,
 ChainModel<Planar> read_planar_chain(const Reader& r, const MapView& m, Field* joints,
                                      const std::string& name, const std::filesystem::path& folder);
 
+/// `arms[i].model`: arm i as the controllers believe it, from the plant's arm (docs/scenario.md).
+/// `links` (an arm given by links, `by_links`) replaces each link's mass, com and inertia (any
+/// subset per link); then `mass_scale` s > 0 scales every body's mass and rotational inertia
+/// about its centre of mass.
+template <class S>
+ChainModel<S> read_arm_model(const Reader& r, const Field& field, const ChainModel<S>& plant,
+                             bool by_links);
+
 /// A planar file's `gravity`: 2 numbers, or 3 whose g_z acts across the plane of motion.
 Planar::Vector read_planar_gravity(const Reader& r, const Field& field);
 

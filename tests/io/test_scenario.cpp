@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "coop/arm/chain_algorithms.hpp"
 #include "coop/io/scenario.hpp"
 #include "planar_arm/arm_data.hpp"
 
@@ -227,6 +228,78 @@ TEST(Scenario, ControllersModelUsesModelledSticks) {
   EXPECT_EQ(setup.model.sticks[0].p, Vector2(0.1, 0.0));
   EXPECT_EQ(setup.reference.elbows, sc.reference.elbows);
   EXPECT_EQ(setup.reference.task.relative_distance, 0.2);
+}
+
+// g(q) of `arm` at q with gravity g.
+JointVector gravity_torques(const ChainModel<Planar>& arm, const JointVector& q, const Vector2& g) {
+  ChainData<Planar> data(arm);
+  forward_kinematics(arm, data, q);
+  return compute_gravity(arm, data, g);
+}
+
+// arms[i].model: the controllers' arms differ from the plant's where it says, and only there;
+// the controllers' setup carries them (their gravity compensation is g of the model arm).
+TEST(Scenario, ArmModelGivesTheControllersOtherInertias) {
+  const Scenario nominal = load_scenario(kPaperPath);
+  const Scenario sc = load_scenario(
+      kPaperPath, {"arms[0].model.mass_scale=1.1",
+                   "arms[1].model.links=[{mass: 12}, {}, {com: 0.15, inertia: 0.02}]"});
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Inertia<Planar>& plant = sc.plant.arms[i].bodies[k];
+      const Inertia<Planar>& as_given = nominal.plant.arms[i].bodies[k];
+      EXPECT_EQ(plant.mass, as_given.mass);
+      EXPECT_EQ(plant.com, as_given.com);
+      EXPECT_EQ(plant.I_c, as_given.I_c);
+      const Inertia<Planar>& model = sc.model.arms[i].bodies[k];
+      if (i == 0) {
+        EXPECT_EQ(model.mass, 1.1 * plant.mass);
+        EXPECT_EQ(model.I_c(0, 0), 1.1 * plant.I_c(0, 0));
+        EXPECT_EQ(model.com, plant.com);
+      }
+    }
+  }
+  const std::vector<Inertia<Planar>>& arm2 = sc.model.arms[1].bodies;
+  EXPECT_EQ(arm2[0].mass, 12.0);
+  EXPECT_EQ(arm2[0].com, sc.plant.arms[1].bodies[0].com);
+  EXPECT_EQ(arm2[1].mass, sc.plant.arms[1].bodies[1].mass);
+  EXPECT_EQ(arm2[1].I_c, sc.plant.arms[1].bodies[1].I_c);
+  EXPECT_EQ(arm2[2].com, Vector2(0.15, 0.0));
+  EXPECT_EQ(arm2[2].I_c(0, 0), 0.02);
+  EXPECT_EQ(arm2[2].mass, sc.plant.arms[1].bodies[2].mass);
+  // The kinematics stay the plant's.
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(sc.model.arms[i].joints[k].placement.p, sc.plant.arms[i].joints[k].placement.p);
+    }
+  }
+  // g(q) is linear in the masses at fixed centres of mass: the controllers' g of arm 1 is
+  // 1.1 times the plant's, through the setup the controllers are configured with.
+  const ControllerSetup setup = sc.controller_setup();
+  const JointVector q = (JointVector(3) << 0.3, -0.7, 1.1).finished();
+  const JointVector g_model = gravity_torques(setup.model.arms[0], q, setup.model.gravity);
+  const JointVector g_plant = gravity_torques(sc.plant.arms[0], q, sc.plant.gravity);
+  EXPECT_LT((g_model - 1.1 * g_plant).norm(), 1e-13 * g_plant.norm());
+  EXPECT_GT((g_model - g_plant).norm(), 0.09 * g_plant.norm());
+}
+
+TEST(ScenarioReject, ArmModelOutOfRange) {
+  const auto key_of = [](const std::string& override_text) {
+    return error_of(kBase, {override_text});
+  };
+  ScenarioError e = key_of("arms[0].model.mass_scale=0");
+  EXPECT_EQ(e.key(), "arms[0].model.mass_scale");
+  EXPECT_NE(e.message().find("expected a number > 0"), std::string::npos) << e.what();
+  e = key_of("arms[1].model.links=[{mass: 1}, {mass: 2}]");
+  EXPECT_EQ(e.key(), "arms[1].model.links");
+  EXPECT_NE(e.message().find("expected 3 maps"), std::string::npos) << e.what();
+  e = key_of("arms[1].model.links=[{}, {}, {com: 0.25}]");
+  EXPECT_EQ(e.key(), "arms[1].model.links[2].com");
+  EXPECT_NE(e.message().find("[0, length] = [0, 0.2]"), std::string::npos) << e.what();
+  e = key_of("arms[0].model.links=[{}, {masss: 2}, {}]");
+  EXPECT_EQ(e.key(), "arms[0].model.links[1].masss");
+  e = key_of("arms[0].model.mass=2");
+  EXPECT_EQ(e.key(), "arms[0].model.mass");
 }
 
 TEST(Scenario, InitialDefaultsToTheJointReference) {

@@ -272,6 +272,34 @@ TEST(SpatialScenario, InitialStateOverridesOneArmAndKeepsTheReferenceForTheOther
   EXPECT_EQ(xb.tail(13), xa.tail(13));  // the box where the hands hold it, at rest
 }
 
+// arms[i].model.mass_scale on URDF arms: every body of that arm in the controllers' model, and
+// nothing in the plant; a URDF arm's model takes no links.
+TEST(SpatialScenario, ArmModelMassScaleScalesTheControllersArmOnly) {
+  const std::string path = kScenarios + "dual_arm_box.yaml";
+  const Scenario nominal = load_scenario(path);
+  const Scenario sc = load_scenario(path, {"arms[1].model.mass_scale=0.9"});
+  const SpatialScenario& sp = *sc.spatial;
+  const SpatialScenario& as_given = *nominal.spatial;
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::size_t k = 0; k < sp.plant.arms[i].bodies.size(); ++k) {
+      const Inertia<Spatial>& plant = sp.plant.arms[i].bodies[k];
+      const Inertia<Spatial>& model = sp.model.arms[i].bodies[k];
+      EXPECT_EQ(plant.mass, as_given.plant.arms[i].bodies[k].mass);
+      EXPECT_EQ(plant.I_c, as_given.plant.arms[i].bodies[k].I_c);
+      EXPECT_EQ(model.com, plant.com);
+      EXPECT_EQ(model.mass, i == 1 ? 0.9 * plant.mass : plant.mass);
+      EXPECT_EQ(model.I_c, i == 1 ? Eigen::Matrix3d(0.9 * plant.I_c) : plant.I_c);
+    }
+  }
+  EXPECT_EQ(sc.spatial_controller_setup().model.arms[1].bodies[2].mass,
+            0.9 * sp.plant.arms[1].bodies[2].mass);
+  expect_error(box_error([](std::string t) {
+                 return replaced(t, "    tip: panda_link8\n",
+                                 "    tip: panda_link8\n    model: {links: [{mass: 1}]}\n");
+               }),
+               "arms[0].model.links", "a urdf arm's model takes mass_scale");
+}
+
 TEST(SpatialScenarioReject, OneArmOrMoreThanEight) {
   expect_error(box_error([](std::string t) {
                  const std::size_t a = t.find("  - name: right");
