@@ -12,6 +12,7 @@
 #include <optional>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 
 #include "coop/arm/arm_model.hpp"
@@ -174,10 +175,6 @@ void read_model_links(const Reader& r, const Field& field, ChainModel<Planar>& a
   }
 }
 
-void read_model_links(const Reader& r, const Field& field, ChainModel<Spatial>&) {
-  r.fail(field, "'links' belongs to an arm given by links; a urdf arm's model takes mass_scale");
-}
-
 }  // namespace
 
 template <class S>
@@ -189,7 +186,8 @@ ChainModel<S> read_arm_model(const Reader& r, const Field& field, const ChainMod
     if (!by_links) {
       r.fail(*f, "'links' belongs to an arm given by links; a urdf arm's model takes mass_scale");
     }
-    read_model_links(r, *f, model);
+    // Only planar chains are given by links.
+    if constexpr (std::is_same_v<S, Planar>) read_model_links(r, *f, model);
   }
   if (auto f = m.get("mass_scale")) {
     const double s = r.number(*f, Sign::kPositive);

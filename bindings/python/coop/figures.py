@@ -411,7 +411,15 @@ def motion_end_time(data):
 
     Returns None if the reference never moves or is still moving at the last sample.
     """
-    ref = np.column_stack([data["p_a_ref_x"], data["p_a_ref_y"]])
+    return reference_end_time(data, ("p_a_ref_x", "p_a_ref_y"))
+
+
+def reference_end_time(data, columns):
+    """The first sample after which every one of ``columns`` stays constant [s]; None if none
+    is given, they never change, or they still change at the last sample."""
+    if not columns:
+        return None
+    ref = np.column_stack([data[k] for k in columns])
     moving = np.nonzero(np.any(ref != ref[-1], axis=1))[0]
     if moving.size == 0 or moving[-1] + 1 >= len(ref) - 1:
         return None
@@ -955,8 +963,9 @@ __all__ = [
     "PALETTE", "SCHEME_TITLES", "BIAS_RELATIVE", "BIAS_FLOOR", "BIAS_RULE", "ResultsError",
     "RunData", "load_summary", "load_run", "default_runs", "load_runs", "runs_from_results",
     "run_palette", "assign_colours", "run_colour", "scheme_title", "short_name", "run_labels",
-    "internal_bias", "bias_statement", "failure_statement", "motion_end_time", "legend_row",
-    "fit_to_canvas", "freeze_layout", "save_figure", "internal_figure", "comparison_figure",
-    "tracking_figure", "arm_geometry", "draw_base", "draw_arms", "object_segment", "path_instants",
+    "internal_bias", "bias_statement", "failure_statement", "motion_end_time",
+    "reference_end_time", "legend_row", "fit_to_canvas", "freeze_layout", "save_figure",
+    "internal_figure", "comparison_figure", "tracking_figure", "arm_geometry", "draw_base",
+    "draw_arms", "object_segment", "path_instants",
     "motion_figure", "make_figures", "draw_figures",
 ]

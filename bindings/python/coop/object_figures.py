@@ -75,14 +75,7 @@ def force_norm(data, prefix, components):
 def motion_end_time(data):
     """End of the object's reference motion t_f [s]: the first sample after which every
     ``*_o_ref*`` column stays constant; None if it never moves or still moves at the end."""
-    keys = [k for k in data.columns if "_o_ref" in k]
-    if not keys:
-        return None
-    ref = np.column_stack([data[k] for k in keys])
-    moving = np.nonzero(np.any(ref != ref[-1], axis=1))[0]
-    if moving.size == 0 or moving[-1] + 1 >= len(ref) - 1:
-        return None
-    return float(data.t[moving[-1] + 1])
+    return figures.reference_end_time(data, [k for k in data.columns if "_o_ref" in k])
 
 
 def load_runs(results_dir, runs=None, summary=None, controllers=None):
