@@ -1,7 +1,12 @@
 // `coop sweep` (issue 11): the overhead of the sweep machinery per point against the point's own
 // simulation, and the thread pool's speed-up. Names pair in bench/ratios.py style:
-//   BM_SweepPoint/simulate        one simulate() of the paper's joint-space run (Radau, 4 s)
-//   BM_SweepPoint/evaluate_point  the same run as a sweep point: scenario parse with the point's
+//   BM_SweepPoint/simulate        one simulate() of the paper's joint-space run (Radau, 4 s),
+//                                 recording every column (what `coop run` does)
+//   BM_SweepPoint/simulate_metrics the same, recording only the metrics' columns, as a sweep
+//                                 point without --keep-runs does: the point's own simulation
+//   BM_SweepPoint/load            the point's scenario read with its override (from the
+//                                 thread's ScenarioDocument) and simulation_setup()
+//   BM_SweepPoint/evaluate_point  the same run as a sweep point: scenario read with the point's
 //                                 override, reference check, simulate(), metrics
 //   BM_SweepJobs/jobs:1, jobs:2   run_sweep() of 16 object lengths x joint_space into a fresh
 //                                 folder (records, fsync, sweep.csv), 1 and 2 threads
@@ -39,10 +44,33 @@ void sweep_point_simulate(benchmark::State& st) {
   }
 }
 
+void sweep_point_simulate_metrics(benchmark::State& st) {
+  const Scenario sc = load_scenario(kScenarioDir + "/paper.yaml", {"object.length=0.201"});
+  SimulationSetup setup = sc.simulation_setup();
+  setup.options.recording = RecordingContent::kMetrics;
+  const ControllerParams& params = sc.runs[1].controller;  // joint_space
+  for (auto _ : st) {
+    const Recording rec = simulate(setup, params);
+    benchmark::DoNotOptimize(rec.values.data());
+  }
+}
+
+void sweep_point_load(benchmark::State& st) {
+  const SweepSpec spec = joint_space_sweep(5);
+  const SweepPoint point = sweep_point(spec, 2);
+  const ScenarioDocument document(spec.scenario_text, spec.scenario_path);
+  for (auto _ : st) {
+    const Scenario sc = document.read(point.overrides, false);
+    const SimulationSetup setup = sc.simulation_setup();
+    benchmark::DoNotOptimize(&setup);
+  }
+}
+
 void sweep_point_evaluate(benchmark::State& st) {
   const SweepSpec spec = joint_space_sweep(5);  // point 2: object.length = 0.201
+  const ScenarioDocument document(spec.scenario_text, spec.scenario_path);  // one per thread
   for (auto _ : st) {
-    const std::vector<PointResult> r = evaluate_point(spec, 2);
+    const std::vector<PointResult> r = evaluate_point(spec, document, 2);
     benchmark::DoNotOptimize(r.data());
   }
 }
@@ -67,6 +95,10 @@ void sweep_jobs(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(sweep_point_simulate)->Name("BM_SweepPoint/simulate")->Unit(benchmark::kMillisecond);
+BENCHMARK(sweep_point_simulate_metrics)
+    ->Name("BM_SweepPoint/simulate_metrics")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(sweep_point_load)->Name("BM_SweepPoint/load")->Unit(benchmark::kMillisecond);
 BENCHMARK(sweep_point_evaluate)
     ->Name("BM_SweepPoint/evaluate_point")
     ->Unit(benchmark::kMillisecond);

@@ -768,8 +768,10 @@ SimulationSetup Scenario::simulation_setup() const {
   return setup;
 }
 
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
-                        const std::vector<std::string>& overrides) {
+namespace {
+
+/// The checks of the raw text, then yaml-cpp's parse of it.
+YAML::Node load_yaml(const std::string& yaml_text, const std::string& source) {
   if (yaml_text.size() > kMaxScenarioBytes) {
     throw ScenarioError(
         source, 0, 0, "",
@@ -786,9 +788,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     throw ScenarioError(source, at->line, at->column, "",
                         fmt::format("YAML nested deeper than {} levels", kMaxNestingDepth));
   }
-  YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(yaml_text);
   } catch (const YAML::DeepRecursion& e) {
     throw ScenarioError(source, e.mark.line + 1, e.mark.column + 1, "",
                         fmt::format("YAML nested too deeply (more than {} levels of yaml-cpp's "
@@ -800,6 +801,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   } catch (const YAML::Exception& e) {
     throw ScenarioError(source, 0, 0, "", fmt::format("cannot read YAML: {}", e.msg));
   }
+}
+
+/// The overrides applied to `root` (the tree of `yaml_text`), then the scenario read from it.
+Scenario read_tree(YAML::Node root, const std::string& yaml_text, const std::string& source,
+                   const std::vector<std::string>& overrides, bool effective_text) {
   std::vector<AppliedOverride> applied;
   for (const std::string& text : overrides) applied.push_back(apply_override(root, text));
   const Reader reader(source, std::move(applied));
@@ -807,7 +813,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     Scenario sc = read_scenario(reader, root, source);
     if (overrides.empty()) {
       sc.text = yaml_text;
-    } else {
+    } else if (effective_text) {
       // The effective scenario: the overridden tree, re-emitted (comments are lost).
       std::string header = fmt::format("# {} with", source);
       for (const std::string& o : overrides) header += fmt::format(" --set {}", o);
@@ -820,6 +826,42 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     const int column = e.mark.is_null() ? 0 : e.mark.column + 1;
     throw ScenarioError(source, line, column, "", fmt::format("cannot read YAML: {}", e.msg));
+  }
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<std::string>& overrides) {
+  return read_tree(load_yaml(yaml_text, source), yaml_text, source, overrides, true);
+}
+
+struct ScenarioDocument::Impl {
+  std::string text;
+  std::string source;
+  YAML::Node root;
+};
+
+ScenarioDocument::ScenarioDocument(std::string yaml_text, std::string source)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->text = std::move(yaml_text);
+  impl_->source = std::move(source);
+  impl_->root = load_yaml(impl_->text, impl_->source);
+}
+
+ScenarioDocument::~ScenarioDocument() = default;
+ScenarioDocument::ScenarioDocument(ScenarioDocument&&) noexcept = default;
+ScenarioDocument& ScenarioDocument::operator=(ScenarioDocument&&) noexcept = default;
+
+Scenario ScenarioDocument::read(const std::vector<std::string>& overrides,
+                                bool effective_text) const {
+  try {
+    return read_tree(YAML::Clone(impl_->root), impl_->text, impl_->source, overrides,
+                     effective_text);
+  } catch (const ScenarioError&) {
+    // A clone carries no marks (yaml-cpp): the same error again from the text, at its line.
+    return read_tree(load_yaml(impl_->text, impl_->source), impl_->text, impl_->source, overrides,
+                     effective_text);
   }
 }
 

@@ -117,6 +117,7 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   stats_ = {};
   for (TorqueSaturation& z : saturation_) z = TorqueSaturation{};
   impl_->evaluations = 0;
+  plant_kinematics(plant_, impl_->data, x_);
   sample_index_ = 0;
   sample_origin_ = t;
   next_sample_ = t;
@@ -128,6 +129,11 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
     sample_index_ = 1;
     next_sample_ = t + options_.control_period;
   }
+}
+
+template <class S>
+const SystemDataTpl<S>& SimulatorTpl<S>::plant_data() const noexcept {
+  return impl_->data;
 }
 
 template <class S>
@@ -448,9 +454,11 @@ class Recorder {
     rec.columns = recording_columns(setup.plant, setup.options.recording);
   }
 
-  void record(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
+  /// @param at_x the plant's kinematics at x (SimulatorTpl::plant_data()).
+  void record(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau,
+              const SystemData& at_x) {
     if (setup_.options.recording == RecordingContent::kMetrics) {
-      record_metrics(t, x);
+      record_metrics(t, at_x);
       return;
     }
     const SystemModel& plant = setup_.plant;
@@ -475,7 +483,7 @@ class Recorder {
     rec_.values.insert(rec_.values.end(), task.data(), task.data() + 6);
     push_reference(t);
     Vector3 h_a;
-    const Vector3 h_r = internal_wrench(h_a);
+    const Vector3 h_r = internal_wrench(data_, h_a);
     rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
     rec_.values.insert(rec_.values.end(), h_a.data(), h_a.data() + 3);
     rec_.values.push_back(energy);
@@ -490,15 +498,14 @@ class Recorder {
  private:
   // The metrics subset: the same arithmetic as the full row, without q, τ, energy, the other
   // task variables and the singular-value diagnostic.
-  void record_metrics(double t, const Eigen::VectorXd& x) {
-    plant_kinematics(setup_.plant, data_, x);
-    const TaskVector task = task_variables(data_.x_tip[0], data_.x_tip[tip_2()]);
+  void record_metrics(double t, const SystemData& at_x) {
+    const TaskVector task = task_variables(at_x.x_tip[0], at_x.x_tip[tip_2()]);
     rec_.values.push_back(t);
     rec_.values.push_back(task[0]);
     rec_.values.push_back(task[1]);
     push_reference(t);
     Vector3 h_a;
-    const Vector3 h_r = internal_wrench(h_a);
+    const Vector3 h_r = internal_wrench(at_x, h_a);
     rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
   }
 
@@ -514,12 +521,11 @@ class Recorder {
 
   // docs/model.md §8: contact wrenches moved to the actual object centre, the plant's sticks
   // (L/2, 0) in each hand; h_r = ½(h_2s − h_1s) (tension positive), h_a = h_1s + h_2s.
-  // @pre plant_kinematics() at the recorded state.
-  Vector3 internal_wrench(Vector3& h_a) const {
+  // @pre d holds plant_kinematics() at the recorded state.
+  Vector3 internal_wrench(const SystemData& d, Vector3& h_a) const {
     const SystemModel& plant = setup_.plant;
-    const Vector3 h_1s = shift_wrench(data_.wrenches.h_1, data_.x_tip[0], plant.sticks[0].p);
-    const Vector3 h_2s =
-        shift_wrench(data_.wrenches.h_2, data_.x_tip[tip_2()], plant.sticks[tip_2()].p);
+    const Vector3 h_1s = shift_wrench(d.wrenches.h_1, d.x_tip[0], plant.sticks[0].p);
+    const Vector3 h_2s = shift_wrench(d.wrenches.h_2, d.x_tip[tip_2()], plant.sticks[tip_2()].p);
     h_a = h_1s + h_2s;
     return 0.5 * (h_2s - h_1s);
   }
@@ -606,7 +612,7 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
     if (records_task_variables(setup)) {
       task_recorder.emplace(setup, rec);
       record = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
-        task_recorder->record(t, x, tau);
+        task_recorder->record(t, x, tau, sim.plant_data());
       };
     }
   }
@@ -629,7 +635,13 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
     if (opt.torque_limits) s.torque_saturation = sim.torque_saturation();
     return s;
   };
-  record(0.0, sim.state(), sim.torque());
+  // The metrics' columns hold no torque: the controller is not evaluated at the output instants.
+  const bool records_torque = opt.recording != RecordingContent::kMetrics;
+  const Eigen::VectorXd no_torque;
+  const auto torque = [&]() -> const Eigen::VectorXd& {
+    return records_torque ? sim.torque() : no_torque;
+  };
+  record(0.0, sim.state(), torque());
   for (long k = 1; k <= n_out; ++k) {
     // Output instants t_k = k Δt_out (no accumulated round-off); the last one is the horizon.
     const double t_k = k == n_out ? opt.duration : static_cast<double>(k) * opt.output_step;
@@ -644,7 +656,7 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
       const std::string what = describe_failure(sim, columns, setup.plant.nq(), status, opt);
       throw SimulationError(what, sim.time(), std::move(rec), final_stats());
     }
-    record(t_k, sim.state(), sim.torque());
+    record(t_k, sim.state(), torque());
   }
   if (stats != nullptr) *stats = final_stats();
   return rec;

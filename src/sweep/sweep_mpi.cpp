@@ -6,16 +6,17 @@
 // The C API only: OpenMPI's deprecated C++ bindings do not compile cleanly with -Wextra.
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
-#include <mpi.h>
-
 #include <fmt/format.h>
+#include <mpi.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
 #include "coop/sweep/sweep_runner.hpp"
 #include "sweep_session.hpp"
@@ -112,9 +113,12 @@ SweepOutcome run_sweep_mpi(const SweepSpec& spec, const std::filesystem::path& d
     }
     std::thread local([&] {
       std::size_t index = 0;
+      std::optional<ScenarioDocument> document;
       while (take(&index)) {
         try {
-          session->record(internal::record_lines(evaluate_point(spec, index, options.stop, keep)));
+          if (!document) document.emplace(spec.scenario_text, spec.scenario_path);
+          session->record(
+              internal::record_lines(evaluate_point(spec, *document, index, options.stop, keep)));
         } catch (const SimulationInterrupted&) {
           const std::lock_guard<std::mutex> lock(mutex);
           interrupted = true;
@@ -178,18 +182,18 @@ SweepOutcome run_sweep_mpi(const SweepSpec& spec, const std::filesystem::path& d
       }
     }
   } else {
-    const unsigned long long none = 0;
     std::string lines;
     MPI_Send(lines.data(), 0, MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD);
-    (void)none;
+    std::optional<ScenarioDocument> document;
     for (;;) {
       unsigned long long index = 0;
       MPI_Status status;
       MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
       if (status.MPI_TAG == kTagStop) break;
       try {
+        if (!document) document.emplace(spec.scenario_text, spec.scenario_path);
         lines = internal::record_lines(
-            evaluate_point(spec, static_cast<std::size_t>(index), options.stop, keep));
+            evaluate_point(spec, *document, static_cast<std::size_t>(index), options.stop, keep));
         MPI_Send(lines.data(), static_cast<int>(lines.size()), MPI_CHAR, 0, kTagResult,
                  MPI_COMM_WORLD);
       } catch (const SimulationInterrupted&) {

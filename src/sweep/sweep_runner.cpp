@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -67,6 +68,13 @@ const char* to_string(PointStatus status) {
 
 std::vector<PointResult> evaluate_point(const SweepSpec& spec, std::size_t index,
                                         const std::atomic<bool>* stop, const fs::path& keep_dir) {
+  return evaluate_point(spec, ScenarioDocument(spec.scenario_text, spec.scenario_path), index, stop,
+                        keep_dir);
+}
+
+std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDocument& document,
+                                        std::size_t index, const std::atomic<bool>* stop,
+                                        const fs::path& keep_dir) {
   using Clock = std::chrono::steady_clock;
   const SweepPoint point = sweep_point(spec, index);
   std::vector<PointResult> out;
@@ -92,7 +100,7 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, std::size_t index
   Scenario sc;
   SimulationSetup setup;
   try {
-    sc = parse_scenario(spec.scenario_text, spec.scenario_path, point.overrides);
+    sc = document.read(point.overrides, !keep_dir.empty());
     setup = sc.simulation_setup();
     // Without --keep-runs only the metrics are kept: record nothing else (docs/sweep.md).
     setup.options.recording =
@@ -295,22 +303,34 @@ RecordWriter::RecordWriter(const fs::path& path, std::uint64_t hash) : path_(pat
 }
 
 RecordWriter::~RecordWriter() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ >= 0) {
+    ::fdatasync(fd_);
+    ::close(fd_);
+  }
 }
 
 void RecordWriter::append(const std::string& lines) {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  std::size_t done = 0;
-  while (done < lines.size()) {
-    const ssize_t n = ::write(fd_, lines.data() + done, lines.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      throw std::runtime_error(
-          fmt::format("{}: write failed: {}", path_.string(), std::strerror(errno)));
+  bool sync = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::size_t done = 0;
+    while (done < lines.size()) {
+      const ssize_t n = ::write(fd_, lines.data() + done, lines.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        throw std::runtime_error(
+            fmt::format("{}: write failed: {}", path_.string(), std::strerror(errno)));
+      }
+      done += static_cast<std::size_t>(n);
     }
-    done += static_cast<std::size_t>(n);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_sync_ >= kSyncPeriod) {
+      last_sync_ = now;
+      sync = true;
+    }
   }
-  if (::fdatasync(fd_) != 0) {
+  // Outside the lock: the other threads keep appending while the disk syncs.
+  if (sync && ::fdatasync(fd_) != 0) {
     throw std::runtime_error(
         fmt::format("{}: fdatasync failed: {}", path_.string(), std::strerror(errno)));
   }
@@ -472,12 +492,14 @@ SweepOutcome run_sweep(const SweepSpec& spec, const fs::path& dir, const SweepOp
     return failed.load() || (options.stop != nullptr && options.stop->load());
   };
   const auto work = [&] {
+    std::optional<ScenarioDocument> document;  // one per thread
     while (!stopped()) {
       const std::size_t k = next.fetch_add(1);
       if (k >= pending.size()) return;
       try {
-        session.record(
-            internal::record_lines(evaluate_point(spec, pending[k], options.stop, keep)));
+        if (!document) document.emplace(spec.scenario_text, spec.scenario_path);
+        session.record(internal::record_lines(
+            evaluate_point(spec, *document, pending[k], options.stop, keep)));
       } catch (const SimulationInterrupted&) {
         interrupted.store(true);
         return;

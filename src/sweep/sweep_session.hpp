@@ -5,9 +5,12 @@
 /// DIR/records/<writer>.csv: a header line `# coop sweep records 1 <hash>` (SweepSpec::hash()),
 /// then one line per (point, run): index,run,status,failed_at,reason,<metrics>,wall_time,
 /// checksum; checksum is the FNV-1a 64 of the line before its last comma, in hex. Lines are
-/// appended a point at a time with one write() and fdatasync(); a torn last line fails its
+/// appended a point at a time with one write(), so a killed process loses no finished point;
+/// the file is fdatasync()ed at most once per RecordWriter::kSyncPeriod and when closed, so a
+/// crash of the machine loses at most that period's points. A torn last line fails its
 /// checksum or has no newline, and is discarded (and cut off before the next append).
 
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -39,7 +42,7 @@ struct Record {
 /// (index, run) -> record, from every records file in dir/records.
 /// @throws SweepFolderError if a records file belongs to another sweep.
 std::map<std::pair<std::size_t, std::string>, Record> read_records(const std::filesystem::path& dir,
-                                                                  std::uint64_t hash);
+                                                                   std::uint64_t hash);
 
 /// Appends to one records file; thread-safe.
 class RecordWriter {
@@ -48,13 +51,18 @@ class RecordWriter {
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
-  /// Writes `lines` with one write() and fdatasync()s the file.
+  /// Longest time between two fdatasync() of the file.
+  static constexpr std::chrono::milliseconds kSyncPeriod{1000};
+
+  /// Writes `lines` with one write(); fdatasync()s the file when kSyncPeriod has passed since
+  /// the last time.
   void append(const std::string& lines);
 
  private:
   std::filesystem::path path_;
   int fd_ = -1;
   std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_sync_{};
 };
 
 /// One invocation's view of a sweep folder: what is recorded, what is left, where to write.
@@ -62,8 +70,8 @@ class SweepSession {
  public:
   /// Checks the folder, reads its records, keeps a copy of the sweep and its scenario in
   /// dir/input and opens dir/records/<writer>.csv.
-  SweepSession(const SweepSpec& spec, const std::filesystem::path& dir,
-               const SweepOptions& options, const std::string& writer);
+  SweepSession(const SweepSpec& spec, const std::filesystem::path& dir, const SweepOptions& options,
+               const std::string& writer);
 
   /// Points of this shard not yet recorded, ascending.
   const std::vector<std::size_t>& pending() const { return pending_; }

@@ -922,3 +922,74 @@ TEST(ScenarioText, EffectiveYamlReloadsToTheSameScenario) {
 
 }  // namespace
 }  // namespace coop
+
+namespace coop {
+namespace {
+
+// --- ScenarioDocument: the text parsed once, read with many sets of overrides --------------
+
+// What reading `text` with `overrides` gives: the effective text, or the error's what().
+std::string outcome_of_parse(const std::string& text, const std::vector<std::string>& overrides) {
+  try {
+    return parse_scenario(text, "test.yaml", overrides).text;
+  } catch (const ScenarioError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+std::string outcome_of_document(const ScenarioDocument& document,
+                                const std::vector<std::string>& overrides) {
+  try {
+    return document.read(overrides).text;
+  } catch (const ScenarioError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+TEST(ScenarioDocument, ReadsWhatParseScenarioReadsErrorsAtTheSameLine) {
+  // Valid and invalid override sets on the valid file; read in turn from one document, so a
+  // read that left its overrides in the document's tree would show in the next one.
+  const std::vector<std::vector<std::string>> override_sets = {
+      {},
+      {"object.length=0.203"},
+      {"object.length=0.203", "runs.joint_space.kp=[1, 2, 3, 4, 5, 6]"},
+      {"arms.arm2.base=[3, 0, 0]"},  // unreachable: reported at the override
+      {"simulation.duration=0.0005"},
+      {"object.length=0.199"},
+      {},
+  };
+  const ScenarioDocument document(kBase, "test.yaml");
+  for (const auto& overrides : override_sets) {
+    EXPECT_EQ(outcome_of_document(document, overrides), outcome_of_parse(kBase, overrides));
+  }
+  const Scenario a = document.read({"object.length=0.203"});
+  EXPECT_DOUBLE_EQ(a.plant.object.length, 0.203);
+  const Scenario b = document.read({});
+  EXPECT_DOUBLE_EQ(b.plant.object.length, 0.201);
+  EXPECT_TRUE(document.read({"object.length=0.203"}, false).text.empty());
+  EXPECT_EQ(document.read({}, false).text, kBase);  // no override: the file's text
+
+  // Files whose own defects point to a line of the file, read with an unrelated override: the
+  // errors name the same line and column as parse_scenario's (a tree copied without yaml-cpp's
+  // marks would give line 0).
+  const std::vector<std::string> broken = {
+      replace(kBase, "goal: [0.2, 0.4]", "goal: [0.3, 1.5]"),  // unreachable task
+      replace(kBase, "  tolerance: 1.0e-8", "  tolerance: 1.0e-8\n  tolerence: 1"),  // key
+      replace(kBase, "mass: 10,", "mass: ten,"),                                     // wrong type
+      replace(kBase, "elbow: positive", "elbow: sideways"),                          // bad choice
+  };
+  for (const std::string& text : broken) {
+    const ScenarioDocument doc(text, "test.yaml");
+    for (const std::vector<std::string>& overrides :
+         {std::vector<std::string>{}, std::vector<std::string>{"simulation.step=2.0e-5"}}) {
+      const std::string expected = outcome_of_parse(text, overrides);
+      EXPECT_EQ(expected.rfind("error: test.yaml:", 0), 0u) << expected;
+      EXPECT_EQ(outcome_of_document(doc, overrides), expected);
+    }
+  }
+  // The text's own defects throw from the constructor, as parse_scenario does.
+  EXPECT_THROW(ScenarioDocument("a: [1, 2", "test.yaml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace coop

@@ -187,13 +187,20 @@ TEST(Simulator, DivergenceStopsWithTimeSignalAndPartialRecording) {
 
 // RecordingContent::kMetrics records the columns the metrics read, with the full recording's
 // values bit for bit (the same arithmetic at the same states), and fails with the same message.
+// Continuous control, and a zero-order hold: the metrics read the simulator's kinematics at the
+// output instant, which a sample's controller update and Radau restart must leave as they are.
 TEST(Simulator, MetricsRecordingIsTheFullRecordingsSubset) {
   SimulationSetup s = test::paper_setup();
   s.options.duration = 0.5;
-  for (ControllerType type : {ControllerType::kObjectSpace, ControllerType::kJointSpace,
-                              ControllerType::kObjectSpaceTaskSpec}) {
-    const Recording full = simulate(s, test::paper_params(type));
-    SimulationSetup m = s;
+  SimulationSetup sampled = s;
+  sampled.options.duration = 0.05;
+  sampled.options.control_period = 2e-5;
+  for (const auto& [setup, type] :
+       {std::pair{s, ControllerType::kObjectSpace}, std::pair{s, ControllerType::kJointSpace},
+        std::pair{s, ControllerType::kObjectSpaceTaskSpec},
+        std::pair{sampled, ControllerType::kJointSpace}}) {
+    const Recording full = simulate(setup, test::paper_params(type));
+    SimulationSetup m = setup;
     m.options.recording = RecordingContent::kMetrics;
     const Recording metrics = simulate(m, test::paper_params(type));
     ASSERT_EQ(metrics.columns, recording_columns(s.plant, RecordingContent::kMetrics));

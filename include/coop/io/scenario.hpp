@@ -4,6 +4,7 @@
 /// docs/scenario.md.
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -122,5 +123,26 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 /// As load_scenario() for YAML text; `source` names it in errors.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<std::string>& overrides = {});
+
+/// A scenario's YAML text parsed once, to be read with many sets of overrides (the points of
+/// coop sweep) without parsing the text again: read(o) returns what parse_scenario(text,
+/// source, o) returns, and throws the same ScenarioError, line and column included. One per
+/// thread: read() is const but not safe to call concurrently (yaml-cpp's trees are not).
+class ScenarioDocument {
+ public:
+  /// @throws ScenarioError for the text itself (size, binary bytes, nesting, YAML syntax).
+  ScenarioDocument(std::string yaml_text, std::string source);
+  ~ScenarioDocument();
+  ScenarioDocument(ScenarioDocument&&) noexcept;
+  ScenarioDocument& operator=(ScenarioDocument&&) noexcept;
+
+  /// @param effective_text false leaves Scenario::text empty when there are overrides (the
+  ///        re-emitted tree is not needed: a sweep point that is not recorded).
+  Scenario read(const std::vector<std::string>& overrides, bool effective_text = true) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace coop

@@ -12,21 +12,24 @@ enum class IntegratorType {
 
 /// What simulate() records at each output step.
 enum class RecordingContent {
-  kFull,     ///< every column of recording_columns() (docs/output.md)
-  kMetrics,  ///< t, p_a, p̄_a and h_r only: what sweep_metrics() and summarize() read
+  kFull,  ///< every column of recording_columns() (docs/output.md)
+  /// t, p_a, p̄_a and h_r only: what sweep_metrics() and summarize() read. The controller is
+  /// not evaluated at the output instants (no τ column), so with continuous control and
+  /// torque_limits the saturation counters count no instant.
+  kMetrics,
 };
 
 struct SimulationOptions {
-  double duration = 4.0;          ///< horizon [s]
+  double duration = 4.0;  ///< horizon [s]
   IntegratorType integrator = IntegratorType::kRadau;
-  double step = 1e-5;             ///< RK4 step; initial step of the adaptive integrator [s]
-  double tolerance = 1e-8;        ///< adaptive, radau: relative and absolute error tolerance
-  double min_step = 1e-12;        ///< adaptive, radau: smallest step before giving up [s]
-  double max_step = 0.1;          ///< radau: largest step [s]
-  double output_step = 1e-3;      ///< recording period [s]
-  double control_period = 0.0;    ///< zero-order-hold period; 0 = continuous control [s]
-  double max_joint_speed = 1e3;   ///< |q̇| beyond this is divergence [rad/s]
-  double max_force = 1e6;         ///< a contact force |f_i| beyond this is divergence [N]
+  double step = 1e-5;            ///< RK4 step; initial step of the adaptive integrator [s]
+  double tolerance = 1e-8;       ///< adaptive, radau: relative and absolute error tolerance
+  double min_step = 1e-12;       ///< adaptive, radau: smallest step before giving up [s]
+  double max_step = 0.1;         ///< radau: largest step [s]
+  double output_step = 1e-3;     ///< recording period [s]
+  double control_period = 0.0;   ///< zero-order-hold period; 0 = continuous control [s]
+  double max_joint_speed = 1e3;  ///< |q̇| beyond this is divergence [rad/s]
+  double max_force = 1e6;        ///< a contact force |f_i| beyond this is divergence [N]
   /// The actuators saturate: the applied τ_k is the controller's clamped to ±effort_k, the
   /// plant's joint effort limits (URDF `<limit effort>`; joints without one are not clamped).
   bool torque_limits = false;

@@ -5,9 +5,9 @@
 /// continuous or sampled-data (zero-order hold) control, recorded at a fixed output step.
 
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <stdexcept>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -73,6 +73,9 @@ class SimulatorTpl {
   /// controller evaluated at (t, x).
   const Eigen::VectorXd& torque() noexcept;
   const SimulationStats& stats() const { return stats_; }
+  /// The plant's kinematics and wrenches (plant_kinematics()) at (time(), state()): set by
+  /// reset() and by every advance_to() that returned kOk.
+  const SystemDataTpl<S>& plant_data() const noexcept;
   /// After a failure: index into x of the first offending entry, kForceIndex for a contact
   /// force beyond max_force, −1 if none.
   int failed_index() const { return failed_index_; }
@@ -156,7 +159,7 @@ class SimulationInterrupted : public SimulationError {
 /// What simulate() needs beyond the plant and the controller.
 template <class S>
 struct SimulationSetupTpl {
-  SystemModelTpl<S> plant;  ///< the system as it is; finalize()d
+  SystemModelTpl<S> plant;           ///< the system as it is; finalize()d
   ControllerSetupTpl<S> controller;  ///< the controllers' model and task (for references, q̄(0))
   SimulationOptions options;
   /// x(0) = (q; q̇; the object's state); empty q means q(0) = q̄(0) (docs/model.md §7), empty
@@ -195,7 +198,7 @@ std::vector<std::string> recording_columns(const SimulationSetupTpl<S>& setup);
 /// alone implies: the actual object's stiffness times the difference between the actual and
 /// the modelled rest geometry, k_x |L − L_model|.
 struct StartForces {
-  double contact_force = 0.0;   ///< max_i |f_i(0)| [N]
+  double contact_force = 0.0;  ///< max_i |f_i(0)| [N]
   int arm = -1;  ///< the arm whose hand starts farthest from its place at q̄(0) (first on a tie)
   double model_error_force = 0.0;  ///< k_x |L − L_model| [N]
 };

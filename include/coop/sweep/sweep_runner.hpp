@@ -17,6 +17,8 @@
 
 namespace coop {
 
+class ScenarioDocument;
+
 enum class PointStatus { kOk, kDiverged, kInvalid };
 const char* to_string(PointStatus status);
 
@@ -38,6 +40,12 @@ struct PointResult {
 /// @throws SimulationInterrupted when *stop becomes true during a run.
 std::vector<PointResult> evaluate_point(const SweepSpec& spec, std::size_t index,
                                         const std::atomic<bool>* stop = nullptr,
+                                        const std::filesystem::path& keep_dir = {});
+
+/// As above, reading the point's scenario from `document` (ScenarioDocument(spec.scenario_text,
+/// spec.scenario_path), one per thread) instead of parsing the scenario's text again.
+std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDocument& document,
+                                        std::size_t index, const std::atomic<bool>* stop = nullptr,
                                         const std::filesystem::path& keep_dir = {});
 
 /// A sweep folder that cannot be used (records of another sweep, existing records without
@@ -63,7 +71,7 @@ struct SweepOutcome {
   std::size_t resumed = 0;  ///< already recorded before this invocation
   std::size_t ran = 0;      ///< evaluated now
   bool interrupted = false;
-  bool assembled = false;   ///< sweep.csv written (the whole sweep is recorded)
+  bool assembled = false;  ///< sweep.csv written (the whole sweep is recorded)
   double wall_time_s = 0.0;
 };
 
