@@ -1,7 +1,8 @@
 // The MPI engine of run_sweep_mpi() (compiled only when CMake finds MPI: COOP_WITH_MPI).
-// Rank 0 hands out one point per request (dynamic assignment: a slow point holds only its own
-// rank), evaluates points on a second thread as well, and alone writes the records file and
-// the final files. Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
+// Rank 0 hands out points one at a time, keeping two queued per worker rank (dynamic
+// assignment: a slow point holds only its own rank), evaluates points on a second thread as
+// well, and alone writes the records file and the final files. Only rank 0's main thread calls MPI
+// (MPI_THREAD_FUNNELED).
 
 // The C API only: OpenMPI's deprecated C++ bindings do not compile cleanly with -Wextra.
 #define OMPI_SKIP_MPICXX 1
@@ -15,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
@@ -32,6 +34,9 @@ constexpr int kTagWork = 4;         // 0 → worker: the index of a point
 constexpr int kTagStop = 5;         // 0 → worker: no more points
 
 enum Failure : long { kNone = 0, kFolder = 1, kOther = 2 };
+
+// How often rank 0 looks for a worker's message; a worker has its next point queued meanwhile.
+constexpr std::chrono::milliseconds kPollPeriod{1};
 
 }  // namespace
 
@@ -127,16 +132,42 @@ SweepOutcome run_sweep_mpi(const SweepSpec& spec, const std::filesystem::path& d
         }
       }
     });
+    // Each worker holds up to two assignments: the next point is already waiting when it sends
+    // a result, so it never idles for rank 0's reply.
+    std::vector<int> in_flight(static_cast<std::size_t>(size), 0);
+    std::vector<char> greeted(static_cast<std::size_t>(size), 0);
+    std::vector<char> stop_sent(static_cast<std::size_t>(size), 0);
+    const auto assign = [&](int worker) {  // one more point, or the stop
+      const auto w = static_cast<std::size_t>(worker);
+      std::size_t index = 0;
+      if (take(&index)) {
+        const unsigned long long i = index;
+        MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, worker, kTagWork, MPI_COMM_WORLD);
+        ++in_flight[w];
+      } else {
+        const unsigned long long none = 0;
+        MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, worker, kTagStop, MPI_COMM_WORLD);
+        stop_sent[w] = 1;
+      }
+    };
     int active = size - 1;
     std::string buffer;
     while (active > 0) {
       MPI_Status status;
-      MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+      // Not MPI_Probe: OpenMPI's blocking calls spin, and this rank's worker thread needs the
+      // core (on 2 cores, 2 ranks with a spinning coordinator ran 1.6x slower than 2 threads).
+      for (int arrived = 0;;) {
+        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+        if (arrived != 0) break;
+        std::this_thread::sleep_for(kPollPeriod);
+      }
       int count = 0;
       MPI_Get_count(&status, MPI_CHAR, &count);
       buffer.assign(static_cast<std::size_t>(count), '\0');
       MPI_Recv(buffer.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
                MPI_STATUS_IGNORE);
+      const int worker = status.MPI_SOURCE;
+      const auto w = static_cast<std::size_t>(worker);
       if (status.MPI_TAG == kTagInterrupted || status.MPI_TAG == kTagError) {
         if (status.MPI_TAG == kTagError) {
           fail(kOther, buffer);
@@ -147,22 +178,20 @@ SweepOutcome run_sweep_mpi(const SweepSpec& spec, const std::filesystem::path& d
         --active;
         continue;
       }
-      if (!buffer.empty()) {
+      if (greeted[w] == 0) {  // its first message, empty: two assignments
+        greeted[w] = 1;
+        assign(worker);
+        if (stop_sent[w] == 0) assign(worker);
+      } else {
+        --in_flight[w];
         try {
           session->record(buffer);
         } catch (const std::exception& e) {
           fail(kOther, e.what());
         }
+        if (stop_sent[w] == 0) assign(worker);
       }
-      std::size_t index = 0;
-      if (take(&index)) {
-        const unsigned long long i = index;
-        MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, status.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
-      } else {
-        const unsigned long long none = 0;
-        MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
-        --active;
-      }
+      if (stop_sent[w] != 0 && in_flight[w] == 0) --active;
     }
     local.join();
     if (session) {
