@@ -8,11 +8,14 @@
 //                                 thread's ScenarioDocument) and simulation_setup()
 //   BM_SweepPoint/evaluate_point  the same run as a sweep point: scenario read with the point's
 //                                 override, reference check, simulate(), metrics
+//   BM_SweepPoint/overhead        both alternating: counter overhead_pct, the point's time over its
+//                                 simulation's, minus 100 %
 //   BM_SweepJobs/jobs:1, jobs:2   run_sweep() of 16 object lengths x joint_space into a fresh
 //                                 folder (records, fsync, sweep.csv), 1 and 2 threads
 // MPI (mpirun -np 2) cannot run inside this binary: docs/sweep.md gives the command that times it.
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <string>
 
@@ -75,6 +78,40 @@ void sweep_point_evaluate(benchmark::State& st) {
   }
 }
 
+// The point's overhead as a ratio measured on a shared machine: evaluate_point() and the point's
+// own simulate() alternate within each iteration, so that a change of the machine's speed hits
+// both alike; overhead_pct = (Σ t_point − Σ t_simulate) / Σ t_simulate · 100.
+void sweep_point_overhead(benchmark::State& st) {
+  using Clock = std::chrono::steady_clock;
+  const SweepSpec spec = joint_space_sweep(5);  // point 2: object.length = 0.201
+  const ScenarioDocument document(spec.scenario_text, spec.scenario_path);
+  const Scenario sc = load_scenario(kScenarioDir + "/paper.yaml", {"object.length=0.201"});
+  SimulationSetup setup = sc.simulation_setup();
+  setup.options.recording = RecordingContent::kMetrics;
+  const ControllerParams& params = sc.runs[1].controller;  // joint_space
+  double point_s = 0.0;
+  double simulate_s = 0.0;
+  for (auto _ : st) {
+    // Alternating which runs first cancels what one leaves in the caches for the other.
+    const bool point_first = (st.iterations() % 2) == 0;
+    const Clock::time_point t0 = Clock::now();
+    const std::vector<PointResult> r0 =
+        point_first ? evaluate_point(spec, document, 2) : std::vector<PointResult>{};
+    const Clock::time_point t1 = Clock::now();
+    const Recording rec = simulate(setup, params);
+    const Clock::time_point t2 = Clock::now();
+    const std::vector<PointResult> r1 =
+        point_first ? std::vector<PointResult>{} : evaluate_point(spec, document, 2);
+    const Clock::time_point t3 = Clock::now();
+    benchmark::DoNotOptimize(r0.data());
+    benchmark::DoNotOptimize(r1.data());
+    benchmark::DoNotOptimize(rec.values.data());
+    point_s += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
+    simulate_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  st.counters["overhead_pct"] = 100.0 * (point_s - simulate_s) / simulate_s;
+}
+
 void sweep_jobs(benchmark::State& st) {
   const SweepSpec spec = joint_space_sweep(16);
   SweepOptions options;
@@ -102,6 +139,10 @@ BENCHMARK(sweep_point_load)->Name("BM_SweepPoint/load")->Unit(benchmark::kMillis
 BENCHMARK(sweep_point_evaluate)
     ->Name("BM_SweepPoint/evaluate_point")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(sweep_point_overhead)
+    ->Name("BM_SweepPoint/overhead")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(200);
 BENCHMARK(sweep_jobs)
     ->Name("BM_SweepJobs")
     ->ArgName("jobs")
