@@ -51,6 +51,7 @@ void sweep_point_simulate_metrics(benchmark::State& st) {
   const Scenario sc = load_scenario(kScenarioDir + "/paper.yaml", {"object.length=0.201"});
   SimulationSetup setup = sc.simulation_setup();
   setup.options.recording = RecordingContent::kMetrics;
+  setup.options.time_integration = false;                  // as a sweep point
   const ControllerParams& params = sc.runs[1].controller;  // joint_space
   for (auto _ : st) {
     const Recording rec = simulate(setup, params);
@@ -88,6 +89,7 @@ void sweep_point_overhead(benchmark::State& st) {
   const Scenario sc = load_scenario(kScenarioDir + "/paper.yaml", {"object.length=0.201"});
   SimulationSetup setup = sc.simulation_setup();
   setup.options.recording = RecordingContent::kMetrics;
+  setup.options.time_integration = false;                  // as a sweep point
   const ControllerParams& params = sc.runs[1].controller;  // joint_space
   double point_s = 0.0;
   double simulate_s = 0.0;

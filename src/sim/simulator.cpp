@@ -282,7 +282,8 @@ StepStatus SimulatorTpl<S>::advance_to(double t_end) noexcept {
   // A failed state (NaN, beyond the bounds) is not integrated further: the failure stands
   // until reset().
   if (failure_ != StepStatus::kOk) return failure_;
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = options_.time_integration ? Clock::now() : Clock::time_point{};
   StepStatus status = StepStatus::kOk;
   while (status == StepStatus::kOk && t_ < t_end) {
     if (impl_->continuous) {
@@ -310,8 +311,9 @@ StepStatus SimulatorTpl<S>::advance_to(double t_end) noexcept {
     }
   }
   stats_.rhs_evaluations = impl_->evaluations;
-  stats_.wall_time_s +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options_.time_integration) {
+    stats_.wall_time_s += std::chrono::duration<double>(Clock::now() - start).count();
+  }
   failure_ = status;
   return status;
 }

@@ -105,6 +105,7 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
     // Without --keep-runs only the metrics are kept: record nothing else (docs/sweep.md).
     setup.options.recording =
         keep_dir.empty() ? RecordingContent::kMetrics : RecordingContent::kFull;
+    setup.options.time_integration = !keep_dir.empty();  // summary.json reports it
   } catch (const ScenarioError& e) {
     return invalid(e.what(), seconds(t0));
   } catch (const std::invalid_argument& e) {

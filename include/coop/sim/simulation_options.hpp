@@ -38,6 +38,10 @@ struct SimulationOptions {
   double max_recorded_values = 2e7;
   /// Not a scenario key: coop sweep records metrics only unless --keep-runs.
   RecordingContent recording = RecordingContent::kFull;
+  /// Not a scenario key: SimulationStats::wall_time_s is measured (two clock reads per
+  /// advance_to(), 4 % of a sweep point's time here); coop sweep, which times its points
+  /// itself, turns it off and gets 0.
+  bool time_integration = true;
 };
 
 }  // namespace coop
