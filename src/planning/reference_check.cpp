@@ -59,13 +59,13 @@ std::optional<UnreachableArm> unreachable_arm(const SystemModel& model,
         (closed_form &&
          inverse_kinematics_3r(arm, x_tip[i], reference.elbows[iu], q) == Status::kUnreachable)) {
       return UnreachableArm{
-          i, fmt::format(
-                 "arm '{}' cannot reach its target at t = {:g} s: tip (x, y, angle) = ({:.6g}, "
-                 "{:.6g}, {:.6g}) is {:.6g} m from its base ({:.6g}, {:.6g}); the arm's reach is "
-                 "{:.6g} m{}",
-                 arm.name, t, x_tip[i].x(), x_tip[i].y(), x_tip[i].z(), distance, base.x(),
-                 base.y(), reach,
-                 distance > reach ? "" : " (with this tip angle the wrist is out of range)")};
+          i,
+          fmt::format(
+              "arm '{}' cannot reach its target at t = {:g} s: tip (x, y, angle) = ({:.6g}, "
+              "{:.6g}, {:.6g}) is {:.6g} m from its base ({:.6g}, {:.6g}); the arm's reach is "
+              "{:.6g} m{}",
+              arm.name, t, x_tip[i].x(), x_tip[i].y(), x_tip[i].z(), distance, base.x(), base.y(),
+              reach, distance > reach ? "" : " (with this tip angle the wrist is out of range)")};
     }
   }
   return std::nullopt;
@@ -93,7 +93,12 @@ ReferenceCheck check_reference(const SystemModel& model, const JointReferenceMod
     check.message = std::move(message);
     return check;
   };
-  for (const double t : sample_times(horizon, reference.task.absolute_position.duration)) {
+  // The closed form is a function of x̄(t) alone, and x̄ is constant once the motion has ended
+  // (the quintic law holds the goal): the instants after the end give the end's result.
+  const double motion_end = reference.task.absolute_position.duration;
+  const bool stateless = reference.task.inversion == InversionMethod::kClosedForm;
+  for (const double t : sample_times(horizon, motion_end)) {
+    if (stateless && t > motion_end) break;
     const Status status = compute_joint_reference(model, reference, data, t);
     if (!ok(status)) {
       if (std::optional<UnreachableArm> why = unreachable_arm(model, reference, t)) {

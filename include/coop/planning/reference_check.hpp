@@ -52,7 +52,8 @@ struct ReferenceCheck {
 /// compute_joint_reference() (one JointReferenceData, so CLIK is warm-started from instant to
 /// instant) at 200 instants evenly spaced over [0, horizon] and at the end of the motion
 /// (reference.task.absolute_position.duration), in increasing order, and stops at the first one
-/// where it fails or returns a non-finite q̄.
+/// where it fails or returns a non-finite q̄. With the closed-form inversion the instants after
+/// the end of the motion are skipped: x̄ is constant there, so they repeat the end's result.
 /// @pre model.n_arms() == 2, reference.elbows has one entry per arm
 ReferenceCheck check_reference(const SystemModel& model, const JointReferenceModel& reference,
                                double horizon);
