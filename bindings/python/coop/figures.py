@@ -21,6 +21,7 @@ from pathlib import Path
 
 import matplotlib
 import matplotlib.image
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 
@@ -476,6 +477,83 @@ def legend_row(fig, ax, handles, **kwargs):
                      fontsize=LEGEND_FONT, **kwargs)
 
 
+class _MemoTicks:
+    """Mixin for an AutoLocator or MaxNLocator: its ticks are a function of the view interval
+    and of the axis' tick space alone, so they are computed once per pair. Laying a figure out
+    asks for them at every extent it measures (a third of a figure's time went into ticks)."""
+
+    def __call__(self):
+        vmin, vmax = self.axis.get_view_interval()
+        key = (vmin, vmax, self.axis.get_tick_space())
+        memo = self.__dict__.setdefault("_coop_memo", {})
+        if key not in memo:
+            memo[key] = super().__call__()
+        return np.array(memo[key], copy=True)
+
+
+class _MemoLabels:
+    """Mixin for a ScalarFormatter: its state after ``set_locs`` (offset, order of magnitude,
+    format) and the labels are a function of the ticks, the view interval and its settings."""
+
+    def _coop_key(self, locs):
+        return (tuple(np.asarray(locs, dtype=float)), tuple(self.axis.get_view_interval()),
+                self._useOffset, self._offset_threshold, tuple(self._powerlimits),
+                self._useMathText, self._usetex, self._useLocale)
+
+    def set_locs(self, locs):
+        if len(locs) == 0:
+            super().set_locs(locs)
+            return
+        key = self._coop_key(locs)
+        memo = self.__dict__.setdefault("_coop_state", {})
+        state = memo.get(key)
+        if state is None:
+            super().set_locs(locs)
+            memo[key] = (self.offset, self.orderOfMagnitude, self.format)
+        else:
+            self.locs = locs
+            self.offset, self.orderOfMagnitude, self.format = state
+
+    def format_ticks(self, values):
+        self.set_locs(values)
+        if len(values) == 0:
+            return []
+        key = self._coop_key(values)
+        memo = self.__dict__.setdefault("_coop_labels", {})
+        if key not in memo:
+            memo[key] = [self(value, i) for i, value in enumerate(values)]
+        return list(memo[key])
+
+
+_MEMO_CLASSES = {}
+MEMOIZE_TICKS = True  # tests compare the figures drawn without it
+
+
+def _memoized(obj, mixin):
+    """``obj`` turned into an instance of a subclass of its own type with ``mixin``."""
+    base = type(obj)
+    cls = _MEMO_CLASSES.get(base)
+    if cls is None:
+        cls = _MEMO_CLASSES[base] = type(f"Memo{base.__name__}", (mixin, base), {})
+    obj.__class__ = cls
+    return obj
+
+
+def memoize_ticks(fig):
+    """Let the linear axes of ``fig`` compute each set of ticks and labels once (see
+    :class:`_MemoTicks`): the same ticks, labels and offsets, fewer computations."""
+    if not MEMOIZE_TICKS:
+        return
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            for ticker in (axis.major, axis.minor):
+                if type(ticker.locator) in (matplotlib.ticker.AutoLocator,
+                                            matplotlib.ticker.MaxNLocator):
+                    _memoized(ticker.locator, _MemoTicks)
+                if type(ticker.formatter) is matplotlib.ticker.ScalarFormatter:
+                    _memoized(ticker.formatter, _MemoLabels)
+
+
 def fit_to_canvas(fig, pad=0.04, rounds=4):
     """Grow ``fig`` until everything drawn lies inside its canvas (legends, labels, titles).
 
@@ -487,6 +565,7 @@ def fit_to_canvas(fig, pad=0.04, rounds=4):
         the figure; without fixed-aspect axes, drawn on its Agg canvas at its final size
         (:func:`save_figure` then writes the PNG from that drawing).
     """
+    memoize_ticks(fig)
     # Axes of a fixed aspect ratio are placed when drawn: those figures are drawn each round;
     # the others only laid out (the same layout and extents, without rendering), then drawn.
     fixed_aspect = any(ax.get_aspect() != "auto" for ax in fig.axes)

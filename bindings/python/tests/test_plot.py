@@ -22,6 +22,7 @@ if (PYDIR / "coop").is_dir() and str(PYDIR) not in sys.path:
     sys.path.insert(0, str(PYDIR))
 
 import coop  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 from coop import animation, figures, plot, report  # noqa: E402
 from PIL import Image  # noqa: E402
 
@@ -225,6 +226,26 @@ def test_figures_drawn_in_parallel_are_the_same_files(runs, scenario, tmp_path):
     for stem in STEMS:
         assert parallel[stem].read_bytes() == serial[stem].read_bytes(), stem
         assert parallel[stem].parent == tmp_path / "parallel" / "figures"
+
+
+def test_memoized_ticks_draw_the_same_files(runs, scenario, tmp_path, monkeypatch):
+    """figures.memoize_ticks computes each set of ticks and labels once: the PNG files must be
+    byte for byte those drawn with matplotlib's own locators and formatters."""
+    memo = figures.make_figures(tmp_path / "memo", runs, scenario.arms, jobs=1)
+    monkeypatch.setattr(figures, "MEMOIZE_TICKS", False)
+    plain = figures.make_figures(tmp_path / "plain", runs, scenario.arms, jobs=1)
+    for stem in STEMS:
+        assert memo[stem].read_bytes() == plain[stem].read_bytes(), stem
+    # The memo is keyed by the view: zooming an axis gives the ticks of the new view.
+    monkeypatch.setattr(figures, "MEMOIZE_TICKS", True)
+    fig = figures.tracking_figure(runs, figures.motion_end_time(figures._reference_run(runs)))
+    ax = fig.axes[0]
+    assert type(ax.yaxis.get_major_locator()).__name__.startswith("Memo")
+    low, high = ax.get_ylim()
+    ax.set_ylim(low, low + (high - low) / 7.0)
+    fresh = matplotlib.ticker.AutoLocator()
+    fresh.set_axis(ax.yaxis)
+    assert np.array_equal(ax.yaxis.get_major_locator()(), fresh())
 
 
 def test_animation_frames_are_the_full_drawing(runs, scenario):
