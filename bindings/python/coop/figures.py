@@ -500,29 +500,33 @@ class _MemoLabels:
                 self._useOffset, self._offset_threshold, tuple(self._powerlimits),
                 self._useMathText, self._usetex, self._useLocale)
 
-    def set_locs(self, locs):
+    def _coop_set_locs(self, locs):
+        """``set_locs(locs)`` from the memo: the memo's entry for ``locs`` (its state, and its
+        labels once formatted), None for no ticks."""
         if len(locs) == 0:
             super().set_locs(locs)
-            return
+            return None
         key = self._coop_key(locs)
-        memo = self.__dict__.setdefault("_coop_state", {})
-        state = memo.get(key)
-        if state is None:
+        memo = self.__dict__.setdefault("_coop_memo", {})
+        entry = memo.get(key)
+        if entry is None:
             super().set_locs(locs)
-            memo[key] = (self.offset, self.orderOfMagnitude, self.format)
+            entry = memo[key] = {"state": (self.offset, self.orderOfMagnitude, self.format)}
         else:
             self.locs = locs
-            self.offset, self.orderOfMagnitude, self.format = state
+            self.offset, self.orderOfMagnitude, self.format = entry["state"]
+        return entry
+
+    def set_locs(self, locs):
+        self._coop_set_locs(locs)
 
     def format_ticks(self, values):
-        self.set_locs(values)
-        if len(values) == 0:
+        entry = self._coop_set_locs(values)
+        if entry is None:
             return []
-        key = self._coop_key(values)
-        memo = self.__dict__.setdefault("_coop_labels", {})
-        if key not in memo:
-            memo[key] = [self(value, i) for i, value in enumerate(values)]
-        return list(memo[key])
+        if "labels" not in entry:
+            entry["labels"] = [self(value, i) for i, value in enumerate(values)]
+        return list(entry["labels"])
 
 
 _MEMO_CLASSES = {}
