@@ -75,6 +75,19 @@ std::vector<PathSegment> split_path(const std::string& path) {
   return segments;
 }
 
+std::optional<std::string> override_section(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) return std::nullopt;
+  try {
+    const std::vector<PathSegment> segments =
+        split_path(trim(std::string_view(text).substr(0, eq)));
+    if (segments.empty() || segments.front().bracket) return std::nullopt;
+    return segments.front().text;
+  } catch (const ScenarioError&) {
+    return std::nullopt;
+  }
+}
+
 AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos) {

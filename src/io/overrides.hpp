@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct PathSegment {
 /// @throws ScenarioError (file "--set") on a malformed path.
 std::vector<PathSegment> split_path(const std::string& path);
 
+/// The top-level key that the override `text` writes below (its key path's first segment);
+/// nullopt when the text is malformed or the path starts with an index.
+std::optional<std::string> override_section(const std::string& text);
 /// Applies one `path=value` to the tree; returns the canonical key path it wrote (indexes in
 /// brackets, arms by index) and the trimmed text.
 /// @throws ScenarioError (file "--set") on a malformed override or a path the tree cannot take.

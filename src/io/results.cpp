@@ -93,6 +93,7 @@ RunSummary summarize(const std::string& name, const std::string& controller,
   const std::size_t pax = recording.column("p_a_x");
   const std::size_t refx = recording.column("p_a_ref_x");
   double sum_sq = 0.0;
+  double max_sq = 0.0;
   for (std::size_t r = 0; r < s.rows; ++r) {
     for (std::size_t c = 0; c < 3; ++c) {
       s.h_r_peak[static_cast<Eigen::Index>(c)] =
@@ -102,9 +103,10 @@ RunSummary summarize(const std::string& name, const std::string& controller,
     const double ey = recording.at(r, refx + 1) - recording.at(r, pax + 1);
     const double e2 = ex * ex + ey * ey;
     sum_sq += e2;
-    s.tracking_max = std::max(s.tracking_max, std::sqrt(e2));
+    max_sq = std::max(max_sq, e2);
   }
   s.tracking_rms = std::sqrt(sum_sq / static_cast<double>(s.rows));
+  s.tracking_max = std::max(s.tracking_max, std::sqrt(max_sq));  // √ is monotonic: max √ = √ max
   for (std::size_t c = 0; c < 3; ++c) {
     s.h_r_initial[static_cast<Eigen::Index>(c)] = recording.at(0, fx + c);
     s.h_r_final[static_cast<Eigen::Index>(c)] = recording.at(s.rows - 1, fx + c);

@@ -326,6 +326,7 @@ using internal::index_path;
 using internal::join;
 using internal::kMaxNestingDepth;
 using internal::MapView;
+using internal::override_section;
 using internal::Reader;
 using internal::Sign;
 using internal::TextPos;
@@ -570,16 +571,27 @@ void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
 /// Whether a planar file is in the object-space form: its task gives `object:`.
 bool has_object_task(const MapView& top) {
   const std::optional<Field> task = top.get("task");
-  return task && task->node.IsMap() && task->node["object"];
+  return task && task->node.IsMap() && std::as_const(task->node)["object"];
 }
 
-Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
+/// The keys of a scenario's top level.
+const std::vector<std::string_view>& top_level_keys() {
+  static const std::vector<std::string_view> keys = {"space", "gravity",    "arms", "object",
+                                                     "task",  "simulation", "runs", "initial"};
+  return keys;
+}
+
+/// The field of a scenario's root.
+Field root_field(const YAML::Node& root) {
+  return Field{root, "", root.IsNull() ? YAML::Mark::null_mark() : root.Mark()};
+}
+
+/// @param top the scenario's top level (a MapView of top_level_keys())
+/// @param checks if not null, where the reference check's results are kept across reads
+Scenario read_scenario(const Reader& r, const MapView& top, const std::string& source,
+                       ReferenceCheckCache* checks) {
   Scenario sc;
   sc.source = source;
-  const YAML::Mark root_mark = root.IsNull() ? YAML::Mark::null_mark() : root.Mark();
-  const MapView top(
-      r, Field{root, "", root_mark},
-      {"space", "gravity", "arms", "object", "task", "simulation", "runs", "initial"});
   if (auto f = top.get("space")) {
     if (r.choice<bool>(*f, {{"planar", false}, {"spatial", true}})) {
       internal::read_object_space_system(r, top, scenario_folder(source), sc.spatial.emplace());
@@ -707,7 +719,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const SystemModel& model = sc.model;
 
   // Reachability of the task reference, last: it needs everything above.
-  const ReferenceCheck check = check_reference(model, sc.reference, sc.simulation.duration);
+  const ReferenceCheck check = checks != nullptr
+                                   ? checks->check(model, sc.reference, sc.simulation.duration)
+                                   : check_reference(model, sc.reference, sc.simulation.duration);
   if (!check.ok) {
     r.fail_involving(task.mark, task.path, {"task", "arms", "object", "simulation.duration"},
                      check.message);
@@ -803,14 +817,23 @@ YAML::Node load_yaml(const std::string& yaml_text, const std::string& source) {
   }
 }
 
+/// A yaml-cpp exception met while reading, as a ScenarioError at its mark.
+[[noreturn]] void throw_yaml_error(const std::string& source, const YAML::Exception& e) {
+  const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+  const int column = e.mark.is_null() ? 0 : e.mark.column + 1;
+  throw ScenarioError(source, line, column, "", fmt::format("cannot read YAML: {}", e.msg));
+}
+
 /// The overrides applied to `root` (the tree of `yaml_text`), then the scenario read from it.
 Scenario read_tree(YAML::Node root, const std::string& yaml_text, const std::string& source,
-                   const std::vector<std::string>& overrides, bool effective_text) {
+                   const std::vector<std::string>& overrides, bool effective_text,
+                   ReferenceCheckCache* checks = nullptr) {
   std::vector<AppliedOverride> applied;
   for (const std::string& text : overrides) applied.push_back(apply_override(root, text));
   const Reader reader(source, std::move(applied));
   try {
-    Scenario sc = read_scenario(reader, root, source);
+    Scenario sc =
+        read_scenario(reader, MapView(reader, root_field(root), top_level_keys()), source, checks);
     if (overrides.empty()) {
       sc.text = yaml_text;
     } else if (effective_text) {
@@ -823,9 +846,59 @@ Scenario read_tree(YAML::Node root, const std::string& yaml_text, const std::str
     }
     return sc;
   } catch (const YAML::Exception& e) {
-    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    const int column = e.mark.is_null() ? 0 : e.mark.column + 1;
-    throw ScenarioError(source, line, column, "", fmt::format("cannot read YAML: {}", e.msg));
+    throw_yaml_error(source, e);
+  }
+}
+
+/// read_tree(Clone(root), …) without copying the whole tree: the top-level sections that the
+/// overrides write below are copied and overridden, the others are read where they are in `root`
+/// (reading does not write to a tree). nullopt when an override's section cannot be told from
+/// its text or is not the one it writes, or the root is not a map: the caller copies the tree.
+/// Scenario::text is left empty when there are overrides.
+std::optional<Scenario> read_sections(const YAML::Node& root, const std::string& yaml_text,
+                                      const std::string& source,
+                                      const std::vector<std::string>& overrides,
+                                      ReferenceCheckCache* checks) {
+  if (!root.IsMap()) return std::nullopt;
+  std::vector<std::string> copied;
+  YAML::Node sections(YAML::NodeType::Map);
+  for (const std::string& text : overrides) {
+    const std::optional<std::string> key = override_section(text);
+    if (!key) return std::nullopt;
+    if (std::find(copied.begin(), copied.end(), *key) != copied.end()) continue;
+    copied.push_back(*key);
+    if (const YAML::Node section = root[*key]) sections[*key] = YAML::Clone(section);
+  }
+  std::vector<AppliedOverride> applied;
+  for (const std::string& text : overrides) applied.push_back(apply_override(sections, text));
+  const auto was_copied = [&copied](const std::string& key) {
+    return std::find(copied.begin(), copied.end(), key) != copied.end();
+  };
+  for (auto it = sections.begin(); it != sections.end(); ++it) {
+    const std::string& key = it->first.Scalar();
+    if (root[key] && !was_copied(key)) return std::nullopt;  // written outside its section
+  }
+  const Reader reader(source, std::move(applied));
+  try {
+    // The file's keys in their order, the copied sections in place of theirs, then the sections
+    // that only overrides write, in the order they were written (as in the overridden tree).
+    std::vector<Entry> entries = reader.entries(root_field(root), "");
+    const YAML::Node& overridden = sections;
+    for (Entry& e : entries) {
+      if (!was_copied(e.key)) continue;
+      const YAML::Node node = overridden[e.key];
+      e.value = Field{node, e.value.path, node.IsNull() ? e.key_mark : node.Mark()};  // rebinds
+    }
+    for (Entry& e : reader.entries(root_field(sections), "")) {
+      if (!root[e.key]) entries.push_back(std::move(e));
+    }
+    Scenario sc = read_scenario(
+        reader, MapView(reader, root_field(root), std::move(entries), top_level_keys()), source,
+        checks);
+    if (overrides.empty()) sc.text = yaml_text;
+    return sc;
+  } catch (const YAML::Exception& e) {
+    throw_yaml_error(source, e);
   }
 }
 
@@ -840,6 +913,7 @@ struct ScenarioDocument::Impl {
   std::string text;
   std::string source;
   YAML::Node root;
+  ReferenceCheckCache checks;
 };
 
 ScenarioDocument::ScenarioDocument(std::string yaml_text, std::string source)
@@ -856,8 +930,14 @@ ScenarioDocument& ScenarioDocument::operator=(ScenarioDocument&&) noexcept = def
 Scenario ScenarioDocument::read(const std::vector<std::string>& overrides,
                                 bool effective_text) const {
   try {
+    if (!effective_text || overrides.empty()) {
+      if (std::optional<Scenario> sc =
+              read_sections(impl_->root, impl_->text, impl_->source, overrides, &impl_->checks)) {
+        return std::move(*sc);
+      }
+    }
     return read_tree(YAML::Clone(impl_->root), impl_->text, impl_->source, overrides,
-                     effective_text);
+                     effective_text, &impl_->checks);
   } catch (const ScenarioError&) {
     // A clone carries no marks (yaml-cpp): the same error again from the text, at its line.
     return read_tree(load_yaml(impl_->text, impl_->source), impl_->text, impl_->source, overrides,

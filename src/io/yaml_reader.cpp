@@ -123,11 +123,14 @@ std::string_view sign_text(Sign sign) {
 }  // namespace
 
 std::string child_path(const std::string& parent, std::string_view key) {
-  return parent.empty() ? std::string(key) : fmt::format("{}.{}", parent, key);
+  if (parent.empty()) return std::string(key);
+  std::string path;
+  path.reserve(parent.size() + 1 + key.size());
+  return path.append(parent).append(1, '.').append(key);
 }
 
 std::string index_path(const std::string& parent, std::size_t i) {
-  return fmt::format("{}[{}]", parent, i);
+  return parent + '[' + std::to_string(i) + ']';
 }
 
 std::string join(const std::vector<std::string_view>& items, std::string_view sep) {
@@ -184,28 +187,44 @@ void Reader::fail_involving(const YAML::Mark& mark, const std::string& path,
   fail(mark, path, message);
 }
 
+/// Keys of a map looked up by a scan before entries() switches to a hash map.
+constexpr std::size_t kScanned = 16;
+
 std::vector<Entry> Reader::entries(const Field& field, std::string_view expected) const {
   std::vector<Entry> out;
-  std::unordered_map<std::string, std::size_t> seen;  // key -> index in out
+  std::unordered_map<std::string, std::size_t> seen;  // key -> index in out, past kScanned keys
   if (field.node.IsNull()) return out;
   if (!field.node.IsMap()) {
     fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
   }
+  out.reserve(field.node.size());
   for (auto it = field.node.begin(); it != field.node.end(); ++it) {
-    const YAML::Node key = it->first;
-    const YAML::Node value = it->second;
+    const auto pair = *it;  // one dereference: each makes three YAML::Node handles
+    const YAML::Node& key = pair.first;
+    const YAML::Node& value = pair.second;
     if (!key.IsScalar()) {
       fail(key.Mark(), field.path, fmt::format("expected a key name, got {}", describe(key)));
     }
     const std::string& name = key.Scalar();
     const std::string path = child_path(field.path, name);
-    // A hash map, not a scan of `out`: a map with 10^5 keys took O(n^2) time (a hang;
-    // tests/fuzz/scenario/regress_many_keys.yaml).
-    const auto [first, inserted] = seen.emplace(name, out.size());
-    if (!inserted) {
-      fail(key.Mark(), path,
-           fmt::format("duplicate key '{}' (first at line {})", name,
-                       out[first->second].key_mark.line + 1));
+    // A scan of `out` for the first kScanned keys, a hash map beyond: a map with 10^5 keys
+    // took O(n^2) time with the scan alone (a hang; tests/fuzz/scenario/regress_many_keys.yaml).
+    std::size_t first = out.size();
+    if (out.size() < kScanned) {
+      for (std::size_t k = 0; k < out.size() && first == out.size(); ++k) {
+        if (out[k].key == name) first = k;
+      }
+    } else {
+      if (seen.empty()) {
+        for (std::size_t k = 0; k < out.size(); ++k) seen.emplace(out[k].key, k);
+      }
+      const auto [at, inserted] = seen.emplace(name, out.size());
+      if (!inserted) first = at->second;
+    }
+    if (first != out.size()) {
+      fail(
+          key.Mark(), path,
+          fmt::format("duplicate key '{}' (first at line {})", name, out[first].key_mark.line + 1));
     }
     const YAML::Mark mark = value.IsNull() ? key.Mark() : value.Mark();
     out.push_back(Entry{name, key.Mark(), Field{value, path, mark}});
@@ -221,15 +240,16 @@ std::string Reader::scalar(const Field& field, std::string_view expected) const 
 }
 
 double Reader::number(const Field& field, Sign sign) const {
-  const std::string expected = fmt::format("a number{}", sign_text(sign));
+  // Built only for an error: numbers are read by the hundred per sweep point.
+  const auto expected = [sign] { return fmt::format("a number{}", sign_text(sign)); };
   if (!field.node.IsScalar() || is_string_scalar(field.node)) {
-    fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
+    fail(field, fmt::format("expected {}, got {}", expected(), describe(field.node)));
   }
   const std::string& text = field.node.Scalar();
   if (is_yaml_special(text)) {
     fail(field, fmt::format("expected a finite number{}, got {}", sign_text(sign), text));
   }
-  if (!looks_like_number(text)) fail(field, fmt::format("expected {}, got {}", expected, text));
+  if (!looks_like_number(text)) fail(field, fmt::format("expected {}, got {}", expected(), text));
   const char* first = text.data() + (text.front() == '+' ? 1 : 0);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
@@ -238,30 +258,32 @@ double Reader::number(const Field& field, Sign sign) const {
          fmt::format("expected a finite number{}, got {} (out of range)", sign_text(sign), text));
   }
   if (ec != std::errc() || end != text.data() + text.size()) {
-    fail(field, fmt::format("expected {}, got {}", expected, text));
+    fail(field, fmt::format("expected {}, got {}", expected(), text));
   }
   if ((sign == Sign::kPositive && !(value > 0.0)) ||
       (sign == Sign::kNonNegative && !(value >= 0.0))) {
-    fail(field, fmt::format("expected {}, got {}", expected, text));
+    fail(field, fmt::format("expected {}, got {}", expected(), text));
   }
   return value;
 }
 
 int Reader::integer(const Field& field, int min_value, int max_value) const {
-  const std::string expected = max_value == std::numeric_limits<int>::max()
-                                   ? fmt::format("an integer >= {}", min_value)
-                                   : fmt::format("an integer in [{}, {}]", min_value, max_value);
+  const auto expected = [min_value, max_value] {
+    return max_value == std::numeric_limits<int>::max()
+               ? fmt::format("an integer >= {}", min_value)
+               : fmt::format("an integer in [{}, {}]", min_value, max_value);
+  };
   if (!field.node.IsScalar() || is_string_scalar(field.node)) {
-    fail(field, fmt::format("expected {}, got {}", expected, describe(field.node)));
+    fail(field, fmt::format("expected {}, got {}", expected(), describe(field.node)));
   }
   const std::string& text = field.node.Scalar();
-  if (!looks_like_integer(text)) fail(field, fmt::format("expected {}, got {}", expected, text));
+  if (!looks_like_integer(text)) fail(field, fmt::format("expected {}, got {}", expected(), text));
   const char* first = text.data() + (text.front() == '+' ? 1 : 0);
   long long value = 0;
   const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size() || value < min_value ||
       value > max_value) {
-    fail(field, fmt::format("expected {}, got {}", expected, text));
+    fail(field, fmt::format("expected {}, got {}", expected(), text));
   }
   return static_cast<int>(value);
 }
@@ -298,12 +320,24 @@ std::string Reader::name(const YAML::Mark& mark, const std::string& path,
 
 MapView::MapView(const Reader& reader, Field field, std::vector<std::string_view> allowed)
     : reader_(reader), field_(std::move(field)) {
-  const std::string allowed_text = join(allowed, ", ");
-  entries_ = reader_.entries(field_, fmt::format("a map with keys {}", allowed_text));
+  // The expected form is only quoted when the node is not a map (or null).
+  const bool map = field_.node.IsNull() || field_.node.IsMap();
+  entries_ =
+      reader_.entries(field_, map ? "" : fmt::format("a map with keys {}", join(allowed, ", ")));
+  check_keys(allowed);
+}
+
+MapView::MapView(const Reader& reader, Field field, std::vector<Entry> entries,
+                 const std::vector<std::string_view>& allowed)
+    : reader_(reader), field_(std::move(field)), entries_(std::move(entries)) {
+  check_keys(allowed);
+}
+
+void MapView::check_keys(const std::vector<std::string_view>& allowed) const {
   for (const Entry& e : entries_) {
     if (std::find(allowed.begin(), allowed.end(), e.key) == allowed.end()) {
       reader_.fail(e.key_mark, e.value.path,
-                   fmt::format("unknown key '{}'; allowed keys: {}", e.key, allowed_text));
+                   fmt::format("unknown key '{}'; allowed keys: {}", e.key, join(allowed, ", ")));
     }
   }
 }

@@ -28,6 +28,22 @@ struct Field {
   YAML::Node node;
   std::string path;
   YAML::Mark mark;
+
+  Field() = default;
+  Field(YAML::Node node_, std::string path_, YAML::Mark mark_)
+      : node(std::move(node_)), path(std::move(path_)), mark(mark_) {}
+  Field(const Field&) = default;
+  Field(Field&&) = default;
+  /// Rebinds `node` to the other field's node. (YAML::Node's own assignment writes the other
+  /// node's content into the node this one refers to, which would change the tree read.)
+  Field& operator=(const Field& other) {
+    node.reset(other.node);
+    path = other.path;
+    mark = other.mark;
+    return *this;
+  }
+  Field& operator=(Field&& other) noexcept { return *this = static_cast<const Field&>(other); }
+  ~Field() = default;
 };
 
 /// One key of a map and its value.
@@ -116,14 +132,22 @@ class Reader {
 class MapView {
  public:
   MapView(const Reader& reader, Field field, std::vector<std::string_view> allowed);
+  /// The same over entries already taken from `field` (Reader::entries()), some of whose values
+  /// may come from another tree.
+  MapView(const Reader& reader, Field field, std::vector<Entry> entries,
+          const std::vector<std::string_view>& allowed);
 
   const Field& field() const { return field_; }
+  const std::vector<Entry>& entries() const { return entries_; }
 
   std::optional<Field> get(std::string_view key) const;
 
   Field require(std::string_view key) const;
 
  private:
+  /// Rejects the first entry whose key is not in `allowed`.
+  void check_keys(const std::vector<std::string_view>& allowed) const;
+
   const Reader& reader_;
   Field field_;
   std::vector<Entry> entries_;

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 #include "coop/arm/planar_chain.hpp"
@@ -71,7 +73,104 @@ std::optional<UnreachableArm> unreachable_arm(const SystemModel& model,
   return std::nullopt;
 }
 
+/// The bytes of check_reference()'s inputs (ReferenceCheckCache): numbers bit for bit, sizes
+/// before sequences, so that two keys are equal only if the inputs are.
+class InputKey {
+ public:
+  template <class T>
+  requires(std::is_arithmetic_v<T> || std::is_enum_v<T>)  // no padding bytes
+      void add(const T& value) {
+    const auto* bytes = reinterpret_cast<const char*>(&value);
+    key_.append(bytes, sizeof(T));
+  }
+  void add(const std::string& text) {
+    add(text.size());
+    key_ += text;
+  }
+  template <class Derived>
+  void add(const Eigen::MatrixBase<Derived>& m) {
+    add(m.rows());
+    add(m.cols());
+    for (Eigen::Index j = 0; j < m.cols(); ++j) {
+      for (Eigen::Index i = 0; i < m.rows(); ++i) add(m(i, j));
+    }
+  }
+  void add(const Pose<Planar>& X) {
+    add(X.R);
+    add(X.p);
+  }
+  std::string take() { return std::move(key_); }
+
+ private:
+  std::string key_;
+};
+
+std::string input_key(const SystemModel& model, const JointReferenceModel& reference,
+                      double horizon) {
+  InputKey k;
+  k.add(model.arms.size());
+  for (const ChainModel<Planar>& arm : model.arms) {
+    k.add(arm.name);
+    k.add(arm.base);
+    k.add(arm.tip);
+    k.add(arm.joints.size());
+    for (const ChainJoint<Planar>& joint : arm.joints) {
+      k.add(joint.name);
+      k.add(joint.type);
+      k.add(joint.placement);
+      k.add(joint.axis);
+      k.add(joint.limits.lower);
+      k.add(joint.limits.upper);
+      k.add(joint.limits.velocity);
+      k.add(joint.limits.effort);
+    }
+  }
+  const ElasticObjectModelTpl<Planar>& object = model.object;
+  k.add(object.type);
+  k.add(object.stiffness);
+  k.add(object.length);
+  k.add(object.rest_angle);
+  k.add(object.rest.has_value());
+  if (object.rest) k.add(*object.rest);
+  k.add(model.sticks.size());
+  for (const Pose<Planar>& stick : model.sticks) k.add(stick);
+  k.add(model.gravity);
+  const TaskReference& task = reference.task;
+  k.add(task.absolute_position.start);
+  k.add(task.absolute_position.goal);
+  k.add(task.absolute_position.duration);
+  k.add(task.absolute_orientation);
+  k.add(task.relative_distance);
+  k.add(task.grasp_angles);
+  k.add(task.inversion);
+  k.add(reference.elbows.size());
+  for (const Elbow elbow : reference.elbows) k.add(elbow);
+  k.add(reference.seeds.size());
+  for (const JointVector& seed : reference.seeds) k.add(seed);
+  k.add(reference.clik.max_iterations);
+  k.add(reference.clik.tolerance);
+  k.add(reference.clik.damping);
+  k.add(reference.clik.max_step);
+  k.add(reference.velocity.singular_threshold);
+  k.add(reference.velocity.max_damping);
+  k.add(horizon);
+  return k.take();
+}
+
 }  // namespace
+
+ReferenceCheck ReferenceCheckCache::check(const SystemModel& model,
+                                          const JointReferenceModel& reference, double horizon) {
+  std::string key = input_key(model, reference, horizon);
+  if (const auto it = results_.find(key); it != results_.end()) {
+    ++hits_;
+    return it->second;
+  }
+  ReferenceCheck result = check_reference(model, reference, horizon);
+  if (results_.size() >= kCapacity) results_.clear();
+  results_.emplace(std::move(key), result);
+  return result;
+}
 
 ReferenceCheck check_reference(const SystemModel& model, const JointReferenceModel& reference,
                                double horizon) {

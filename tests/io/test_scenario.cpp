@@ -1,17 +1,21 @@
 // Scenario files: loading paper.yaml, every rejection class, --set overrides.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
+#include "coop/sim/simulator.hpp"
 #include "planar_arm/arm_data.hpp"
 
 namespace coop {
@@ -989,6 +993,76 @@ TEST(ScenarioDocument, ReadsWhatParseScenarioReadsErrorsAtTheSameLine) {
   }
   // The text's own defects throw from the constructor, as parse_scenario does.
   EXPECT_THROW(ScenarioDocument("a: [1, 2", "test.yaml"), ScenarioError);
+}
+
+// Everything a simulation reads from a scenario, as text: each run's first 20 ms recorded as
+// CSV, with the run names and elbow branches; or the error's what().
+std::string simulated(const std::function<Scenario()>& read) {
+  try {
+    const Scenario sc = read();
+    SimulationSetup setup = sc.simulation_setup();
+    setup.options.duration = std::min(setup.options.duration, 0.02);
+    std::string out;
+    for (const RunSpec& run : sc.runs)
+      out += run.name + "\n" + to_csv(simulate(setup, run.controller));
+    for (const ReferenceBranch& b : sc.branches) {
+      out += fmt::format("{} {} {}\n", b.arm, to_string(b.at_start), b.changes_at);
+    }
+    return out;
+  } catch (const ScenarioError& e) {
+    return std::string("error: ") + e.what();
+  } catch (const SimulationError& e) {
+    return std::string("diverged: ") + e.what();
+  }
+}
+
+/// The first line where a and b differ, or "" if they are equal.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a);
+  std::istringstream sb(b);
+  std::string la;
+  std::string lb;
+  for (int line = 1; std::getline(sa, la) && std::getline(sb, lb); ++line) {
+    if (la != lb) return fmt::format("line {}: {} | {}", line, la, lb);
+  }
+  return a == b ? "" : "one is longer";
+}
+
+TEST(ScenarioDocument, ReadsOverriddenSectionsAndSharesTheOthersAsParseScenario) {
+  // read(o, false) copies only the top-level sections that o writes and reads the others in
+  // the document's own tree: each set below, read in turn from one document, gives what
+  // parse_scenario gives. Sets that fail between valid ones would show a tree left changed by a
+  // read; the repeated sets, results kept from an earlier read (reference check included).
+  const std::vector<std::vector<std::string>> override_sets = {
+      {"object.length=0.203"},
+      {"runs.joint_space.kp=[1, 2, 3, 4, 5, 6]", "object.length=0.199"},
+      {"arms.arm2.links[1].mass=11", "arms[0].links[0].inertia=0.3"},
+      {"arms.arm2.base=[3, 0, 0]"},  // unreachable: an error
+      {"arms[0].links[0].mass=-1"},  // invalid mass: an error
+      {"object.length=0.203"},
+      {"task.absolute_position.goal=[0.25, 0.45]"},
+      {"simulation.control_period=1.0e-3", " object.length = 0.2015 "},
+      {"initial.arm1.dq=[0.1, 0, 0]"},  // a section the file lacks
+      {"runs.gravity_only.kp=[1, 2]"},  // a key that run does not take: an error
+      {"runs.joint_space=~"},           // a run replaced by null: an error
+      {"nonsense.key=1"},               // an unknown section: an error
+      {"object.length"},                // no value: an error
+      {"[0].length=1"},                 // starts with an index: an error
+      {"simulation.duration=0.5"},
+      {},
+      {"object.length=0.203"},
+  };
+  const ScenarioDocument document(kBase, "test.yaml");
+  int errors = 0;
+  for (const auto& overrides : override_sets) {
+    const std::string expected =
+        simulated([&] { return parse_scenario(kBase, "test.yaml", overrides); });
+    EXPECT_EQ(
+        first_difference(simulated([&] { return document.read(overrides, false); }), expected), "")
+        << ::testing::PrintToString(overrides);
+    errors += expected.rfind("error: ", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(errors, 7);  // the sets marked as errors above are errors
 }
 
 }  // namespace

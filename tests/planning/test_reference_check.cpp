@@ -1,6 +1,7 @@
 // check_reference(): the kinematic inversion of a task reference at the sampled instants, the
 // diagnosis of the first failure and the elbow branches of q̄_i(t).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -174,6 +175,73 @@ TEST(ReferenceCheck, InversionFailureWithinReachReportsTheStatus) {
             std::string::npos)
       << check.message;
   EXPECT_NE(check.message.find(" after 1 iterations)"), std::string::npos) << check.message;
+}
+
+}  // namespace
+}  // namespace coop
+
+namespace coop {
+namespace {
+
+// A check's result as text, to compare two results entirely.
+std::string result_text(const ReferenceCheck& c) {
+  std::string out =
+      fmt::format("{} {} {} {} {}\n", c.ok, c.time, static_cast<int>(c.status), c.arm, c.message);
+  for (Eigen::Index k = 0; k < c.q0.size(); ++k) out += fmt::format("{} ", c.q0[k]);
+  for (const ReferenceBranch& b : c.branches) {
+    out += fmt::format("\n{} {} {} {} {}", b.arm, static_cast<int>(b.requested), b.seeded,
+                       static_cast<int>(b.at_start), b.changes_at);
+  }
+  return out;
+}
+
+TEST(ReferenceCheckCache, AnswersFromKeptResultsOnlyWhenWhatTheCheckReadsIsEqual) {
+  const SystemModel paper = test::paper_cooperative_model();
+  const JointReferenceModel reference = paper_reference();
+  // Inputs the check does not read (the bodies' inertias, joint damping) are not in the key:
+  // a hit. Each input it reads is (the joint limits too): a miss, with the fresh result.
+  SystemModel heavier = paper;
+  heavier.arms[1].bodies[0].mass *= 1.05;
+  heavier.arms[0].joints[2].damping = 3.0;
+  SystemModel moved = paper;
+  moved.arms[1].base.p.x() += 1.0;  // out of reach
+  SystemModel shorter_object = paper;
+  shorter_object.object.length = 0.19;
+  shorter_object.finalize();
+  SystemModel limited = paper;
+  limited.arms[0].joints[0].limits.upper = 1.0;
+  JointReferenceModel other_goal = reference;
+  other_goal.task.absolute_position.goal.x() += 0.01;
+  JointReferenceModel other_elbow = reference;
+  other_elbow.elbows[0] = Elbow::kPositive;
+  JointReferenceModel clik = reference;
+  clik.task.inversion = InversionMethod::kClik;
+
+  struct Case {
+    const SystemModel* model;
+    const JointReferenceModel* reference;
+    double horizon;
+    bool hit;  // answered from a kept result
+  };
+  const std::vector<Case> cases = {
+      {&paper, &reference, kHorizon, false},   {&heavier, &reference, kHorizon, true},
+      {&moved, &reference, kHorizon, false},   {&shorter_object, &reference, kHorizon, false},
+      {&limited, &reference, kHorizon, false}, {&paper, &other_goal, kHorizon, false},
+      {&paper, &other_elbow, kHorizon, false}, {&paper, &clik, kHorizon, false},
+      {&paper, &reference, 3.0, false},        {&moved, &reference, kHorizon, true},
+      {&paper, &reference, kHorizon, true},    {&paper, &other_goal, kHorizon, true},
+  };
+  ReferenceCheckCache cache;
+  std::size_t hits = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const ReferenceCheck kept = cache.check(*c.model, *c.reference, c.horizon);
+    EXPECT_EQ(result_text(kept), result_text(check_reference(*c.model, *c.reference, c.horizon)))
+        << "case " << k;
+    hits += c.hit ? 1 : 0;
+    EXPECT_EQ(cache.hits(), hits) << "case " << k;
+  }
+  EXPECT_FALSE(cache.check(moved, reference, kHorizon).ok);  // a kept failure stays a failure
 }
 
 }  // namespace

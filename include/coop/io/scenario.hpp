@@ -126,7 +126,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
 
 /// A scenario's YAML text parsed once, to be read with many sets of overrides (the points of
 /// coop sweep) without parsing the text again: read(o) returns what parse_scenario(text,
-/// source, o) returns, and throws the same ScenarioError, line and column included. One per
+/// source, o) returns, and throws the same ScenarioError, line and column included. The
+/// reference check's results are kept by their inputs (ReferenceCheckCache), so that points that
+/// vary only the plant, the gains or the sampling check the task reference once. One per
 /// thread: read() is const but not safe to call concurrently (yaml-cpp's trees are not).
 class ScenarioDocument {
  public:

@@ -5,8 +5,10 @@
 /// cannot reach its tip target, or what the inversion returned), and the elbow branch that each
 /// arm's q̄_i(t) follows is recorded.
 
+#include <cstddef>
 #include <limits>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "coop/cooperative/system_model.hpp"
@@ -57,5 +59,27 @@ struct ReferenceCheck {
 /// @pre model.n_arms() == 2, reference.elbows has one entry per arm
 ReferenceCheck check_reference(const SystemModel& model, const JointReferenceModel& reference,
                                double horizon);
+
+/// check_reference() keeping its results by their inputs, for the points of a sweep that vary
+/// only what the check does not read (the plant, the gains, the sampling): a call whose inputs
+/// equal, bit for bit, an earlier call's returns that call's result without inverting again.
+/// The inputs are those check_reference() reads: of `model`, each arm's name, base, tip and
+/// joints (name, type, placement, axis, limits; not their damping and friction, nor the bodies'
+/// inertias, which only the dynamics read), the object, the sticks and the gravity; every field
+/// of `reference`; `horizon`. At most kCapacity results are kept. Not safe for concurrent use.
+class ReferenceCheckCache {
+ public:
+  static constexpr std::size_t kCapacity = 64;
+
+  /// check_reference(model, reference, horizon), or the result kept for equal inputs.
+  ReferenceCheck check(const SystemModel& model, const JointReferenceModel& reference,
+                       double horizon);
+  /// Calls answered from the results kept.
+  std::size_t hits() const { return hits_; }
+
+ private:
+  std::unordered_map<std::string, ReferenceCheck> results_;
+  std::size_t hits_ = 0;
+};
 
 }  // namespace coop
