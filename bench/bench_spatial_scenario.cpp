@@ -1,20 +1,25 @@
 // scenarios/dual_arm_box.yaml: the closed-loop right-hand side per scheme (controller update +
 // plant_derivative of two Pandas and the rigid box, continuous control) at the states of a
 // recorded run, in time order (the inverse kinematics of schemes 2 and 3 warm-starts from the
-// previous instant as in a simulation), and one whole 5 s run per scheme as shipped (1 kHz
-// zero-order hold, Radau at tolerance 1e-8).
+// previous instant as in a simulation); the same with each Panda's forward dynamics by Orocos
+// KDL (ChainFdSolver_RNE) in place of coop's ABA, for the ratio; and one whole 5 s run per
+// scheme as shipped (1 kHz zero-order hold, Radau at tolerance 1e-8).
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <cmath>
+#include <deque>
+#include <kdl/chainfdsolver_recursive_newton_euler.hpp>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "coop/control/controller.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/plant.hpp"
+#include "external/urdf_to_kdl.hpp"
 #include "fixture.hpp"
 
 namespace coop::bench {
@@ -76,6 +81,105 @@ void box_closed_loop_rhs(benchmark::State& st) {
   st.SetLabel(run.name);
 }
 
+// plant_derivative() with each arm's forward dynamics by KDL's ChainFdSolver_RNE in place of
+// coop's ABA (docs/model.md §2: M q̈ + c + g = τ − τ_f − J_tipᵀ h). The kinematics, the grasp
+// wrenches h and the box are coop's (plant_kinematics()), so the two derivatives differ only
+// in who solves the arms' dynamics. Buffers are allocated once, as coop's SystemData.
+class KdlPlant {
+ public:
+  explicit KdlPlant(const SpatialSystemModel& plant) {
+    for (const ChainModel<Spatial>& arm : plant.arms) {
+      const KDL::Chain& chain = chains_.emplace_back(external::make_kdl_chain(arm));
+      solvers_.emplace_back(chain, external::to_kdl(plant.gravity));
+      const auto n = static_cast<unsigned>(arm.nq());
+      q_.emplace_back(n);
+      dq_.emplace_back(n);
+      tau_.emplace_back(n);
+      ddq_.emplace_back(n);
+      f_ext_.emplace_back(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    }
+  }
+
+  void derivative(const SpatialSystemModel& model, SpatialSystemData& data,
+                  const Eigen::VectorXd& x, const Eigen::VectorXd& tau, Eigen::VectorXd& dx) {
+    const int nq = model.nq();
+    plant_kinematics(model, data, x);
+    for (std::size_t i = 0; i < model.arms.size(); ++i) {
+      const ChainModel<Spatial>& arm = model.arms[i];
+      const int offset = model.q_offsets[i];
+      const int n = arm.nq();
+      q_[i].data = x.segment(offset, n);
+      dq_[i].data = x.segment(nq + offset, n);
+      tau_[i].data = tau.segment(offset, n) - joint_friction(arm, dq_[i].data);
+      // The environment's wrench on the tip, −h, as KDL's f_ext of the tip segment: in the
+      // tip frame, reference point at its origin.
+      const Spatial::Motion F = -data.hand_wrenches[i];
+      const KDL::Rotation R = external::to_kdl(data.arms[i].X_W_tip.R);
+      f_ext_[i].back() = R.Inverse(KDL::Wrench(external::to_kdl(Eigen::Vector3d(F.head<3>())),
+                                               external::to_kdl(Eigen::Vector3d(F.tail<3>()))));
+      if (solvers_[i].CartToJnt(q_[i], dq_[i], tau_[i], f_ext_[i], ddq_[i]) < 0) {
+        throw std::runtime_error("bench_spatial_scenario: KDL's ChainFdSolver_RNE failed");
+      }
+      dx.segment(offset, n) = dq_[i].data;
+      dx.segment(nq + offset, n) = ddq_[i].data;
+    }
+    if (model.object.type == ObjectType::kRigid) {
+      const int o = model.object_state_offset();
+      pose_coordinates_rate<Spatial>(x.segment(o, kPoseCoordinates<Spatial>), data.X_WO.R, data.V_O,
+                                     dx.segment(o, kPoseCoordinates<Spatial>));
+      dx.segment<Spatial::kDim>(o + kPoseCoordinates<Spatial>) =
+          rigid_body_acceleration(model.rigid_object, data.V_O, data.F_O);
+    }
+  }
+
+ private:
+  std::deque<KDL::Chain> chains_;  // the solvers keep references: no reallocation
+  std::deque<KDL::ChainFdSolver_RNE> solvers_;
+  std::vector<KDL::JntArray> q_, dq_, tau_, ddq_;
+  std::vector<KDL::Wrenches> f_ext_;
+};
+
+// The closed loop on KDL dynamics. Before timing, both derivatives are compared at every
+// recorded state: they must agree to 1e-9 relative (the chain cross-checks agree to ~1e-12).
+void box_closed_loop_rhs_kdl(benchmark::State& st) {
+  const Scenario& sc = box_scenario();
+  const RunSpec& run = sc.runs[static_cast<std::size_t>(st.range(0))];
+  const SpatialControllerSetup setup = sc.spatial_controller_setup();
+  const SpatialSystemModel& plant = sc.spatial->plant;
+  SpatialSystemData data(plant);
+  KdlPlant kdl(plant);
+  const BoxStates& s = box_states();
+  const int nq = plant.nq();
+  Eigen::VectorXd tau(nq), dx(plant.state_size()), dx_coop(plant.state_size());
+  {
+    const std::unique_ptr<SpatialController> c = make_configured_controller(setup, run.controller);
+    double worst = 0.0;
+    for (std::size_t j = 0; j < s.t.size(); ++j) {
+      c->update(s.t[j], s.x[j].head(nq), s.x[j].segment(nq, nq), tau);
+      plant_derivative(plant, data, s.x[j], tau, dx_coop);
+      kdl.derivative(plant, data, s.x[j], tau, dx);
+      worst = std::max(worst, (dx - dx_coop).lpNorm<Eigen::Infinity>() /
+                                  std::max(1.0, dx_coop.lpNorm<Eigen::Infinity>()));
+    }
+    if (!(worst <= 1e-9)) {
+      throw std::runtime_error(fmt::format(
+          "bench_spatial_scenario: KDL's and coop's closed loops differ by {:g}", worst));
+    }
+    st.counters["max_rel_diff"] = worst;
+  }
+  const std::unique_ptr<SpatialController> c = make_configured_controller(setup, run.controller);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const std::size_t j = i++ % s.t.size();
+    const Eigen::VectorXd& x = s.x[j];
+    c->update(s.t[j], x.head(nq), x.segment(nq, nq), tau);
+    kdl.derivative(plant, data, x, tau, dx);
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetLabel(run.name);
+}
+
 void box_run(benchmark::State& st) {
   const Scenario& sc = box_scenario();
   const RunSpec& run = sc.runs[static_cast<std::size_t>(st.range(0))];
@@ -97,6 +201,7 @@ void box_runs(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(box_closed_loop_rhs)->Name("BM_ClosedLoopRhs/dual_arm_box")->Apply(box_runs);
+BENCHMARK(box_closed_loop_rhs_kdl)->Name("BM_ClosedLoopRhs/dual_arm_box_kdl")->Apply(box_runs);
 BENCHMARK(box_run)
     ->Name("BM_DualArmBoxRun")
     ->Apply(box_runs)
