@@ -23,22 +23,11 @@ namespace {
 // The object-space form (docs/output.md): internal wrenches h_r… (world frame), e_p_o, e_R_o.
 RunSummary summarize_object_space(RunSummary s, const Recording& rec) {
   s.object_space_form = true;
-  const std::vector<std::string>& cols = rec.columns;
-  for (std::size_t c = 0; c < cols.size(); ++c) {
-    // h_r_fx or h_rK_fx, not the object-frame h_r…_obj_fx.
-    // h_r_fx or h_rK_fx (K digits): not h_<arm>_fx of an arm whose name starts with r.
-    const std::string& n = cols[c];
-    if (n.rfind("h_r", 0) != 0 || n.size() < 6 || n.substr(n.size() - 3) != "_fx") continue;
-    const std::string index = n.substr(3, n.size() - 6);
-    if (!std::all_of(index.begin(), index.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
-      continue;
-    }
+  for (const WrenchColumns& group : internal_wrench_columns(rec.columns)) {
     WrenchSummary w;
-    w.name = n.substr(0, n.size() - 3);
-    for (std::size_t k = c; k < cols.size() && cols[k].rfind(w.name + "_", 0) == 0 &&
-                            cols[k].rfind(w.name + "_obj", 0) != 0;
-         ++k) {
-      w.components.push_back(cols[k].substr(w.name.size() + 1));
+    w.name = group.name;
+    w.components = group.components;
+    for (const std::size_t k : group.columns) {
       w.initial.push_back(rec.at(0, k));
       w.final.push_back(rec.at(s.rows - 1, k));
       double peak = 0.0;
@@ -61,6 +50,29 @@ RunSummary summarize_object_space(RunSummary s, const Recording& rec) {
 }
 
 }  // namespace
+
+std::vector<WrenchColumns> internal_wrench_columns(const std::vector<std::string>& cols) {
+  std::vector<WrenchColumns> out;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    // h_r_fx or h_rK_fx (K digits): not h_<arm>_fx of an arm whose name starts with r.
+    const std::string& n = cols[c];
+    if (n.rfind("h_r", 0) != 0 || n.size() < 6 || n.substr(n.size() - 3) != "_fx") continue;
+    const std::string index = n.substr(3, n.size() - 6);
+    if (!std::all_of(index.begin(), index.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
+      continue;
+    }
+    WrenchColumns w;
+    w.name = n.substr(0, n.size() - 3);
+    for (std::size_t k = c; k < cols.size() && cols[k].rfind(w.name + "_", 0) == 0 &&
+                            cols[k].rfind(w.name + "_obj", 0) != 0;
+         ++k) {
+      w.components.push_back(cols[k].substr(w.name.size() + 1));
+      w.columns.push_back(k);
+    }
+    out.push_back(std::move(w));
+  }
+  return out;
+}
 
 RunSummary summarize(const std::string& name, const std::string& controller,
                      const Recording& recording, const SimulationStats& stats) {

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "coop/io/results.hpp"
 
@@ -11,71 +13,125 @@ namespace coop {
 
 namespace {
 
-/// Seconds before T over which h_r's RMS is taken.
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// Seconds before T over which the RMS is taken.
 constexpr double kLastWindow = 1.0;
-/// Band of the settling time, relative to the peak of |h_r_f|.
+/// Band of the settling time, relative to the peak of the internal force.
 constexpr double kSettlingBand = 0.01;
 
 std::string text(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x); }
 
 }  // namespace
 
-SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& stats) {
+MetricSchema metric_schema(const std::vector<std::string>& recording_columns) {
+  MetricSchema s;
+  for (const WrenchColumns& w : internal_wrench_columns(recording_columns)) {
+    for (const std::string& c : w.components) {
+      s.components.push_back(w.name + "_" + c);
+      s.wrench.push_back(s.wrench_count);
+      s.force.push_back(c == "fx" || c == "fy" || c == "fz");
+    }
+    ++s.wrench_count;
+  }
+  s.paper_form = std::find(recording_columns.begin(), recording_columns.end(), "p_a_ref_x") !=
+                 recording_columns.end();
+  return s;
+}
+
+SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& stats,
+                           const MetricSchema& schema) {
   SweepMetrics m;
+  const std::size_t n_c = schema.components.size();
+  std::vector<std::size_t> col(n_c);
+  for (std::size_t c = 0; c < n_c; ++c) {
+    const auto it =
+        std::find(recording.columns.begin(), recording.columns.end(), schema.components[c]);
+    if (it == recording.columns.end()) {
+      throw std::invalid_argument(fmt::format(
+          "this point records no column {} (the sweep's scenario does): its system differs in "
+          "its internal wrenches",
+          schema.components[c]));
+    }
+    col[c] = static_cast<std::size_t>(it - recording.columns.begin());
+  }
   const RunSummary s = summarize("", "", recording, stats);
-  m.h_r_final = s.h_r_final;
-  m.h_r_peak = s.h_r_peak;
   m.tracking_rms = s.tracking_rms;
   m.tracking_max = s.tracking_max;
   m.steps = stats.steps;
   m.rhs_evaluations = stats.rhs_evaluations;
+  m.final.assign(n_c, 0.0);
+  m.peak.assign(n_c, 0.0);
+  m.rms_last.assign(n_c, 0.0);
   const std::size_t rows = recording.rows();
   if (rows == 0) return m;
   const std::size_t t = recording.column("t");
-  const std::size_t fx = recording.column("h_r_fx");  // h_r_fy, h_r_m follow
-  // |h_r_f|² at row r; the peak and the band are compared squared.
-  const auto force_sq = [&](std::size_t r) {
-    const double x = recording.at(r, fx);
-    const double y = recording.at(r, fx + 1);
-    return x * x + y * y;
+  // The largest internal force magnitude squared at row r: max over the wrenches of |f|².
+  std::vector<double> force_sq(static_cast<std::size_t>(schema.wrench_count));
+  const auto largest_force_sq = [&](std::size_t r) {
+    std::fill(force_sq.begin(), force_sq.end(), 0.0);
+    for (std::size_t c = 0; c < n_c; ++c) {
+      if (!schema.force[c]) continue;
+      const double h = recording.at(r, col[c]);
+      force_sq[static_cast<std::size_t>(schema.wrench[c])] += h * h;
+    }
+    double largest = 0.0;
+    for (const double f : force_sq) largest = std::max(largest, f);
+    return largest;
   };
   const double t_from = recording.at(rows - 1, t) - kLastWindow;
-  Vector3 sum = Vector3::Zero();
   std::size_t n = 0;
   double peak_sq = 0.0;
   for (std::size_t r = 0; r < rows; ++r) {
-    peak_sq = std::max(peak_sq, force_sq(r));
-    if (recording.at(r, t) < t_from) continue;
-    for (int c = 0; c < 3; ++c) {
-      const double h = recording.at(r, fx + static_cast<std::size_t>(c));
-      sum[c] += h * h;
+    peak_sq = std::max(peak_sq, largest_force_sq(r));
+    const bool last_window = recording.at(r, t) >= t_from;
+    for (std::size_t c = 0; c < n_c; ++c) {
+      const double h = recording.at(r, col[c]);
+      m.peak[c] = std::max(m.peak[c], std::abs(h));
+      if (last_window) m.rms_last[c] += h * h;
     }
-    ++n;
+    n += last_window ? 1 : 0;
   }
-  // RMS_c = √(Σ h_c² / n) over t ≥ T − 1 s.
-  for (int c = 0; c < 3; ++c) m.h_r_rms_last[c] = std::sqrt(sum[c] / static_cast<double>(n));
-  // t_s = min{t_k : |h_r_f(t_j)| ≤ 0.01 max|h_r_f| for all j ≥ k}.
-  m.settling_time = peak_sq == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t c = 0; c < n_c; ++c) {
+    m.final[c] = recording.at(rows - 1, col[c]);
+    // RMS_c = √(Σ h_c² / n) over t ≥ T − 1 s.
+    m.rms_last[c] = std::sqrt(m.rms_last[c] / static_cast<double>(n));
+  }
+  // t_s = min{t_k : |f(t_j)| ≤ 0.01 max|f| for all j ≥ k}, compared squared.
+  m.settling_time = peak_sq == 0.0 ? 0.0 : kNaN;
   const double band_sq = kSettlingBand * kSettlingBand * peak_sq;
   for (std::size_t r = rows; peak_sq > 0.0 && r-- > 0;) {
-    if (force_sq(r) > band_sq) break;
+    if (largest_force_sq(r) > band_sq) break;
     m.settling_time = recording.at(r, t);
   }
   return m;
 }
 
-const std::vector<std::string>& metric_columns() {
-  static const std::vector<std::string> columns = {
-      "h_r_fx_T",     "h_r_fy_T",        "h_r_m_T",         "h_r_fx_peak",    "h_r_fy_peak",
-      "h_r_m_peak",   "h_r_fx_rms_last", "h_r_fy_rms_last", "h_r_m_rms_last", "tracking_rms",
-      "tracking_max", "settling_time",   "steps",           "rhs_evaluations"};
+SweepMetrics unmeasured_metrics(const MetricSchema& schema, const SimulationStats& stats) {
+  SweepMetrics m;
+  m.final.assign(schema.components.size(), kNaN);
+  m.peak = m.rms_last = m.final;
+  m.tracking_rms = m.tracking_max = m.settling_time = kNaN;
+  m.steps = stats.steps;
+  m.rhs_evaluations = stats.rhs_evaluations;
+  return m;
+}
+
+std::vector<std::string> metric_columns(const MetricSchema& schema) {
+  std::vector<std::string> columns;
+  for (const char* suffix : {"_T", "_peak", "_rms_last"}) {
+    for (const std::string& c : schema.components) columns.push_back(c + suffix);
+  }
+  for (const char* c :
+       {"tracking_rms", "tracking_max", "settling_time", "steps", "rhs_evaluations"}) {
+    columns.emplace_back(c);
+  }
   return columns;
 }
 
 std::vector<std::string> metric_fields(const SweepMetrics& m) {
   std::vector<std::string> out;
-  for (const Vector3* v : {&m.h_r_final, &m.h_r_peak, &m.h_r_rms_last}) {
-    for (int c = 0; c < 3; ++c) out.push_back(text((*v)[c]));
+  for (const std::vector<double>* v : {&m.final, &m.peak, &m.rms_last}) {
+    for (const double x : *v) out.push_back(text(x));
   }
   out.push_back(text(m.tracking_rms));
   out.push_back(text(m.tracking_max));

@@ -39,15 +39,6 @@ std::string hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
 
 std::string number_text(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x); }
 
-SweepMetrics unmeasured(const SimulationStats& stats) {
-  SweepMetrics m;
-  m.h_r_final = m.h_r_peak = m.h_r_rms_last = Vector3::Constant(kNaN);
-  m.tracking_rms = m.tracking_max = m.settling_time = kNaN;
-  m.steps = stats.steps;
-  m.rhs_evaluations = stats.rhs_evaluations;
-  return m;
-}
-
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -87,7 +78,7 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
       r.status = PointStatus::kInvalid;
       r.failed_at = kNaN;
       r.reason = reason;
-      r.metrics = unmeasured(SimulationStats{});
+      r.metrics = unmeasured_metrics(spec.metrics, SimulationStats{});
       r.wall_time_s = seconds / static_cast<double>(spec.runs.size());
       out.push_back(r);
     }
@@ -99,13 +90,21 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
   };
   Scenario sc;
   SimulationSetup setup;
+  SpatialSimulationSetup spatial_setup;
   try {
     sc = document.read(point.overrides, !keep_dir.empty());
-    setup = sc.simulation_setup();
-    // Without --keep-runs only the metrics are kept: record nothing else (docs/sweep.md).
-    setup.options.recording =
-        keep_dir.empty() ? RecordingContent::kMetrics : RecordingContent::kFull;
-    setup.options.time_integration = !keep_dir.empty();  // summary.json reports it
+    if (sc.is_spatial()) {
+      spatial_setup = sc.spatial_simulation_setup();
+    } else {
+      setup = sc.simulation_setup();
+    }
+    // Without --keep-runs only the metrics are kept: record nothing else (docs/sweep.md). The
+    // object-space form has no metrics-only recording yet: it records everything.
+    const bool metrics_only = keep_dir.empty() && !sc.is_object_space();
+    for (SimulationOptions* o : {&setup.options, &spatial_setup.options}) {
+      o->recording = metrics_only ? RecordingContent::kMetrics : RecordingContent::kFull;
+      o->time_integration = !keep_dir.empty();  // summary.json reports it
+    }
   } catch (const ScenarioError& e) {
     return invalid(e.what(), seconds(t0));
   } catch (const std::invalid_argument& e) {
@@ -130,12 +129,14 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
     if (it == sc.runs.end()) {
       r.status = PointStatus::kInvalid;
       r.reason = fmt::format("no run named '{}' at this point", name);
-      r.metrics = unmeasured(SimulationStats{});
+      r.metrics = unmeasured_metrics(spec.metrics, SimulationStats{});
     } else {
       SimulationStats stats;
       try {
-        const Recording rec = simulate(setup, it->controller, &stats, stop);
-        r.metrics = sweep_metrics(rec, stats);
+        const Recording rec = sc.is_spatial()
+                                  ? simulate(spatial_setup, it->controller, &stats, stop)
+                                  : simulate(setup, it->controller, &stats, stop);
+        r.metrics = sweep_metrics(rec, stats, spec.metrics);
         if (!pdir.empty()) {
           write_file_atomically(pdir / (name + ".csv"), to_csv(rec));
           summaries.push_back(
@@ -147,7 +148,7 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
         r.status = PointStatus::kDiverged;
         r.failed_at = e.time();
         r.reason = e.what();
-        r.metrics = unmeasured(e.stats());
+        r.metrics = unmeasured_metrics(spec.metrics, e.stats());
         if (!pdir.empty()) {
           write_file_atomically(pdir / (name + ".partial.csv"), to_csv(e.partial()));
           failures.emplace_back(name, e.what());
@@ -155,7 +156,7 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
       } catch (const std::invalid_argument& e) {
         r.status = PointStatus::kInvalid;
         r.reason = e.what();
-        r.metrics = unmeasured(stats);
+        r.metrics = unmeasured_metrics(spec.metrics, stats);
       }
     }
     r.wall_time_s = seconds(t1) + load_time / static_cast<double>(spec.runs.size());
@@ -219,7 +220,9 @@ std::string result_text(const PointResult& r) {
 }
 
 /// Number of fields of a record line.
-std::size_t record_field_count() { return 2 + 3 + metric_columns().size() + 2; }
+std::size_t record_field_count(const SweepSpec& spec) {
+  return 2 + 3 + metric_columns(spec.metrics).size() + 2;
+}
 
 }  // namespace
 
@@ -234,7 +237,7 @@ std::string record_lines(const std::vector<PointResult>& results) {
 }
 
 std::map<std::pair<std::size_t, std::string>, Record> read_records(const fs::path& dir,
-                                                                   std::uint64_t hash) {
+                                                                   const SweepSpec& spec) {
   std::map<std::pair<std::size_t, std::string>, Record> out;
   const fs::path rdir = dir / "records";
   std::error_code ec;
@@ -244,7 +247,7 @@ std::map<std::pair<std::size_t, std::string>, Record> read_records(const fs::pat
     if (e.path().extension() == ".csv") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  const std::string header = kRecordsHeader + hex(hash);
+  const std::string header = kRecordsHeader + hex(spec.hash());
   for (const fs::path& f : files) {
     const std::string text = read_file(f);
     std::size_t pos = text.find('\n');
@@ -267,7 +270,7 @@ std::map<std::pair<std::size_t, std::string>, Record> read_records(const fs::pat
         continue;
       }
       const std::vector<std::string> fields = split_csv(line.substr(0, comma));
-      if (fields.size() + 1 != record_field_count()) continue;
+      if (fields.size() + 1 != record_field_count(spec)) continue;
       Record r;
       r.status = fields[2];
       for (std::size_t i = 2; i + 1 < fields.size(); ++i) {
@@ -364,7 +367,7 @@ SweepSession::SweepSession(const SweepSpec& spec, const fs::path& dir, const Swe
           dir.string()));
     }
   }
-  const auto records = read_records(dir, spec.hash());
+  const auto records = read_records(dir, spec);
   for (std::size_t i = static_cast<std::size_t>(options.shard.index); i < spec.point_count();
        i += static_cast<std::size_t>(options.shard.count)) {
     ++total_;
@@ -396,7 +399,7 @@ std::size_t SweepSession::ran() const {
 }
 
 std::size_t assemble(const SweepSpec& spec, const fs::path& dir, std::size_t* first_missing) {
-  const auto records = read_records(dir, spec.hash());
+  const auto records = read_records(dir, spec);
   std::size_t missing = 0;
   for (std::size_t i = 0; i < spec.point_count(); ++i) {
     for (const std::string& run : spec.runs) {
@@ -411,7 +414,7 @@ std::size_t assemble(const SweepSpec& spec, const fs::path& dir, std::size_t* fi
   std::string csv = "index";
   for (const std::string& p : spec.parameter_names()) csv += "," + internal::csv_field(p);
   csv += ",run,status,failed_at,reason";
-  for (const std::string& m : metric_columns()) csv += "," + m;
+  for (const std::string& m : metric_columns(spec.metrics)) csv += "," + m;
   csv += "\n";
   std::string timing = "index,run,wall_time_s\n";
   std::map<std::string, std::size_t> counts = {{"ok", 0}, {"diverged", 0}, {"invalid", 0}};

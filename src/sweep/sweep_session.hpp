@@ -39,10 +39,10 @@ struct Record {
   std::string wall_time;
 };
 
-/// (index, run) -> record, from every records file in dir/records.
+/// (index, run) -> record, from every records file of `spec` in dir/records.
 /// @throws SweepFolderError if a records file belongs to another sweep.
 std::map<std::pair<std::size_t, std::string>, Record> read_records(const std::filesystem::path& dir,
-                                                                   std::uint64_t hash);
+                                                                   const SweepSpec& spec);
 
 /// Appends to one records file; thread-safe.
 class RecordWriter {

@@ -427,12 +427,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
       }
       throw;
     }
-    if (sc.is_object_space()) {
-      reader.fail(m.require("scenario"),
-                  fmt::format("coop sweep runs the paper's planar two-arm form for now; this one "
-                              "is in the object-space form ({})",
-                              sc.is_spatial() ? "space: spatial" : "task.object"));
-    }
+    spec.metrics = metric_schema(sc.is_spatial() ? recording_columns(sc.spatial_simulation_setup())
+                                                 : recording_columns(sc.simulation_setup()));
     std::vector<std::string> names;
     for (const RunSpec& r : sc.runs) names.push_back(r.name);
     if (const auto runs = m.get("runs")) {

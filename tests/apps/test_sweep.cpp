@@ -3,6 +3,7 @@
 // linear joint-space bias as a sweep.
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -24,8 +25,8 @@
 #include <thread>
 #include <vector>
 
-#include "sweep/sweep_fixture.hpp"
 #include "support/cli.hpp"
+#include "sweep/sweep_fixture.hpp"
 
 namespace {
 
@@ -64,7 +65,7 @@ std::string fmt_double(double x) {
   return std::string(buf.data(), r.ptr);
 }
 
-std::string fmt_resumed(std::size_t n) { return "(" + std::to_string(n) + " resumed, "; }
+std::string fmt_resumed(std::size_t n) { return fmt::format("({} resumed, ", n); }
 
 std::size_t count_lines(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -155,11 +156,10 @@ TEST(Sweep, CsvIsByteIdenticalAcrossJobsShardsAndMpi) {
 
 TEST(Sweep, ResumeAfterSigkillLosesNoPointAndEqualsAnUninterruptedRun) {
   const fs::path d = fresh_dir("sigkill");
-  const std::string s =
-      write_sweep(d, "k.yaml",
-                  "runs: [joint_space, object_space]\n"
-                  "grid:\n  object.length: {from: 0.198, to: 0.202, num: 21}\n")
-          .string();
+  const std::string s = write_sweep(d, "k.yaml",
+                                    "runs: [joint_space, object_space]\n"
+                                    "grid:\n  object.length: {from: 0.198, to: 0.202, num: 21}\n")
+                            .string();
   const fs::path out = d / "out";
   const pid_t pid = spawn({"sweep", s, "--jobs", "1", "--out", out.string()}, d / "log");
   wait_for_records(out / "records" / "main.csv", 1 + 2 * 3);
@@ -222,7 +222,8 @@ TEST(Sweep, DivergedAndInvalidPointsAreRecordedAndDoNotStopTheSweep) {
   EXPECT_NE(t["reason"][0].find("object.length: expected a number > 0, got -0.1"),
             std::string::npos)
       << t["reason"][0];
-  EXPECT_NE(t["reason"][2].find("simulation diverged at t = "), std::string::npos) << t["reason"][2];
+  EXPECT_NE(t["reason"][2].find("simulation diverged at t = "), std::string::npos)
+      << t["reason"][2];
   EXPECT_GE(std::stod(t["failed_at"][2]), 0.0);
   EXPECT_LT(std::stod(t["failed_at"][2]), 0.5);
   EXPECT_EQ(t["h_r_fx_T"][2], "nan");
@@ -248,17 +249,20 @@ TEST(Sweep, BadSweepFilesExit2WithTheirLocation) {
   };
   check("unknown.yaml", "grid:\n  object.masss: [1]\n", "3:3: grid.object.masss");
   check("empty.yaml", "grid:\n  object.length: []\n", "3:18: grid.object.length: empty grid");
-  check("num.yaml", "grid:\n  object.length: {from: 0.1, to: 0.2, num: 0}\n", "3:44: "
+  check("num.yaml", "grid:\n  object.length: {from: 0.1, to: 0.2, num: 0}\n",
+        "3:44: "
         "grid.object.length.num: expected an integer in [1, 1000000], got 0");
   check("sigma.yaml",
         "monte_carlo:\n  samples: 4\n  parameters:\n"
         "    object.length: {distribution: normal, mean: 0.2, sigma: -0.01}\n",
         "5:61: monte_carlo.parameters.object.length.sigma: expected sigma >= 0");
-  check("big.yaml", "monte_carlo:\n  samples: 1000001\n  parameters:\n"
-        "    object.length: {distribution: uniform, low: 0.19, high: 0.21}\n", "3:12: "
+  check("big.yaml",
+        "monte_carlo:\n  samples: 1000001\n  parameters:\n"
+        "    object.length: {distribution: uniform, low: 0.19, high: 0.21}\n",
+        "3:12: "
         "monte_carlo.samples: expected an integer in [1, 1000000], got 1000001");
-  const Result shard = run("sweep " + small_sweep(d).string() + " --shard 3/2 --out " +
-                           (d / "o").string());
+  const Result shard =
+      run("sweep " + small_sweep(d).string() + " --shard 3/2 --out " + (d / "o").string());
   EXPECT_EQ(shard.code, 2);
   EXPECT_NE(shard.out.find("--shard 3/2"), std::string::npos) << shard.out;
   EXPECT_EQ(run("sweep merge " + (d / "nothing").string()).code, 2);

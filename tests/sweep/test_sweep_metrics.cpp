@@ -1,10 +1,13 @@
 // The metrics of one run, on a synthetic recording with closed-form values.
 
-#include "coop/sweep/sweep_metrics.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coop/sweep/sweep_metrics.hpp"
 
 namespace coop {
 namespace {
@@ -29,23 +32,30 @@ TEST(SweepMetrics, ClosedFormDecay) {
   SimulationStats stats;
   stats.steps = 12;
   stats.rhs_evaluations = 345;
-  const SweepMetrics m = sweep_metrics(rec, stats);
-  EXPECT_NEAR(m.h_r_final.x(), -100.0 * std::exp(-30.0), 1e-15);
-  EXPECT_DOUBLE_EQ(m.h_r_peak.x(), 100.0);
-  EXPECT_DOUBLE_EQ(m.h_r_peak.z(), 2.0);
+  const MetricSchema schema = metric_schema(rec.columns);
+  // The paper's form: sweep.csv's metric columns as they have always been.
+  EXPECT_EQ(metric_columns(schema),
+            (std::vector<std::string>{
+                "h_r_fx_T", "h_r_fy_T", "h_r_m_T", "h_r_fx_peak", "h_r_fy_peak", "h_r_m_peak",
+                "h_r_fx_rms_last", "h_r_fy_rms_last", "h_r_m_rms_last", "tracking_rms",
+                "tracking_max", "settling_time", "steps", "rhs_evaluations"}));
+  const SweepMetrics m = sweep_metrics(rec, stats, schema);
+  EXPECT_NEAR(m.final[0], -100.0 * std::exp(-30.0), 1e-15);
+  EXPECT_DOUBLE_EQ(m.peak[0], 100.0);
+  EXPECT_DOUBLE_EQ(m.peak[2], 2.0);
   // Settling to 1 % of the 100 N peak: e^{−t/τ} = 0.01 at t = τ ln 100, on the 1 ms grid.
   EXPECT_NEAR(m.settling_time, kTau * std::log(100.0), 1e-3);
   EXPECT_GE(m.settling_time, kTau * std::log(100.0));
   // RMS over t ∈ [2, 3]: the constant moment 2 exactly; the force ~ 100 e^{−20}.
-  EXPECT_DOUBLE_EQ(m.h_r_rms_last.z(), 2.0);
-  EXPECT_LT(m.h_r_rms_last.x(), 100.0 * std::exp(-20.0));
-  EXPECT_GT(m.h_r_rms_last.x(), 100.0 * std::exp(-30.0));
+  EXPECT_DOUBLE_EQ(m.rms_last[2], 2.0);
+  EXPECT_LT(m.rms_last[0], 100.0 * std::exp(-20.0));
+  EXPECT_GT(m.rms_last[0], 100.0 * std::exp(-30.0));
   EXPECT_NEAR(m.tracking_rms, 5e-3, 1e-12);
   EXPECT_NEAR(m.tracking_max, 5e-3, 1e-12);
   EXPECT_EQ(m.steps, 12);
   EXPECT_EQ(m.rhs_evaluations, 345);
   const std::vector<std::string> f = metric_fields(m);
-  ASSERT_EQ(f.size(), metric_columns().size());
+  ASSERT_EQ(f.size(), metric_columns(schema).size());
   EXPECT_EQ(f[4 - 1 + 1], "0");  // h_r_fy_peak
   EXPECT_EQ(f[5], "2");          // h_r_m_peak
   EXPECT_EQ(f.back(), "345");
@@ -55,9 +65,61 @@ TEST(SweepMetrics, ABiasThatNeverSettlesHasNoSettlingTime) {
   Recording rec = decay(0.1, 2.0, 1e-2);
   // A constant −57 N bias on top: |h_r_f| ends at 57 % of its peak.
   for (std::size_t r = 0; r < rec.rows(); ++r) rec.values[r * rec.columns.size() + 5] -= 57.0;
-  const SweepMetrics m = sweep_metrics(rec, SimulationStats{});
+  const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns));
   EXPECT_TRUE(std::isnan(m.settling_time));
   EXPECT_EQ(metric_fields(m)[11], "nan");
+}
+
+// Three arms in space: h_r1 decays from 100 N along x with τ = 0.1 s, h_r2 from 30 N along z
+// with τ = 0.3 s, each with a constant 1 N·m moment; the object-frame copies (h_r1_obj_…) are
+// not internal-wrench columns of the sweep; the tracking error is e_p_o = 2 mm.
+TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestForce) {
+  Recording rec;
+  const std::vector<std::string> parts = {"fx", "fy", "fz", "mx", "my", "mz"};
+  rec.columns = {"t"};
+  for (const char* w : {"h_r1", "h_r2", "h_r1_obj", "h_r2_obj"}) {
+    for (const std::string& c : parts) rec.columns.push_back(std::string(w) + "_" + c);
+  }
+  rec.columns.push_back("e_p_o");
+  rec.columns.push_back("e_R_o");
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k * 1e-3;
+    const double f1 = 100.0 * std::exp(-t / 0.1);
+    const double f2 = 30.0 * std::exp(-t / 0.3);
+    rec.values.push_back(t);
+    for (int copy = 0; copy < 2; ++copy) {
+      for (double v : {f1, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, f2, 0.0, 0.0, 1.0}) {
+        rec.values.push_back(v);
+      }
+    }
+    rec.values.push_back(2e-3);
+    rec.values.push_back(0.0);
+  }
+  const MetricSchema schema = metric_schema(rec.columns);
+  EXPECT_FALSE(schema.paper_form);
+  EXPECT_EQ(schema.wrench_count, 2);
+  ASSERT_EQ(schema.components.size(), 12u);
+  EXPECT_EQ(schema.components[6], "h_r2_fx");
+  const std::vector<std::string> columns = metric_columns(schema);
+  EXPECT_EQ(columns.front(), "h_r1_fx_T");
+  EXPECT_EQ(columns[12 + 11], "h_r2_mz_peak");
+  EXPECT_EQ(columns.size(), 3u * 12u + 5u);
+  const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, schema);
+  EXPECT_DOUBLE_EQ(m.peak[0], 100.0);
+  EXPECT_DOUBLE_EQ(m.peak[8], 30.0);  // h_r2_fz
+  EXPECT_DOUBLE_EQ(m.final[5], 1.0);  // h_r1_mz
+  EXPECT_DOUBLE_EQ(m.rms_last[11], 1.0);
+  EXPECT_NEAR(m.tracking_rms, 2e-3, 1e-15);
+  EXPECT_NEAR(m.tracking_max, 2e-3, 1e-15);
+  // The largest force is h_r1's until 100 e^{−t/0.1} = 30 e^{−t/0.3}, then h_r2's; it falls to
+  // 1 % of its 100 N peak when 30 e^{−t/0.3} = 1: t = 0.3 ln 30 (h_r1 alone would give
+  // 0.1 ln 100, and the moments, which are not forces, would never settle).
+  EXPECT_NEAR(m.settling_time, 0.3 * std::log(30.0), 1e-3);
+  EXPECT_GE(m.settling_time, 0.3 * std::log(30.0));
+  // A recording without one of the schema's columns is not measured by it.
+  Recording other = rec;
+  other.columns[1] = "h_r3_fx";
+  EXPECT_THROW(sweep_metrics(other, SimulationStats{}, schema), std::invalid_argument);
 }
 
 }  // namespace

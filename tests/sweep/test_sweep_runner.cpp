@@ -1,13 +1,14 @@
 // The thread-pool engine: results independent of --jobs, the records file (torn lines, another
 // sweep's records), resume, and evaluate_point's statuses.
 
-#include "coop/sweep/sweep_runner.hpp"
-
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
+#include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
+#include "coop/sweep/sweep_runner.hpp"
 #include "sweep/sweep_fixture.hpp"
 
 namespace coop {
@@ -121,12 +122,83 @@ TEST(SweepRunner, EvaluatePointStatuses) {
   EXPECT_GT(good[0].metrics.steps, 0);
   EXPECT_GT(good[0].wall_time_s, 0.0);
   // The same point with the same overrides as a plain scenario load gives the same h_r(T).
-  const Scenario sc = load_scenario(test::kPaperScenario,
-                                    {"simulation.duration=0.2", "object.length=0.201"});
+  const Scenario sc =
+      load_scenario(test::kPaperScenario, {"simulation.duration=0.2", "object.length=0.201"});
   const Recording rec = simulate(sc.simulation_setup(), sc.runs[1].controller);
-  EXPECT_EQ(good[0].metrics.h_r_final.x(), rec.column_values("h_r_fx").back());
+  EXPECT_EQ(good[0].metrics.final[0], rec.column_values("h_r_fx").back());
   std::atomic<bool> stop{true};
   EXPECT_THROW(evaluate_point(spec, 1, &stop), SimulationInterrupted);
+}
+
+// Object-space files sweep as the paper's form does, with the metric columns of their internal
+// wrenches: the spatial case study (paper_spatial.yaml) and a planar file in the object-space
+// form (redundant_planar.yaml).
+TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
+  const fs::path d = test::fresh_dir("runner_object_space");
+  const std::string scenarios = std::string(COOP_SOURCE_DIR) + "/scenarios/";
+  const auto write = [&](const std::string& name, const std::string& text) {
+    test::write_text(d / name, text);
+    return load_sweep((d / name).string());
+  };
+  const SweepSpec spatial = write("spatial.yaml", "scenario: " + scenarios +
+                                                      "paper_spatial.yaml\n"
+                                                      "runs: [joint_space]\n"
+                                                      "grid:\n  object.length: [0.2, 0.201]\n");
+  // Two spatial arms: one internal wrench of six components.
+  EXPECT_EQ(spatial.metrics.components,
+            (std::vector<std::string>{"h_r_fx", "h_r_fy", "h_r_fz", "h_r_mx", "h_r_my", "h_r_mz"}));
+  SweepOptions one;
+  one.jobs = 1;
+  run_sweep(spatial, d / "a", one);
+  SweepOptions two;
+  two.jobs = 2;
+  run_sweep(spatial, d / "b", two);
+  const std::string csv = test::read_text(d / "a" / "sweep.csv");
+  EXPECT_EQ(csv, test::read_text(d / "b" / "sweep.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "index,object.length,run,status,failed_at,reason,h_r_fx_T,h_r_fy_T,h_r_fz_T,h_r_mx_T,"
+            "h_r_my_T,h_r_mz_T,h_r_fx_peak,h_r_fy_peak,h_r_fz_peak,h_r_mx_peak,h_r_my_peak,"
+            "h_r_mz_peak,h_r_fx_rms_last,h_r_fy_rms_last,h_r_fz_rms_last,h_r_mx_rms_last,"
+            "h_r_my_rms_last,h_r_mz_rms_last,tracking_rms,tracking_max,settling_time,steps,"
+            "rhs_evaluations");
+  // Point 1 (the paper's 1 mm error) measures what the same run, loaded with the same override
+  // and simulated on its own, records; and its internal force is the planar case study's to
+  // 1e-6 N (docs/model.md: the spatial path reduces to the paper's).
+  const std::vector<PointResult> p = evaluate_point(spatial, 1);
+  ASSERT_EQ(p.size(), 1u);
+  ASSERT_EQ(p[0].status, PointStatus::kOk) << p[0].reason;
+  const Scenario sc = load_scenario(scenarios + "paper_spatial.yaml", {"object.length=0.201"});
+  const Recording rec =
+      simulate(sc.spatial_simulation_setup(), sc.runs[1].controller);  // joint_space
+  ASSERT_EQ(sc.runs[1].name, "joint_space");
+  EXPECT_EQ(p[0].metrics.final[0], rec.column_values("h_r_fx").back());
+  EXPECT_EQ(p[0].metrics.final[5], rec.column_values("h_r_mz").back());
+  EXPECT_EQ(p[0].metrics.tracking_max, summarize("", "", rec, SimulationStats{}).tracking_max);
+  const Scenario paper = load_scenario(test::kPaperScenario);
+  const Recording planar = simulate(paper.simulation_setup(), paper.runs[1].controller);
+  EXPECT_NEAR(p[0].metrics.final[0], planar.column_values("h_r_fx").back(), 1e-6);
+  EXPECT_NEAR(p[0].metrics.final[1], planar.column_values("h_r_fy").back(), 1e-6);
+  EXPECT_NEAR(p[0].metrics.final[5], planar.column_values("h_r_m").back(), 1e-6);
+
+  // A planar file in the object-space form: the plane's components, tracking by e_p_o.
+  const SweepSpec planar_os =
+      write("planar.yaml", "scenario: " + scenarios +
+                               "redundant_planar.yaml\n"
+                               "set: [simulation.duration=0.2]\n"
+                               "grid:\n  simulation.control_period: [0.0]\n");
+  EXPECT_EQ(planar_os.metrics.components, (std::vector<std::string>{"h_r_fx", "h_r_fy", "h_r_m"}));
+  EXPECT_FALSE(planar_os.metrics.paper_form);
+  const std::vector<PointResult> q = evaluate_point(planar_os, 0);
+  const Scenario rp =
+      load_scenario(scenarios + "redundant_planar.yaml", {"simulation.duration=0.2"});
+  ASSERT_EQ(q.size(), rp.runs.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    ASSERT_EQ(q[k].status, PointStatus::kOk) << q[k].reason;
+    const Recording r = simulate(rp.simulation_setup(), rp.runs[k].controller);
+    EXPECT_EQ(q[k].metrics.final[0], r.column_values("h_r_fx").back()) << rp.runs[k].name;
+    const std::vector<double> e = r.column_values("e_p_o");
+    EXPECT_EQ(q[k].metrics.tracking_max, *std::max_element(e.begin(), e.end()));
+  }
 }
 
 }  // namespace

@@ -16,14 +16,20 @@ import numpy as np
 
 from .sweep import read_sweep_table
 
-METRICS = ("h_r_fx_T", "h_r_fy_T", "h_r_m_T", "h_r_fx_peak", "h_r_fy_peak", "h_r_m_peak",
-           "h_r_fx_rms_last", "h_r_fy_rms_last", "h_r_m_rms_last", "tracking_rms",
-           "tracking_max", "settling_time", "steps", "rhs_evaluations")
-UNITS = {"h_r_fx": "N", "h_r_fy": "N", "h_r_m": "N m", "tracking": "m", "settling": "s"}
+def metric_names(table):
+    """The metric columns of a sweep table, in sweep.csv's order: everything after ``reason``
+    (h_r… components at T, peak and RMS, then tracking, settling, steps and evaluations)."""
+    names = list(table.dtype.names)
+    return names[names.index("reason") + 1:]
 
 
 def _unit(metric):
-    for prefix, unit in UNITS.items():
+    """The unit of a metric column: internal-wrench components by their name (<wrench>_fx … N,
+    <wrench>_m… N m), tracking in m, settling time in s."""
+    parts = metric.split("_")
+    if metric.startswith("h_r") and len(parts) >= 3:
+        return " [N]" if parts[2].startswith("f") else " [N m]"
+    for prefix, unit in (("tracking", "m"), ("settling", "s")):
         if metric.startswith(prefix):
             return f" [{unit}]"
     return ""
@@ -58,8 +64,9 @@ def _lines(plt, table, meta, folder):
     axis = meta["parameters"][0]
     values = meta["grid"][axis]
     x, labels = _axis_positions(values)
-    fig, axes = _panels(plt, len(METRICS))
-    for ax, metric in zip(axes, METRICS):
+    metrics = metric_names(table)
+    fig, axes = _panels(plt, len(metrics))
+    for ax, metric in zip(axes, metrics):
         for run in meta["runs"]:
             rows = table[table["run"] == run]
             ax.plot(x[: len(rows)], rows[metric].astype(float), marker="o", ms=3, label=run)
@@ -84,8 +91,9 @@ def _heat_maps(plt, table, meta, folder):
     images = {}
     for run in meta["runs"]:
         rows = table[table["run"] == run]
-        fig, axes = _panels(plt, len(METRICS))
-        for ax, metric in zip(axes, METRICS):
+        metrics = metric_names(table)
+        fig, axes = _panels(plt, len(metrics))
+        for ax, metric in zip(axes, metrics):
             grid = rows[metric].astype(float).reshape(len(va), len(vb))
             im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
             ax.set_xticks(range(len(vb)), [str(v) for v in vb], fontsize=6, rotation=45)
@@ -107,8 +115,9 @@ def _heat_maps(plt, table, meta, folder):
 
 
 def _histograms(plt, table, meta, folder):
-    fig, axes = _panels(plt, len(METRICS))
-    for ax, metric in zip(axes, METRICS):
+    metrics = metric_names(table)
+    fig, axes = _panels(plt, len(metrics))
+    for ax, metric in zip(axes, metrics):
         for run in meta["runs"]:
             v = table[table["run"] == run][metric].astype(float)
             v = v[np.isfinite(v)]

@@ -1,5 +1,7 @@
 """`coop plot DIR` on sweep folders: lines for one axis, heat maps for two, histograms for MC."""
 
+from pathlib import Path
+
 import coop
 from support import PAPER, coop_cli
 
@@ -36,3 +38,21 @@ def test_monte_carlo_draws_histograms(tmp_path):
     out, _ = _plot(tmp_path, "mc", {"monte_carlo": {"samples": 6, "seed": 2, "parameters": {
         "object.length": {"distribution": "uniform", "low": 0.199, "high": 0.201}}}})
     assert (out / "figures" / "sweep_histograms.png").is_file()
+
+
+def test_spatial_sweep_plots_its_own_internal_wrench_components(tmp_path):
+    """An object-space scenario's sweep: one panel per metric column of sweep.csv, with the
+    spatial components (h_r_fz …, h_r_mz …) and their units."""
+    from coop.sweep_figures import _unit, metric_names
+    out = tmp_path / "spatial"
+    table = coop.sweep({"scenario": str(Path(PAPER).with_name("paper_spatial.yaml")),
+                        "runs": ["joint_space"], "set": ["simulation.duration=0.3"],
+                        "grid": {"object.length": [0.2, 0.201]}}, out=out, as_frame=False)
+    names = metric_names(table)
+    assert names[:6] == ["h_r_fx_T", "h_r_fy_T", "h_r_fz_T", "h_r_mx_T", "h_r_my_T", "h_r_mz_T"]
+    assert len(names) == 3 * 6 + 5
+    assert (_unit("h_r_fz_peak"), _unit("h_r_mz_T"), _unit("tracking_max")) == \
+        (" [N]", " [N m]", " [m]")
+    proc = coop_cli("plot", out)
+    assert "report:" in proc.stdout
+    assert (out / "figures" / "sweep_lines.png").stat().st_size > 10000

@@ -21,6 +21,17 @@ struct WrenchSummary {
   std::vector<double> initial, final, peak_abs;
 };
 
+/// One internal wrench among a recording's columns.
+struct WrenchColumns {
+  std::string name;                     ///< h_r, h_r1, …
+  std::vector<std::string> components;  ///< fx, fy, m (plane) or fx, fy, fz, mx, my, mz
+  std::vector<std::size_t> columns;     ///< each component's column index
+};
+
+/// The internal wrenches among `columns`, in their order: each group h_r_… or h_rK_… (K digits)
+/// of world-frame components, not the object-frame h_r…_obj_… columns (docs/output.md).
+std::vector<WrenchColumns> internal_wrench_columns(const std::vector<std::string>& columns);
+
 /// Figures of merit of one run, computed from its recording. The paper's two-arm form fills
 /// h_r_* and the tracking of p_a; the object-space form fills internal_wrenches, the tracking
 /// of the object's position and orientation_error_max.
@@ -35,7 +46,7 @@ struct RunSummary {
   double min_task_singular_value = 0.0;   ///< Recording::min_task_singular_value
   bool object_space_form = false;         ///< recorded in the object-space form
   std::vector<WrenchSummary> internal_wrenches;  ///< object-space form
-  double orientation_error_max = 0.0;     ///< object-space form: max of e_R_o [rad]
+  double orientation_error_max = 0.0;            ///< object-space form: max of e_R_o [rad]
   /// With torque limits: every joint (named <arm>_<k>) whose demand exceeded its limit.
   std::vector<std::pair<std::string, TorqueSaturation>> torque_limits_hit;
   /// With torque limits: the joint whose demand came closest to (or furthest beyond) its limit.

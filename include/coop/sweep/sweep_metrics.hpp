@@ -6,30 +6,57 @@
 #include <string>
 #include <vector>
 
-#include "coop/core/types.hpp"
 #include "coop/sim/simulator.hpp"
 
 namespace coop {
 
-/// Metrics of one run. h_r = (f_x, f_y, m), tension positive (docs/output.md).
+/// Which internal-wrench components a sweep measures: the recording's internal wrenches
+/// (internal_wrench_columns()), each component by name. The paper's two-arm form has one, h_r
+/// with fx, fy, m; an object-space system has N − 1 (h_r, or h_r1, h_r2, …), each with the
+/// components of its space.
+struct MetricSchema {
+  std::vector<std::string> components;  ///< recording column names, e.g. h_r_fx, h_r1_mz
+  /// Per component, the index of its internal wrench; force components are those whose name
+  /// after the wrench's is fx, fy or fz.
+  std::vector<int> wrench;
+  std::vector<bool> force;
+  int wrench_count = 0;
+  /// The paper's two-arm form: tracking is |p̄_a − p_a|; else the object's e_p_o.
+  bool paper_form = true;
+
+  bool operator==(const MetricSchema&) const = default;
+};
+
+/// The schema of a recording with these columns (Recording::columns, or recording_columns()).
+MetricSchema metric_schema(const std::vector<std::string>& recording_columns);
+
+/// Metrics of one run. Internal wrenches tension positive (docs/output.md).
 struct SweepMetrics {
-  Vector3 h_r_final = Vector3::Zero();     ///< h_r(T)
-  Vector3 h_r_peak = Vector3::Zero();      ///< max_t |h_r| per component
-  Vector3 h_r_rms_last = Vector3::Zero();  ///< RMS of h_r over the samples with t ≥ T − 1 s
-  double tracking_rms = 0.0;               ///< RMS of |p̄_a − p_a| [m]
-  double tracking_max = 0.0;               ///< max of |p̄_a − p_a| [m]
-  /// First sample time after which |h_r_f| = |(f_x, f_y)| stays within 1 % of its peak over
-  /// the run [s]; NaN if the last sample is still above (0 if the peak is 0).
+  std::vector<double> final;     ///< per schema component: its value at T
+  std::vector<double> peak;      ///< max_t |h|
+  std::vector<double> rms_last;  ///< RMS over the samples with t ≥ T − 1 s
+  double tracking_rms = 0.0;     ///< RMS of the position tracking error [m]
+  double tracking_max = 0.0;     ///< its max [m]
+  /// First sample time after which the largest internal force magnitude, max over the
+  /// internal wrenches of |f|, stays within 1 % of its peak over the run [s]; NaN if the last
+  /// sample is still above (0 if the peak is 0).
   double settling_time = 0.0;
   long steps = 0;            ///< accepted integrator steps
   long rhs_evaluations = 0;  ///< right-hand-side evaluations
 };
 
-/// The metrics of a complete recording.
-SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& stats);
+/// The metrics of a complete recording, for the components of `schema`.
+/// @throws std::invalid_argument if the recording lacks one of the schema's columns.
+SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& stats,
+                           const MetricSchema& schema);
 
-/// sweep.csv's metric columns, in the order of metric_fields().
-const std::vector<std::string>& metric_columns();
+/// Metrics of a run that was not measured (diverged, invalid): NaN but the counters.
+SweepMetrics unmeasured_metrics(const MetricSchema& schema, const SimulationStats& stats);
+
+/// sweep.csv's metric columns, in the order of metric_fields(): <c>_T for each component, then
+/// <c>_peak, <c>_rms_last, then tracking_rms, tracking_max, settling_time, steps,
+/// rhs_evaluations.
+std::vector<std::string> metric_columns(const MetricSchema& schema);
 
 /// The metrics as sweep.csv prints them (shortest round-trip form; NaN as `nan`).
 std::vector<std::string> metric_fields(const SweepMetrics& metrics);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "coop/sweep/sweep_metrics.hpp"
+
 namespace coop {
 
 /// Most points a sweep may have (grid points × Monte Carlo samples); a larger sweep is refused.
@@ -41,18 +43,21 @@ struct MonteCarlo {
 
 /// A parsed and checked sweep file.
 struct SweepSpec {
-  std::string source;         ///< the sweep file as given
-  std::string text;           ///< its text
-  std::string scenario;       ///< the `scenario:` value as written
-  std::string scenario_path;  ///< resolved against the sweep file's folder
-  std::string scenario_text;  ///< the scenario file's text
-  std::vector<std::string> runs;  ///< selected runs, in scenario order
+  std::string source;                       ///< the sweep file as given
+  std::string text;                         ///< its text
+  std::string scenario;                     ///< the `scenario:` value as written
+  std::string scenario_path;                ///< resolved against the sweep file's folder
+  std::string scenario_text;                ///< the scenario file's text
+  std::vector<std::string> runs;            ///< selected runs, in scenario order
   std::vector<std::string> base_overrides;  ///< `set:`, applied before every point's own
-  std::vector<GridAxis> grid;  ///< first axis varies slowest
+  std::vector<GridAxis> grid;               ///< first axis varies slowest
   MonteCarlo monte_carlo;
+  /// What each run's metrics measure (sweep.csv's metric columns): from the scenario's
+  /// recording with the base overrides.
+  MetricSchema metrics;
 
-  std::size_t grid_size() const;   ///< Π over the axes of their sizes (1 without a grid)
-  std::size_t point_count() const; ///< grid_size() × max(1, samples)
+  std::size_t grid_size() const;    ///< Π over the axes of their sizes (1 without a grid)
+  std::size_t point_count() const;  ///< grid_size() × max(1, samples)
   /// sweep.csv parameter columns: the grid axes, then the Monte Carlo keys.
   std::vector<std::string> parameter_names() const;
   /// FNV-1a 64 of the sweep text and the scenario text: the identity a resume checks.
