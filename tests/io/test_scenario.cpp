@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -997,11 +998,11 @@ TEST(ScenarioDocument, ReadsWhatParseScenarioReadsErrorsAtTheSameLine) {
 
 // Everything a simulation reads from a scenario, as text: each run's first 20 ms recorded as
 // CSV, with the run names and elbow branches; or the error's what().
-std::string simulated(const std::function<Scenario()>& read) {
+std::string simulated(const std::function<Scenario()>& read, double horizon = 0.02) {
   try {
     const Scenario sc = read();
     SimulationSetup setup = sc.simulation_setup();
-    setup.options.duration = std::min(setup.options.duration, 0.02);
+    setup.options.duration = std::min(setup.options.duration, horizon);
     std::string out;
     for (const RunSpec& run : sc.runs)
       out += run.name + "\n" + to_csv(simulate(setup, run.controller));
@@ -1063,6 +1064,69 @@ TEST(ScenarioDocument, ReadsOverriddenSectionsAndSharesTheOthersAsParseScenario)
     errors += expected.rfind("error: ", 0) == 0 ? 1 : 0;
   }
   EXPECT_EQ(errors, 7);  // the sets marked as errors above are errors
+}
+
+TEST(ScenarioDocument, RandomOverrideSetsReadAsParseScenarioReadsThem) {
+  // 100 sets of 1 to 3 overrides drawn from valid and invalid ones over every section, read in
+  // turn from one document: each gives what parse_scenario gives (2 ms of every run simulated,
+  // or the same error), whatever the sets before it changed or failed on.
+  const std::vector<std::string> pool = {
+      "object.length=0.203",
+      "object.length=0.199",
+      "object.model_length=0.201",
+      "object.stiffness=[2.0e5, 1.0e5, 1.0e5]",
+      "object.length=-1",
+      "object=~",
+      "arms.arm1.links[2].mass=6",
+      "arms[1].links[0].damping=3",
+      "arms.arm2.elbow=negative",
+      "arms[0].base=[0.01, 0, 0]",
+      "arms[5].base=[0, 0, 0]",
+      "arms.arm1.links=[]",
+      "task.relative_distance=0.21",
+      "task.absolute_position.duration=1.5",
+      "task.inversion=clik",
+      "task.nonsense=1",
+      "simulation.duration=0.5",
+      "simulation.integrator=dopri5",
+      "simulation.control_period=1.0e-4",
+      "simulation.tolerance=0",
+      "runs.joint_space.kp=[1, 2, 3, 4, 5, 6]",
+      "runs.object_space.kd=[1, 2, 3]",
+      "runs.gravity_only.controller=joint_space",
+      "runs.extra.controller=gravity",
+      "gravity=[0, -9.7]",
+      "initial.arm2.dq=[0, 0.1, 0]",
+      "initial.arm3.q=[0, 0, 0]",
+      "space=spatial",
+  };
+  std::mt19937 rng(20261221);
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  std::uniform_int_distribution<int> count(1, 3);
+  const ScenarioDocument document(kBase, "test.yaml");
+  // Read without overrides after each set: the document itself must be left as it was.
+  const std::vector<std::string> none;
+  const std::string pristine =
+      simulated([&] { return parse_scenario(kBase, "test.yaml", none); }, 0.002);
+  int errors = 0;
+  for (int k = 0; k < 100; ++k) {
+    std::vector<std::string> overrides;
+    for (int j = count(rng); j > 0; --j) overrides.push_back(pool[pick(rng)]);
+    const std::string expected =
+        simulated([&] { return parse_scenario(kBase, "test.yaml", overrides); }, 0.002);
+    ASSERT_EQ(first_difference(simulated([&] { return document.read(overrides, false); }, 0.002),
+                               expected),
+              "")
+        << "set " << k << ": " << ::testing::PrintToString(overrides);
+    ASSERT_EQ(
+        first_difference(simulated([&] { return document.read(none, false); }, 0.002), pristine),
+        "")
+        << "after set " << k << ": " << ::testing::PrintToString(overrides);
+    errors += expected.rfind("error: ", 0) == 0 ? 1 : 0;
+  }
+  // Both kinds were drawn often.
+  EXPECT_GT(errors, 20);
+  EXPECT_LT(errors, 80);
 }
 
 }  // namespace
