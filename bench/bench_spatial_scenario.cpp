@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <kdl/chainfdsolver_recursive_newton_euler.hpp>
@@ -185,10 +186,16 @@ void box_run(benchmark::State& st) {
   const RunSpec& run = sc.runs[static_cast<std::size_t>(st.range(0))];
   const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
   SimulationStats stats;
+  double integration_s = 0.0;
   for (auto _ : st) {
     const Recording rec = simulate(setup, run.controller, &stats);
+    integration_s += stats.wall_time_s;
     benchmark::DoNotOptimize(rec.values.data());
   }
+  // The measure: the integration alone (advance_to()), without configure and recording.
+  st.counters["integration_ms"] =
+      1e3 * integration_s /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, st.iterations()));
   st.counters["steps"] = static_cast<double>(stats.steps);
   st.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
   st.counters["decompositions"] = static_cast<double>(stats.decompositions);

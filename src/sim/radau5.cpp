@@ -1,7 +1,9 @@
 #include "coop/sim/radau5.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 
 namespace coop {
@@ -30,6 +32,66 @@ constexpr double kFacMax = 5.0;        // quot ≤ 5: shrink at most 5×
 constexpr double kThetaReuse = 1e-3;   // reuse J when the Newton contraction was below this
 constexpr double kUround = std::numeric_limits<double>::epsilon();
 
+// The eigenbasis of A⁻¹ [Hairer & Wanner 1996, §IV.8]: T = (v₁, Re v₂, Im v₂) with A⁻¹ v₁ = γ v₁
+// and A⁻¹ v₂ = (α + iβ) v₂, so that Λ = T⁻¹ A⁻¹ T = diag(γ, [α β; −β α]).
+struct StageBasis {
+  double T[3][3];   // ΔZ_i = Σ_j T_ij ΔW_j
+  double Ti[3][3];  // T⁻¹
+  double P[3][3];   // T⁻¹ A⁻¹
+  double Ti1[3];    // T⁻¹ (1, 1, 1)ᵀ
+  double L[2][2];   // the 2 × 2 block of Λ, [α β; −β α]
+};
+
+StageBasis make_stage_basis() {
+  Eigen::Matrix3d A;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) A(i, j) = kA[i][j];
+  }
+  const Eigen::Matrix3d Ainv = A.inverse();
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(Ainv);
+  int real = 0, pair = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::complex<double> l = es.eigenvalues()[k];
+    if (l.imag() == 0.0) real = k;
+    if (l.imag() > 0.0) pair = k;
+  }
+  Eigen::Matrix3d T;
+  T.col(0) = es.eigenvectors().col(real).real();
+  T.col(1) = es.eigenvectors().col(pair).real();
+  T.col(2) = es.eigenvectors().col(pair).imag();
+  const Eigen::Matrix3d Ti = T.inverse();
+  const Eigen::Matrix3d P = Ti * Ainv;
+  const Eigen::Vector3d Ti1 = Ti * Eigen::Vector3d::Ones();
+  const Eigen::Matrix3d L = P * T;
+  StageBasis b{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      b.T[i][j] = T(i, j);
+      b.Ti[i][j] = Ti(i, j);
+      b.P[i][j] = P(i, j);
+    }
+    b.Ti1[i] = Ti1[i];
+  }
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) b.L[i][j] = L(i + 1, j + 1);
+  }
+  return b;
+}
+
+const StageBasis& stage_basis() {
+  static const StageBasis basis = make_stage_basis();
+  return basis;
+}
+
+// inv = (P⁻¹ L U)⁻¹ in place, without the temporaries of PartialPivLU::inverse().
+void invert(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& inv) {
+  inv.setZero();
+  const auto& p = lu.permutationP().indices();
+  for (Eigen::Index j = 0; j < inv.cols(); ++j) inv(p[j], j) = 1.0;
+  lu.matrixLU().triangularView<Eigen::UnitLower>().solveInPlace(inv);
+  lu.matrixLU().triangularView<Eigen::Upper>().solveInPlace(inv);
+}
+
 // Lagrange basis of the collocation polynomial through θ = 0, c₁, c₂, 1 (values 0, Z₁, Z₂, Z₃).
 void lagrange(double th, double w[3]) {
   // u(θ) = Σ Zᵢ ℓᵢ(θ), ℓᵢ vanishing at 0 and at the two other nodes.
@@ -49,6 +111,7 @@ Radau5::Radau5(int n, const Radau5Options& options)
       scal_(Eigen::VectorXd::Ones(n)),
       Z_(Eigen::VectorXd::Zero(3 * n)),
       dZ_(Eigen::VectorXd::Zero(3 * n)),
+      dW_(Eigen::VectorXd::Zero(3 * n)),
       F_(Eigen::VectorXd::Zero(3 * n)),
       rhs3_(Eigen::VectorXd::Zero(3 * n)),
       xs_(Eigen::VectorXd::Zero(n)),
@@ -58,15 +121,18 @@ Radau5::Radau5(int n, const Radau5Options& options)
       f_pert_(Eigen::VectorXd::Zero(n)),
       cont_(Eigen::VectorXd::Zero(3 * n)),
       J_(Eigen::MatrixXd::Zero(n, n)),
-      M_(Eigen::MatrixXd::Identity(3 * n, 3 * n)),
       E_(Eigen::MatrixXd::Identity(n, n)),
-      lu_M_(3 * n),
-      lu_E_(n) {
+      E_inv_(Eigen::MatrixXd::Identity(n, n)),
+      C_(Eigen::MatrixXd::Identity(2 * n, 2 * n)),
+      C_inv_(Eigen::MatrixXd::Identity(2 * n, 2 * n)),
+      lu_E_(n),
+      lu_C_(2 * n) {
+  stage_basis();
   // RADAU5's tolerance transformation: rtol' = 0.1 rtol^(2/3), atol' = rtol' atol / rtol.
   rtol_ = 0.1 * std::pow(options.rtol, 2.0 / 3.0);
   atol_ = rtol_ * options.atol / options.rtol;
-  lu_M_.compute(M_);
   lu_E_.compute(E_);
+  lu_C_.compute(C_);
 }
 
 void Radau5::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
@@ -93,6 +159,7 @@ void Radau5::restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexc
   // Continuing from the end of the last step: the solution is continuous across the jump of
   // its derivative, so the last collocation polynomial still gives the Newton starting values.
   const bool continues = t == t_ && x == x_ && h_old_ > 0.0;
+  jump_ = continues;
   if (!continues) {
     t_old_ = t;
     x_old_ = x;
@@ -130,20 +197,39 @@ void Radau5::compute_jacobian(OdeSystem& system) noexcept {
 }
 
 void Radau5::decompose(double h) noexcept {
-  // M = I − h A ⊗ J ;  E = (γ₀/h) I − J
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      auto block = M_.block(i * n_, j * n_, n_, n_);
-      block = (-h * kA[i][j]) * J_;
-      if (i == j) block.diagonal().array() += 1.0;
-    }
-  }
+  // E = (γ/h) I − J ;  C = (Λ₂₂/h) ⊗ I − I₂ ⊗ J, Λ₂₂ = [α β; −β α]
+  const StageBasis& b = stage_basis();
   E_ = -J_;
   E_.diagonal().array() += kGamma0 / h;
-  lu_M_.compute(M_);
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      auto block = C_.block(i * n_, j * n_, n_, n_);
+      if (i == j) {
+        block = -J_;
+        block.diagonal().array() += b.L[i][j] / h;
+      } else {
+        block.setZero();
+        block.diagonal().setConstant(b.L[i][j] / h);
+      }
+    }
+  }
   lu_E_.compute(E_);
+  lu_C_.compute(C_);
+  invert(lu_E_, E_inv_);
+  invert(lu_C_, C_inv_);
   ++stats_.decompositions;
   have_decomposition_ = true;
+}
+
+void Radau5::solve_stages() noexcept {
+  // ((Λ/h)⊗I − I⊗J) ΔW = G: ΔW₁ = E⁻¹ G₁, (ΔW₂, ΔW₃) = C⁻¹ (G₂, G₃); then ΔZ = (T⊗I) ΔW.
+  const StageBasis& b = stage_basis();
+  dW_.head(n_).noalias() = E_inv_ * rhs3_.head(n_);
+  dW_.tail(2 * n_).noalias() = C_inv_ * rhs3_.tail(2 * n_);
+  for (int i = 0; i < 3; ++i) {
+    dZ_.segment(i * n_, n_) = b.T[i][0] * dW_.head(n_) + b.T[i][1] * dW_.segment(n_, n_) +
+                              b.T[i][2] * dW_.segment(2 * n_, n_);
+  }
 }
 
 double Radau5::scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept {
@@ -186,7 +272,17 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
         Z_.segment(i * n_, n_) = w[0] * cont_.segment(0, n_) + w[1] * cont_.segment(n_, n_) +
                                  w[2] * cont_.segment(2 * n_, n_) - cont_.segment(2 * n_, n_);
       }
+      if (jump_) {
+        // ẋ jumped by Δf = f(t, x) − F₃ (the last stage of the last step, before the jump): the
+        // Newton step for it, (I − h A⊗J) δZ = h (A⊗I)(1⊗Δf), i.e. G = (T⁻¹ 1)⊗Δf.
+        fs_ = f0_ - F_.segment(2 * n_, n_);
+        const StageBasis& b = stage_basis();
+        for (int k = 0; k < 3; ++k) rhs3_.segment(k * n_, n_) = b.Ti1[k] * fs_;
+        solve_stages();
+        Z_ += dZ_;
+      }
     }
+    jump_ = false;
 
     // Simplified Newton on (I − h A⊗J) ΔZ = −Z + h (A⊗I) F(Z).
     faccon_ = std::pow(std::max(faccon_, kUround), 0.8);
@@ -207,12 +303,16 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
       if (!F_.allFinite()) {
         break;
       }
-      for (int i = 0; i < 3; ++i) {
-        auto r = rhs3_.segment(i * n_, n_);
-        r = -Z_.segment(i * n_, n_);
-        for (int j = 0; j < 3; ++j) r += (h * kA[i][j]) * F_.segment(j * n_, n_);
+      // G = (T⁻¹⊗I)(F − ((h A)⁻¹⊗I) Z), the residual −Z + h (A⊗I) F in the eigenbasis.
+      const StageBasis& b = stage_basis();
+      for (int k = 0; k < 3; ++k) {
+        auto g = rhs3_.segment(k * n_, n_);
+        g.setZero();
+        for (int j = 0; j < 3; ++j) {
+          g += b.Ti[k][j] * F_.segment(j * n_, n_) - (b.P[k][j] / h) * Z_.segment(j * n_, n_);
+        }
       }
-      dZ_.noalias() = lu_M_.solve(rhs3_);
+      solve_stages();
       const double dyno = scaled_norm(dZ_, 3);
       if (newt > 1) {
         const double thq = dyno / dyno_old;

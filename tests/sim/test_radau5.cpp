@@ -77,6 +77,60 @@ double oscillator_error(double tol, long* steps) {
   return (radau.state() - Eigen::Vector2d(std::cos(10.0), -std::sin(10.0))).norm();
 }
 
+// ẋ = J x with J = Q diag([−1 20; −20 −1], −50, −3000) Qᵀ: an oscillatory pair and two real
+// modes, one of them stiff.
+class LinearFourModes final : public OdeSystem {
+ public:
+  LinearFourModes() {
+    Eigen::Matrix4d D = Eigen::Matrix4d::Zero();
+    D.block<2, 2>(0, 0) << -1.0, 20.0, -20.0, -1.0;
+    D(2, 2) = -50.0;
+    D(3, 3) = -3000.0;
+    Eigen::Matrix4d M;
+    M << 1.0, 0.3, -0.2, 0.1, 0.4, -1.0, 0.5, 0.2, -0.3, 0.2, 1.0, 0.6, 0.1, 0.7, -0.4, 1.0;
+    const Eigen::Matrix4d R = M.householderQr().householderQ();  // orthogonal
+    J = R * D * R.transpose();
+  }
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+    dx = J * x;
+  }
+  Eigen::Matrix4d J;
+};
+
+// A Radau IIA step on ẋ = J x is x₁ = R(hJ) x₀ with R(z) = (1 + 2z/5 + z²/20) /
+// (1 − 3z/5 + 3z²/20 − z³/60), the (2,3) Padé approximant of eᶻ [Hairer & Wanner 1996,
+// Table IV.5.13]: an independent check of the stage solve in the eigenbasis of A⁻¹ (T, Λ, the
+// residual's T⁻¹ A⁻¹), whatever the step sizes the controller picks.
+TEST(Radau5, EachStepOnALinearSystemIsThePadeApproximant) {
+  LinearFourModes sys;
+  const Eigen::Vector4d x0(1.0, -0.5, 2.0, 0.3);
+  Radau5 radau(4, {1e-8, 1e-8, 1e-5, 1e-14, 1.0});
+  radau.reset(0.0, x0);
+  double worst = 0.0;
+  Eigen::Vector4d x = x0;
+  while (radau.time() < 2.0) {
+    ASSERT_EQ(radau.step(sys, 2.0), Radau5Status::kOk);
+    const double h = radau.time() - radau.t_previous();
+    const Eigen::Matrix4d Z = h * sys.J, I = Eigen::Matrix4d::Identity();
+    const Eigen::Matrix4d P = I + 0.4 * Z + Z * Z / 20.0;
+    const Eigen::Matrix4d Q = I - 0.6 * Z + 0.15 * Z * Z - Z * Z * Z / 60.0;
+    const Eigen::Vector4d expected = Q.partialPivLu().solve(P * x);
+    worst = std::max(worst, (radau.state() - expected).norm() / x0.norm());
+    x = radau.state();
+  }
+  // Measured 1.2e-13 |x₀|: the Newton iterations stop at a fraction of the tolerance, and the
+  // reference's own solve (κ(Q) ≈ 10² at h|λ| ≈ 25) errs by ~1e-14.
+  EXPECT_LT(worst, 1e-12);
+  // The iteration matrix is exact up to the finite-difference Jacobian, so Newton converges in one
+  // or two iterations: measured 4.78 evaluations per step (f₀ and 3 per iteration). A wrong
+  // matrix in the eigenbasis (e.g. 1 % off in β) would need two or more at every step (≥ 7).
+  const Radau5Stats& st = radau.stats();
+  EXPECT_EQ(st.rejected, 0);
+  EXPECT_LE(static_cast<double>(st.evaluations - 4 * st.jacobians),
+            5.5 * static_cast<double>(st.steps));
+}
+
 TEST(Radau5, ErrorFollowsTheTolerance) {
   long s1 = 0, s2 = 0;
   const double e1 = oscillator_error(1e-5, &s1);
@@ -121,7 +175,8 @@ class HeldInput final : public OdeSystem {
 // A sampled-data run restarts the integrator at every sample (docs/model.md §6, zero-order hold).
 // The samples are k T, so the step lengths T − (t_k − t) differ in their last bits: they must not
 // cost a new factorization each, and the Newton iterations start from the last collocation
-// polynomial (the state is continuous across the sample) rather than from zero.
+// polynomial (the state is continuous across the sample) rather than from zero, corrected by
+// the linear response to the jump of ẋ.
 TEST(Radau5, ZeroOrderHoldRestartsKeepTheNewtonMatrixAndStayExact) {
   HeldInput sys;
   const double T = 1e-3;
@@ -143,12 +198,12 @@ TEST(Radau5, ZeroOrderHoldRestartsKeepTheNewtonMatrixAndStayExact) {
   }
   // Measured 2.9e-9 x_max at tolerance 1e-8; a sample applied one step late errs by ~|Δb| T.
   EXPECT_LT(worst, 1e-8 * x_max);
-  // Measured: 18 factorizations (the transient of x(0)) and 4.9 evaluations per sample; with a
-  // factorization per round-off change of the step and Newton from zero at every sample,
-  // 1,063 and 7.4.
+  // Measured: 18 factorizations (the transient of x(0)) and 4.10 evaluations per sample; 4.9
+  // without the starting values' correction for the jump of ẋ, and with a factorization per
+  // round-off change of the step and Newton from zero at every sample, 1,063 and 7.4.
   const Radau5Stats& st = radau.stats();
   EXPECT_LE(st.decompositions, 50);
-  EXPECT_LE(st.evaluations, 6 * samples);
+  EXPECT_LE(static_cast<double>(st.evaluations), 4.3 * samples);
 }
 
 // The paper's closed loop: radau at its default tolerance against Dormand–Prince 1000× tighter,

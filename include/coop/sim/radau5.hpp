@@ -3,7 +3,11 @@
 /// Radau IIA of order 5 (three stages, stiffly accurate, L-stable) with error control, simplified
 /// Newton iterations, Jacobian reuse and continuous output, following the step-size, Newton and
 /// error-estimation strategy of [Hairer & Wanner 1996, §IV.8] (their RADAU5 code). The stage
-/// system (I − h A⊗J) ΔZ = −Z + h (A⊗I) F(Z) is solved with a dense LU of size 3n; J is a
+/// system (I − h A⊗J) ΔZ = −Z + h (A⊗I) F(Z) is solved, as in RADAU5, in the eigenbasis of A⁻¹:
+/// with T⁻¹ A⁻¹ T = diag(γ, [α β; −β α]) it splits into an n × n system (γ/h I − J) and the
+/// 2n × 2n real form of the complex n × n system ((α − iβ)/h I − J), instead of one 3n × 3n
+/// system. The two matrices are factorized rarely and applied at every Newton iteration, so their
+/// inverses are formed at each factorization and applied as matrix–vector products. J is a
 /// forward-difference Jacobian of the right-hand side. Built for the closed loop of coop, whose
 /// fastest modes are real and around −10⁴…−10⁵ s⁻¹: explicit methods are stability-bound there.
 ///
@@ -40,7 +44,7 @@ struct Radau5Stats {
   long steps = 0;           ///< accepted steps
   long rejected = 0;        ///< rejected steps (error test or Newton failure)
   long jacobians = 0;       ///< finite-difference Jacobians
-  long decompositions = 0;  ///< LU factorizations of the 3n × 3n stage matrix
+  long decompositions = 0;  ///< factorizations of the stage system (n × n and 2n × 2n)
   long evaluations = 0;     ///< right-hand-side evaluations, Jacobians included
 };
 
@@ -77,6 +81,9 @@ class Radau5 {
                 Eigen::VectorXd& dx) noexcept;
   void compute_jacobian(OdeSystem& system) noexcept;
   void decompose(double h) noexcept;
+  /// ΔZ = (I − h A⊗J)⁻¹ ((h A)⁻¹⊗I)⁻¹ G for G = ((h A)⁻¹⊗I) r given in the eigenbasis of A⁻¹,
+  /// i.e. G_W = (T⁻¹⊗I) G in rhs3_; the result in dZ_.
+  void solve_stages() noexcept;
   double scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept;
 
   int n_;
@@ -84,15 +91,19 @@ class Radau5 {
   double rtol_, atol_;  // transformed tolerances
   double t_ = 0.0, t_old_ = 0.0, h_ = 0.0, h_old_ = 0.0, h_old_decomposed_ = 0.0;
   Eigen::VectorXd x_, x_old_, f0_, scal_;
-  Eigen::VectorXd Z_, dZ_, F_, rhs3_, xs_, fs_, err_, x_pert_, f_pert_;
+  Eigen::VectorXd Z_, dZ_, dW_, F_, rhs3_, xs_, fs_, err_, x_pert_, f_pert_;
   Eigen::VectorXd cont_;  // (Z_1, Z_2, Z_3) of the last accepted step, for interpolate()
-  Eigen::MatrixXd J_, M_, E_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_M_, lu_E_;
+  Eigen::MatrixXd J_;
+  Eigen::MatrixXd E_,
+      E_inv_;  // E = γ/h I − J, the real eigenvalue's block (and the error estimate's)
+  Eigen::MatrixXd C_, C_inv_;  // C = [α/h I − J, β/h I; −β/h I, α/h I − J], the complex pair's
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_E_, lu_C_;
   bool jacobian_fresh_ = false;  // J evaluated at the current x_
   bool jacobian_valid_ = false;  // J may be used (fresh, or reused after a fast Newton)
   bool have_decomposition_ = false;
   bool f0_current_ = false;  // f0_ = f(t_, x_)
   bool first_ = true;
+  bool jump_ = false;  // restart() continued across a jump of ẋ: correct the start values
   bool last_rejected_ = false;
   double faccon_ = 1.0;
   double theta_ = 1.0;
