@@ -146,6 +146,7 @@ void Radau5::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcep
   have_decomposition_ = false;
   f0_current_ = false;
   first_ = true;
+  jump_ = false;
   last_rejected_ = false;
   faccon_ = 1.0;
   theta_ = 1.0;
@@ -242,6 +243,7 @@ double Radau5::scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept 
 
 Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
   const double fnewt = std::max(10.0 * kUround / rtol_, std::min(0.03, std::sqrt(rtol_)));
+  const StageBasis& b = stage_basis();
   if (!f0_current_) {
     evaluate(system, t_, x_, f0_);
     if (!f0_.allFinite()) return Radau5Status::kNotFinite;
@@ -276,7 +278,6 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
         // ẋ jumped by Δf = f(t, x) − F₃ (the last stage of the last step, before the jump): the
         // Newton step for it, (I − h A⊗J) δZ = h (A⊗I)(1⊗Δf), i.e. G = (T⁻¹ 1)⊗Δf.
         fs_ = f0_ - F_.segment(2 * n_, n_);
-        const StageBasis& b = stage_basis();
         for (int k = 0; k < 3; ++k) rhs3_.segment(k * n_, n_) = b.Ti1[k] * fs_;
         solve_stages();
         Z_ += dZ_;
@@ -304,7 +305,6 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
         break;
       }
       // G = (T⁻¹⊗I)(F − ((h A)⁻¹⊗I) Z), the residual −Z + h (A⊗I) F in the eigenbasis.
-      const StageBasis& b = stage_basis();
       for (int k = 0; k < 3; ++k) {
         auto g = rhs3_.segment(k * n_, n_);
         g.setZero();
