@@ -20,8 +20,10 @@ from collections import namedtuple
 from pathlib import Path
 
 import matplotlib
-import matplotlib.image
+import matplotlib.axis
 import matplotlib.ticker
+import PIL.Image
+import PIL.PngImagePlugin
 
 matplotlib.use("Agg")
 
@@ -529,6 +531,53 @@ class _MemoLabels:
         return list(entry["labels"])
 
 
+class _MemoAxis:
+    """Mixin for a linear XAxis or YAxis.
+
+    With no minor ticks (a NullLocator's empty list), nothing is to be removed where they
+    overlap the major ones; ``Axis.get_minorticklocs`` would still compare the empty list with
+    the major ticks (``np.isclose``) at each of the hundreds of tick updates of a layout.
+
+    With a memoized locator and formatter (:class:`_MemoTicks`, :class:`_MemoLabels`) and no
+    minor ticks, ``Axis._update_ticks`` (the ticks' positions and labels set, the ticks inside
+    the view returned) is a function of the view interval, the tick space, the formatter's
+    settings and the tick objects: when none changed since the last call, the ticks are as
+    that call left them, and the call returns the same ticks without setting them again.
+    """
+
+    def get_minorticklocs(self):
+        if type(self.minor.locator) is matplotlib.ticker.NullLocator:
+            return np.asarray(self.minor.locator(), dtype=float)
+        return super().get_minorticklocs()
+
+    def _update_ticks(self):
+        major, minor = self.major, self.minor
+        if not (isinstance(major.locator, _MemoTicks) and isinstance(major.formatter, _MemoLabels)
+                and type(minor.locator) is matplotlib.ticker.NullLocator
+                and type(minor.formatter) is matplotlib.ticker.NullFormatter
+                and self.get_scale() == "linear"):
+            return super()._update_ticks()
+        formatter = major.formatter
+        key = (tuple(self.get_view_interval()), self.get_tick_space(), id(major.locator),
+               id(formatter), formatter._coop_key(()))
+        last = self.__dict__.get("_coop_last_update")
+        if last is not None and last[0] == key and all(
+                a is b and m == n for (a, m), (b, n) in zip(last[1], self._coop_tick_lists())):
+            formatter.set_locs(last[2])
+            return list(last[3])
+        ticks = super()._update_ticks()
+        # The memo holds the objects whose identities it compares, so that none is reused.
+        self.__dict__["_coop_last_update"] = (key, self._coop_tick_lists(), formatter.locs,
+                                              list(ticks), major.locator, formatter)
+        return ticks
+
+    def _coop_tick_lists(self):
+        """The tick lists (created on first use by matplotlib's _LazyTickList, dropped when the
+        ticks are reset), each with its length: new or removed ticks change it."""
+        return tuple((ticks, len(ticks)) for ticks in (
+            self.__dict__.get("majorTicks", ()), self.__dict__.get("minorTicks", ())))
+
+
 _MEMO_CLASSES = {}
 MEMOIZE_TICKS = True  # tests compare the figures drawn without it
 
@@ -536,9 +585,9 @@ MEMOIZE_TICKS = True  # tests compare the figures drawn without it
 def _memoized(obj, mixin):
     """``obj`` turned into an instance of a subclass of its own type with ``mixin``."""
     base = type(obj)
-    cls = _MEMO_CLASSES.get(base)
+    cls = _MEMO_CLASSES.get((base, mixin))
     if cls is None:
-        cls = _MEMO_CLASSES[base] = type(f"Memo{base.__name__}", (mixin, base), {})
+        cls = _MEMO_CLASSES[base, mixin] = type(f"Memo{base.__name__}", (mixin, base), {})
     obj.__class__ = cls
     return obj
 
@@ -550,6 +599,8 @@ def memoize_ticks(fig):
         return
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
+            if type(axis) in (matplotlib.axis.XAxis, matplotlib.axis.YAxis):
+                _memoized(axis, _MemoAxis)
             for ticker in (axis.major, axis.minor):
                 if type(ticker.locator) in (matplotlib.ticker.AutoLocator,
                                             matplotlib.ticker.MaxNLocator):
@@ -632,10 +683,12 @@ def save_figure(fig, results_dir, stem):
     for ext in ("png", "svg"):
         path = out_dir / f"{stem}.{ext}"
         tmp = out_dir / f".{stem}.{ext}.tmp"
-        if ext == "png" and _drawn_canvas(fig):
-            # What savefig(dpi=DPI) writes, without drawing the figure a second time.
-            matplotlib.image.imsave(tmp, fig.canvas.buffer_rgba(), format="png",
-                                    origin="upper", dpi=DPI, metadata=_metadata(ext))
+        if ext == "png" and fig.dpi == DPI and isinstance(fig.canvas, FigureCanvasAgg):
+            # The pixels savefig(dpi=DPI) writes, without drawing the figure a second time when
+            # the canvas holds it already.
+            if not _drawn_canvas(fig):
+                fig.canvas.draw()
+            write_png(tmp, fig.canvas.buffer_rgba())
             # The SVG keeps the layout the PNG shows: without its layout engine the figure is
             # not laid out again by savefig (twice for SVG, a dry run and the drawing), which
             # was half the cost of a figure; the SVG's own text metrics would have moved
@@ -646,6 +699,26 @@ def save_figure(fig, results_dir, stem):
         os.replace(tmp, path)
         paths.append(path)
     return paths
+
+
+PNG_COMPRESS_LEVEL = 1
+"""zlib level of the figures' PNG files. Written as RGB (the canvas is opaque), level 1 gives
+files of the size of matplotlib's RGBA files at level 6, in less than half the time
+(docs/performance.md)."""
+
+
+def write_png(path, rgba):
+    """Write the ``rgba`` canvas buffer (rows top to bottom) to ``path`` as a PNG of 150 dpi:
+    RGB when every pixel is opaque (the same pixels, no alpha channel to encode), else RGBA."""
+    pixels = np.asarray(rgba)
+    image = PIL.Image.fromarray(pixels, "RGBA")
+    if pixels[..., 3].min() == 255:
+        image = image.convert("RGB")
+    info = PIL.PngImagePlugin.PngInfo()
+    for key, value in _metadata("png").items():
+        info.add_text(key, value)
+    image.save(path, format="png", pnginfo=info, dpi=(DPI, DPI),
+               compress_level=PNG_COMPRESS_LEVEL)
 
 
 def _metadata(ext):

@@ -117,14 +117,26 @@ def _cpus():
     return os.cpu_count() or 1
 
 
-def _idle_cpus():
-    """CPUs not kept busy by other work (1-minute load average), at least 1: on a loaded
-    machine, more processes only add the cost of forking them."""
+def _busy_cpus():
+    """Tasks running or ready to run now, other than this process: the fourth field of
+    /proc/loadavg ("running/total", this process included); elsewhere the 1-minute load
+    average. The load average lags by a minute: right after a build or a run it still counts
+    the cores that have gone idle since, and the figures would be drawn in one process."""
     try:
-        load = os.getloadavg()[0]
+        with open("/proc/loadavg", encoding="ascii") as f:
+            return max(0, int(f.read().split()[3].split("/")[0]) - 1)
+    except (OSError, IndexError, ValueError):
+        pass
+    try:
+        return int(os.getloadavg()[0] + 0.5)
     except OSError:
-        load = 0.0
-    return max(1, _cpus() - int(load + 0.5))
+        return 0
+
+
+def _idle_cpus():
+    """CPUs not kept busy by other work, at least 1: on a loaded machine, more processes only
+    add the cost of forking them."""
+    return max(1, _cpus() - _busy_cpus())
 
 
 def _animate():

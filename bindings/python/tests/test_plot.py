@@ -248,6 +248,66 @@ def test_memoized_ticks_draw_the_same_files(runs, scenario, tmp_path, monkeypatc
     assert np.array_equal(ax.yaxis.get_major_locator()(), fresh())
 
 
+def _canvas_pixels(fig):
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
+@pytest.mark.parametrize("change", ["zoom", "reset_ticks", "tick_params", "formatter"])
+def test_memoized_axes_follow_later_changes(runs, monkeypatch, change):
+    """The memoized tick updates (figures._MemoAxis) are redone when the view, the tick
+    objects or the formatter change after a layout: the drawing equals that of a figure
+    drawn without the memo and changed the same way."""
+    t_f = figures.motion_end_time(figures._reference_run(runs))
+
+    def changed(memoize):
+        monkeypatch.setattr(figures, "MEMOIZE_TICKS", memoize)
+        fig = figures.tracking_figure(runs, t_f)
+        ax = fig.axes[0]
+        if memoize:
+            assert type(ax.yaxis).__name__ == "MemoYAxis"
+        if change == "zoom":
+            low, high = ax.get_ylim()
+            ax.set_ylim(low, low + (high - low) / 7.0)
+        elif change == "reset_ticks":  # new tick objects, made with the new parameters
+            ax.yaxis.reset_ticks()
+            ax.yaxis.set_tick_params(labelcolor="tab:red")
+        elif change == "tick_params":
+            ax.tick_params(axis="y", labelsize=13)
+        else:
+            ax.yaxis.get_major_formatter().set_powerlimits((-1, 1))
+        return _canvas_pixels(fig)
+
+    memo, plain = changed(True), changed(False)
+    assert memo.shape == plain.shape
+    assert np.array_equal(memo, plain)
+
+
+def test_png_files_hold_the_canvas_pixels(runs, tmp_path):
+    """figures.write_png (RGB of an opaque canvas, zlib level 1) keeps savefig's pixels; a
+    canvas with transparent pixels keeps its alpha channel."""
+    import io
+    t_f = figures.motion_end_time(figures._reference_run(runs))
+    fig = figures.internal_figure(next(iter(runs.values())), t_f)
+    png = figures.save_figure(fig, tmp_path, "internal")[0]
+    reference = io.BytesIO()
+    fig.savefig(reference, format="png", dpi=figures.DPI)
+    with Image.open(png) as written, Image.open(reference) as saved:
+        assert written.mode == "RGB" and saved.mode == "RGBA"
+        assert written.size == saved.size
+        assert np.array_equal(np.asarray(written), np.asarray(saved)[..., :3])
+        assert np.asarray(saved)[..., 3].min() == 255
+        assert written.info["Software"] == "coop.figures (matplotlib)"
+        assert abs(written.info["dpi"][0] - figures.DPI) < 0.05
+    fig.patch.set_alpha(0.5)
+    pixels = _canvas_pixels(fig)
+    path = tmp_path / "translucent.png"
+    figures.write_png(path, fig.canvas.buffer_rgba())
+    with Image.open(path) as written:
+        assert written.mode == "RGBA"
+        assert np.array_equal(np.asarray(written), pixels)
+
+
 def test_animation_frames_are_the_full_drawing(runs, scenario):
     """Frames drawn over a cached background (blitting) equal a full redraw, pixel for pixel."""
     anim = animation.ArmsAnimation(runs, scenario.arms)
@@ -386,3 +446,18 @@ def test_report_renders_in_headless_chromium(plotted, tmp_path):
     assert grey.std() > 10.0
     assert (grey < 200).mean() > 0.02
     assert len(np.unique(colours)) > 8
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/loadavg"), reason="Linux /proc")
+def test_busy_cpus_counts_a_running_process():
+    """plot._busy_cpus reads the tasks running now (not the load average of the last minute):
+    a process spinning in a loop is counted, and the figures use the other CPUs."""
+    spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.3)
+        counts = [plot._busy_cpus() for _ in range(20)]
+    finally:
+        spinner.kill()
+        spinner.wait()
+    assert max(counts) >= 1
+    assert plot._idle_cpus() >= 1
