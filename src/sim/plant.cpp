@@ -58,8 +58,8 @@ void compute_grasp_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& da
     F_W += shift_wrench<S>(data.hand_wrenches[iu], Vec(X_WO.p - X_i.p));
   }
   data.F_O.template head<S::kLinear>() = X_WO.R.transpose() * F_W.template head<S::kLinear>();
-  data.F_O.template tail<S::kAngular>() = S::rotate(
-      X_WO.R.transpose(), typename S::Angular(F_W.template tail<S::kAngular>()));
+  data.F_O.template tail<S::kAngular>() =
+      S::rotate(X_WO.R.transpose(), typename S::Angular(F_W.template tail<S::kAngular>()));
 }
 
 }  // namespace
@@ -77,8 +77,15 @@ void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& tau,
                       Eigen::Ref<Eigen::VectorXd> dx) {
-  const int nq = model.nq();
   plant_kinematics(model, data, x);
+  plant_dynamics(model, data, x, tau, dx);
+}
+
+template <class S>
+void plant_dynamics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                    const Eigen::Ref<const Eigen::VectorXd>& x,
+                    const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> dx) {
+  const int nq = model.nq();
   for (int i = 0; i < model.n_arms(); ++i) {
     const auto iu = static_cast<std::size_t>(i);
     const ChainModel<S>& arm = model.arms[iu];
@@ -132,15 +139,17 @@ double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
   return E;
 }
 
-#define COOP_INSTANTIATE_PLANT(S)                                                             \
-  template JointVector joint_friction<S>(const ChainModel<S>&,                                \
-                                         const Eigen::Ref<const Eigen::VectorXd>&);           \
-  template void plant_derivative<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,              \
-                                    const Eigen::Ref<const Eigen::VectorXd>&,                 \
-                                    const Eigen::Ref<const Eigen::VectorXd>&,                 \
-                                    Eigen::Ref<Eigen::VectorXd>);                             \
-  template void plant_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,              \
-                                    const Eigen::Ref<const Eigen::VectorXd>&);                \
+#define COOP_INSTANTIATE_PLANT(S)                                                            \
+  template JointVector joint_friction<S>(const ChainModel<S>&,                               \
+                                         const Eigen::Ref<const Eigen::VectorXd>&);          \
+  template void plant_derivative<S>(                                                         \
+      const SystemModelTpl<S>&, SystemDataTpl<S>&, const Eigen::Ref<const Eigen::VectorXd>&, \
+      const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>);                \
+  template void plant_dynamics<S>(                                                           \
+      const SystemModelTpl<S>&, SystemDataTpl<S>&, const Eigen::Ref<const Eigen::VectorXd>&, \
+      const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>);                \
+  template void plant_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,             \
+                                    const Eigen::Ref<const Eigen::VectorXd>&);               \
   template double plant_energy<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,               \
                                   const Eigen::Ref<const Eigen::VectorXd>&, bool);
 

@@ -37,6 +37,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
         radau(plant_model.state_size(), {options.tolerance, options.tolerance, options.step,
                                          options.min_step, options.max_step}),
         x(static_cast<std::size_t>(plant_model.state_size()), 0.0),
+        x_kinematics(plant_model.state_size()),
         tau(plant_model.nq()),
         continuous(options.control_period <= 0.0) {}
 
@@ -50,7 +51,14 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
       if (!ok(s)) controller_status = s;
       if (torque_limits) sim.saturate(t, tau, false);
     }
-    plant_derivative(plant, data, xm, tau, dxm);
+    if (kinematics_at_x && (xm.array() == x_kinematics.array()).all()) {
+      // f(t, x) at the state whose kinematics check_state() has just computed (the first
+      // evaluation of a step after an output instant): the same numbers, computed once.
+      plant_dynamics(plant, data, xm, tau, dxm);
+    } else {
+      plant_derivative(plant, data, xm, tau, dxm);
+    }
+    kinematics_at_x = false;
   }
 
   void rhs(const OdeState& xs, OdeState& dxs, double t) noexcept {
@@ -67,6 +75,10 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   Controlled controlled;
   Radau5 radau;
   OdeState x;
+  /// The state at which data holds plant_kinematics(), while kinematics_at_x (set by
+  /// check_state(), cleared by every evaluation).
+  Eigen::VectorXd x_kinematics;
+  bool kinematics_at_x = false;
   Eigen::VectorXd tau;
   bool continuous;
   bool torque_limits = false;
@@ -118,6 +130,8 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   for (TorqueSaturation& z : saturation_) z = TorqueSaturation{};
   impl_->evaluations = 0;
   plant_kinematics(plant_, impl_->data, x_);
+  impl_->x_kinematics = x_;
+  impl_->kinematics_at_x = true;
   sample_index_ = 0;
   sample_origin_ = t;
   next_sample_ = t;
@@ -183,6 +197,8 @@ StepStatus SimulatorTpl<S>::check_state() noexcept {
     return StepStatus::kControllerFailed;
   }
   plant_kinematics(plant_, impl_->data, x_);
+  impl_->x_kinematics = x_;
+  impl_->kinematics_at_x = true;
   contact_force_ = 0.0;
   for (const typename S::Motion& h : impl_->data.hand_wrenches) {
     contact_force_ = std::max(contact_force_, h.template head<S::kLinear>().norm());

@@ -155,8 +155,8 @@ TEST(Plant, PassivePandasHoldingARigidBoxConserveEnergy) {
   // docs/model.md §3.2 with undamped grasps: kinetic (arms and box) + grasp springs +
   // gravitational energy is constant. As above, RK4's truncation is all that is left: halving
   // h divides the drift by more than 16 (measured 31.6), and the residual is 1.4e-12 of the
-  // energy at h = 2.5e-5 (bound 1e-11). A grasp wrench applied to the box at the wrong point, a body
-  // twist in the wrong frame or a quaternion rate off by a sign leave a drift that does not
+  // energy at h = 2.5e-5 (bound 1e-11). A grasp wrench applied to the box at the wrong point, a
+  // body twist in the wrong frame or a quaternion rate off by a sign leave a drift that does not
   // fall with h.
   const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0);
   const Eigen::VectorXd x0 = perturbed_box_state(p);
@@ -171,6 +171,40 @@ TEST(Plant, PassivePandasHoldingARigidBoxConserveEnergy) {
   EXPECT_GT(coarse.drift / fine.drift, 16.0) << coarse.drift << " J, then " << fine.drift;
 }
 
+TEST(Plant, DynamicsFromComputedKinematicsAreTheDerivativeBitForBit) {
+  // The simulator evaluates a step's f(t, x) from the kinematics its force check has just
+  // computed at x (plant_dynamics). That must be plant_derivative's ẋ to the last bit, and the
+  // dynamics must leave the kinematics they read as they were (a second call gives the same ẋ,
+  // the tip poses and wrenches are unchanged): two Pandas holding a rigid box, then an elastic
+  // object.
+  const test::PandasHoldingBox box = test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
+  const SpatialSystemModel elastic = test::passive_pandas_holding_elastic_object(2e3, 60.0);
+  const SpatialSystemModel* models[] = {&box.model, &elastic};
+  const Eigen::VectorXd states[] = {perturbed_box_state(box), perturbed_pandas_state(elastic)};
+  for (int k = 0; k < 2; ++k) {
+    const SpatialSystemModel& m = *models[k];
+    const Eigen::VectorXd& x = states[k];
+    Eigen::VectorXd tau(m.nq());
+    for (int j = 0; j < m.nq(); ++j) tau[j] = 3.0 * std::sin(1.7 * j + 0.3);
+    SpatialSystemData reference(m), d(m);
+    Eigen::VectorXd dx_ref(m.state_size()), dx(m.state_size()), dx_again(m.state_size());
+    plant_derivative(m, reference, x, tau, dx_ref);
+    plant_kinematics(m, d, x);
+    const std::vector<Spatial::Motion> hands = d.hand_wrenches;
+    const Pose<Spatial> tip = d.arms[1].X_W_tip;
+    plant_dynamics(m, d, x, tau, dx);
+    EXPECT_TRUE((dx.array() == dx_ref.array()).all()) << "model " << k;
+    EXPECT_GT(dx.tail(m.state_size() - m.nq()).cwiseAbs().maxCoeff(), 1.0);
+    for (std::size_t i = 0; i < hands.size(); ++i) {
+      EXPECT_TRUE((d.hand_wrenches[i].array() == hands[i].array()).all()) << "hand " << i;
+    }
+    EXPECT_TRUE((d.arms[1].X_W_tip.R.array() == tip.R.array()).all());
+    EXPECT_TRUE((d.arms[1].X_W_tip.p.array() == tip.p.array()).all());
+    plant_dynamics(m, d, x, tau, dx_again);
+    EXPECT_TRUE((dx_again.array() == dx_ref.array()).all()) << "model " << k;
+  }
+}
+
 TEST(Plant, GraspDampersDissipateExactlyTheirQuadraticForm) {
   // dE/dt along ẋ (τ = 0, no joint friction) = −Σ_i ΔV_iᵀ D_W,i ΔV_i, with ΔV_i the grasp
   // point's twist minus the tip's at the tip, the tip's from its Jacobian (J q̇, not the S_W
@@ -178,8 +212,7 @@ TEST(Plant, GraspDampersDissipateExactlyTheirQuadraticForm) {
   // energy along ẋ: step 1e-7 on E ≈ 1e2 J leaves a round-off of ≈ 1e-7 W against |dE/dt| ≥
   // 0.1 W, hence the bound 1e-6 relative (measured 3.3e-8). A damper in the world frame instead
   // of the grasp frame, at another point, or of the wrong sign is off by O(1).
-  const test::PandasHoldingBox p =
-      test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
   const SpatialSystemModel& m = p.model;
   SpatialSystemData d(m);
   const int n = m.nq();

@@ -28,6 +28,14 @@ void plant_derivative(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> dx);
 
+/// ẋ from the kinematics and wrenches that data holds for x: plant_derivative() without its
+/// plant_kinematics(). @pre data holds plant_kinematics(model, data, x), and nothing has
+/// changed it since (the dynamics read it and leave it as it is). @note Real-time safe.
+template <class S>
+void plant_dynamics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                    const Eigen::Ref<const Eigen::VectorXd>& x,
+                    const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> dx);
+
 /// Tip poses and the hands' wrenches on the object (data.hand_wrenches; the elastic object's
 /// also in data.wrenches; the rigid object's pose, twist and total wrench in data.X_WO, V_O,
 /// F_O) at x (no dynamics).
