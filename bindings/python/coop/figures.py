@@ -12,6 +12,7 @@ h_r at the end of each run, and which runs end with an internal-force bias, i.e.
 """
 
 import concurrent.futures
+import gc
 import json
 import math
 import multiprocessing
@@ -1108,7 +1109,15 @@ workers)."""
 def _draw_task(index):
     results_dir, tasks = _FIGURE_JOBS
     stem, build = tasks[index]
-    return _save(build(), results_dir, stem)
+    # A figure's artists live until it is saved: the cycle collector would only walk them
+    # (about 7 % of a figure's time). They are collected when it runs again.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _save(build(), results_dir, stem)
+    finally:
+        if collecting:
+            gc.enable()
 
 
 def _save(fig, results_dir, stem):
