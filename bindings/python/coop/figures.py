@@ -533,17 +533,18 @@ class _MemoLabels:
 
 
 class _MemoAxis:
-    """Mixin for a linear XAxis or YAxis.
+    """Mixin for an XAxis or YAxis.
 
     With no minor ticks (a NullLocator's empty list), nothing is to be removed where they
     overlap the major ones; ``Axis.get_minorticklocs`` would still compare the empty list with
     the major ticks (``np.isclose``) at each of the hundreds of tick updates of a layout.
 
-    With a memoized locator and formatter (:class:`_MemoTicks`, :class:`_MemoLabels`) and no
-    minor ticks, ``Axis._update_ticks`` (the ticks' positions and labels set, the ticks inside
-    the view returned) is a function of the view interval, the tick space, the formatter's
-    settings and the tick objects: when none changed since the last call, the ticks are as
-    that call left them, and the call returns the same ticks without setting them again.
+    On a linear or log scale, with locators and formatters of the types :func:`_ticker_key`
+    knows, ``Axis._update_ticks`` (the ticks' positions and labels set, the ticks inside the
+    view returned) is a function of the view interval, the tick space, the smallest positive
+    datum, the scale, the tickers' settings and the tick objects: when none changed since the
+    last call, the ticks are as that call left them, and the call restores the formatters'
+    state and returns the same ticks without setting them again.
     """
 
     def get_minorticklocs(self):
@@ -553,23 +554,24 @@ class _MemoAxis:
 
     def _update_ticks(self):
         major, minor = self.major, self.minor
-        if not (isinstance(major.locator, _MemoTicks) and isinstance(major.formatter, _MemoLabels)
-                and type(minor.locator) is matplotlib.ticker.NullLocator
-                and type(minor.formatter) is matplotlib.ticker.NullFormatter
-                and self.get_scale() == "linear"):
+        tickers = (_ticker_key(major.locator), _ticker_key(major.formatter),
+                   _ticker_key(minor.locator), _ticker_key(minor.formatter))
+        if None in tickers or self.get_scale() not in ("linear", "log"):
             return super()._update_ticks()
-        formatter = major.formatter
-        key = (tuple(self.get_view_interval()), self.get_tick_space(), id(major.locator),
-               id(formatter), formatter._coop_key(()))
+        key = (tuple(self.get_view_interval()), self.get_tick_space(), float(self.get_minpos()),
+               id(self._scale), tickers)
         last = self.__dict__.get("_coop_last_update")
         if last is not None and last[0] == key and all(
                 a is b and m == n for (a, m), (b, n) in zip(last[1], self._coop_tick_lists())):
-            formatter.set_locs(last[2])
-            return list(last[3])
+            major.formatter.set_locs(last[2])
+            minor.formatter.set_locs(last[3])
+            return list(last[4])
         ticks = super()._update_ticks()
         # The memo holds the objects whose identities it compares, so that none is reused.
-        self.__dict__["_coop_last_update"] = (key, self._coop_tick_lists(), formatter.locs,
-                                              list(ticks), major.locator, formatter)
+        self.__dict__["_coop_last_update"] = (
+            key, self._coop_tick_lists(), self.get_majorticklocs(), self.get_minorticklocs(),
+            list(ticks), (self._scale, major.locator, major.formatter, minor.locator,
+                          minor.formatter))
         return ticks
 
     def _coop_tick_lists(self):
@@ -577,6 +579,30 @@ class _MemoAxis:
         ticks are reset), each with its length: new or removed ticks change it."""
         return tuple((ticks, len(ticks)) for ticks in (
             self.__dict__.get("majorTicks", ()), self.__dict__.get("minorTicks", ())))
+
+
+def _ticker_key(ticker):
+    """What the ticks a locator or formatter gives depend on besides the axis' view interval,
+    tick space and smallest positive datum (all in :meth:`_MemoAxis._update_ticks`' key); None
+    for a type whose dependencies are not known here (its ticks are then never memoized)."""
+    cls = type(ticker)
+    if cls in (matplotlib.ticker.NullLocator, matplotlib.ticker.NullFormatter):
+        return (cls,)
+    if isinstance(ticker, _MemoTicks):
+        return (cls, id(ticker))
+    if isinstance(ticker, _MemoLabels):
+        return (cls, id(ticker), ticker._coop_key(()))
+    if cls is matplotlib.ticker.LogLocator:
+        subs = ticker._subs
+        subs = tuple(np.atleast_1d(subs)) if not isinstance(subs, str) else subs
+        return (cls, id(ticker), ticker._base, subs, ticker.numdecs, ticker.numticks)
+    if cls is matplotlib.ticker.LogFormatterSciNotation:
+        thresholds = ticker.minor_thresholds
+        return (cls, id(ticker), ticker._base, ticker.labelOnlyBase,
+                None if thresholds is None else tuple(thresholds), ticker._linthresh,
+                matplotlib.rcParams["text.usetex"],
+                matplotlib.rcParams["axes.formatter.min_exponent"])
+    return None
 
 
 _MEMO_CLASSES = {}

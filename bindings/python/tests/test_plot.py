@@ -253,7 +253,8 @@ def _canvas_pixels(fig):
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
-@pytest.mark.parametrize("change", ["zoom", "reset_ticks", "tick_params", "formatter"])
+@pytest.mark.parametrize("change", ["zoom", "reset_ticks", "tick_params", "formatter",
+                                    "log_zoom", "log_subs"])
 def test_memoized_axes_follow_later_changes(runs, monkeypatch, change):
     """The memoized tick updates (figures._MemoAxis) are redone when the view, the tick
     objects or the formatter change after a layout: the drawing equals that of a figure
@@ -263,10 +264,15 @@ def test_memoized_axes_follow_later_changes(runs, monkeypatch, change):
     def changed(memoize):
         monkeypatch.setattr(figures, "MEMOIZE_TICKS", memoize)
         fig = figures.tracking_figure(runs, t_f)
-        ax = fig.axes[0]
+        ax = fig.axes[2 if change.startswith("log") else 0]
         if memoize:
             assert type(ax.yaxis).__name__ == "MemoYAxis"
-        if change == "zoom":
+        if change == "log_zoom":  # the tracking error's log axis: fewer decades
+            low, high = ax.get_ylim()
+            ax.set_ylim(low, low * (high / low) ** 0.3)
+        elif change == "log_subs":
+            ax.yaxis.get_minor_locator().set_params(subs=(2.0, 5.0))
+        elif change == "zoom":
             low, high = ax.get_ylim()
             ax.set_ylim(low, low + (high - low) / 7.0)
         elif change == "reset_ticks":  # new tick objects, made with the new parameters
