@@ -61,6 +61,13 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
     kinematics_at_x = false;
   }
 
+  // plant_kinematics() at x, remembered for the next evaluation (rhs above).
+  void compute_kinematics(const Eigen::VectorXd& xk) noexcept {
+    plant_kinematics(plant, data, xk);
+    x_kinematics = xk;
+    kinematics_at_x = true;
+  }
+
   void rhs(const OdeState& xs, OdeState& dxs, double t) noexcept {
     const Eigen::Map<const Eigen::VectorXd> xm(xs.data(), static_cast<Eigen::Index>(xs.size()));
     Eigen::Map<Eigen::VectorXd> dxm(dxs.data(), static_cast<Eigen::Index>(dxs.size()));
@@ -76,7 +83,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   Radau5 radau;
   OdeState x;
   /// The state at which data holds plant_kinematics(), while kinematics_at_x (set by
-  /// check_state(), cleared by every evaluation).
+  /// compute_kinematics(), cleared by every evaluation).
   Eigen::VectorXd x_kinematics;
   bool kinematics_at_x = false;
   Eigen::VectorXd tau;
@@ -129,9 +136,7 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   stats_ = {};
   for (TorqueSaturation& z : saturation_) z = TorqueSaturation{};
   impl_->evaluations = 0;
-  plant_kinematics(plant_, impl_->data, x_);
-  impl_->x_kinematics = x_;
-  impl_->kinematics_at_x = true;
+  impl_->compute_kinematics(x_);
   sample_index_ = 0;
   sample_origin_ = t;
   next_sample_ = t;
@@ -196,9 +201,7 @@ StepStatus SimulatorTpl<S>::check_state() noexcept {
     controller_status_ = impl_->controller_status;
     return StepStatus::kControllerFailed;
   }
-  plant_kinematics(plant_, impl_->data, x_);
-  impl_->x_kinematics = x_;
-  impl_->kinematics_at_x = true;
+  impl_->compute_kinematics(x_);
   contact_force_ = 0.0;
   for (const typename S::Motion& h : impl_->data.hand_wrenches) {
     contact_force_ = std::max(contact_force_, h.template head<S::kLinear>().norm());
