@@ -5,6 +5,8 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace coop {
 
@@ -35,11 +37,11 @@ constexpr double kUround = std::numeric_limits<double>::epsilon();
 // The eigenbasis of A⁻¹ [Hairer & Wanner 1996, §IV.8]: T = (v₁, Re v₂, Im v₂) with A⁻¹ v₁ = γ v₁
 // and A⁻¹ v₂ = (α + iβ) v₂, so that Λ = T⁻¹ A⁻¹ T = diag(γ, [α β; −β α]).
 struct StageBasis {
-  double T[3][3];   // ΔZ_i = Σ_j T_ij ΔW_j
-  double Ti[3][3];  // T⁻¹
-  double P[3][3];   // T⁻¹ A⁻¹
-  double Ti1[3];    // T⁻¹ (1, 1, 1)ᵀ
-  double L[2][2];   // the 2 × 2 block of Λ, [α β; −β α]
+  double T[3][3];      // ΔZ_i = Σ_j T_ij ΔW_j
+  double Ti[3][3];     // T⁻¹
+  double P[3][3];      // T⁻¹ A⁻¹
+  double Ti1[3];       // T⁻¹ (1, 1, 1)ᵀ
+  double alpha, beta;  // the complex eigenvalues α ± iβ of A⁻¹
 };
 
 StageBasis make_stage_basis() {
@@ -62,7 +64,6 @@ StageBasis make_stage_basis() {
   const Eigen::Matrix3d Ti = T.inverse();
   const Eigen::Matrix3d P = Ti * Ainv;
   const Eigen::Vector3d Ti1 = Ti * Eigen::Vector3d::Ones();
-  const Eigen::Matrix3d L = P * T;
   StageBasis b{};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
@@ -72,9 +73,8 @@ StageBasis make_stage_basis() {
     }
     b.Ti1[i] = Ti1[i];
   }
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) b.L[i][j] = L(i + 1, j + 1);
-  }
+  b.alpha = es.eigenvalues()[pair].real();
+  b.beta = es.eigenvalues()[pair].imag();
   return b;
 }
 
@@ -100,10 +100,21 @@ void lagrange(double th, double w[3]) {
   w[2] = th * (th - kC1) * (th - kC2) / (1.0 * (1.0 - kC1) * (1.0 - kC2));
 }
 
+int checked_second_order(int n, const Radau5Options& options) {
+  if (n < 1 || options.second_order < 0 || 2 * options.second_order > n) {
+    throw std::invalid_argument(
+        "Radau5: need n >= 1 and 0 <= 2 second_order <= n (n = " + std::to_string(n) +
+        ", second_order = " + std::to_string(options.second_order) + ")");
+  }
+  return options.second_order;
+}
+
 }  // namespace
 
 Radau5::Radau5(int n, const Radau5Options& options)
     : n_(n),
+      m_(checked_second_order(n, options)),
+      r_(n - m_),
       options_(options),
       x_(Eigen::VectorXd::Zero(n)),
       x_old_(Eigen::VectorXd::Zero(n)),
@@ -121,12 +132,16 @@ Radau5::Radau5(int n, const Radau5Options& options)
       f_pert_(Eigen::VectorXd::Zero(n)),
       cont_(Eigen::VectorXd::Zero(3 * n)),
       J_(Eigen::MatrixXd::Zero(n, n)),
-      E_(Eigen::MatrixXd::Identity(n, n)),
-      E_inv_(Eigen::MatrixXd::Identity(n, n)),
-      C_(Eigen::MatrixXd::Identity(2 * n, 2 * n)),
-      C_inv_(Eigen::MatrixXd::Identity(2 * n, 2 * n)),
-      lu_E_(n),
-      lu_C_(2 * n) {
+      J_rq_(Eigen::MatrixXd::Zero(r_, m_)),
+      E_(Eigen::MatrixXd::Identity(r_, r_)),
+      E_inv_(Eigen::MatrixXd::Identity(r_, r_)),
+      C_(Eigen::MatrixXd::Identity(2 * r_, 2 * r_)),
+      C_inv_(Eigen::MatrixXd::Identity(2 * r_, 2 * r_)),
+      rho_(Eigen::VectorXd::Zero(2 * r_)),
+      w_(Eigen::VectorXd::Zero(2 * r_)),
+      gq_(Eigen::VectorXd::Zero(2 * m_)),
+      lu_E_(r_),
+      lu_C_(2 * r_) {
   stage_basis();
   // RADAU5's tolerance transformation: rtol' = 0.1 rtol^(2/3), atol' = rtol' atol / rtol.
   rtol_ = 0.1 * std::pow(options.rtol, 2.0 / 3.0);
@@ -198,22 +213,31 @@ void Radau5::compute_jacobian(OdeSystem& system) noexcept {
 }
 
 void Radau5::decompose(double h) noexcept {
-  // E = (γ/h) I − J ;  C = (Λ₂₂/h) ⊗ I − I₂ ⊗ J, Λ₂₂ = [α β; −β α]
+  // Each block λ I − J of the stage system, λ = γ/h and λ = (α − iβ)/h. With q̇ = v (m > 0) the
+  // rows of q give w_q = (g_q + w_v)/λ, and the other rows the reduced system
+  //   (λ I − J_rr − K/λ) w_r = g_r + J_rq g_q/λ,   K = [J_rq 0] (K w_r = J_rq w_v).
   const StageBasis& b = stage_basis();
-  E_ = -J_;
-  E_.diagonal().array() += kGamma0 / h;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      auto block = C_.block(i * n_, j * n_, n_, n_);
-      if (i == j) {
-        block = -J_;
-        block.diagonal().array() += b.L[i][j] / h;
-      } else {
-        block.setZero();
-        block.diagonal().setConstant(b.L[i][j] / h);
-      }
-    }
-  }
+  const auto J_rr = J_.bottomRightCorner(r_, r_);
+  J_rq_ = J_.bottomLeftCorner(r_, m_);
+  lambda_ = kGamma0 / h;
+  E_ = -J_rr;
+  E_.diagonal().array() += lambda_;
+  E_.leftCols(m_) -= J_rq_ / lambda_;
+  // S = A + iB for λ = (α − iβ)/h, in the real form C = [A −B; B A] acting on (Re w; Im w)
+  const std::complex<double> lambda_c(b.alpha / h, -b.beta / h);
+  const std::complex<double> mu = 1.0 / lambda_c;
+  mu_re_ = mu.real();
+  mu_im_ = mu.imag();
+  auto A = C_.topLeftCorner(r_, r_);
+  auto B = C_.bottomLeftCorner(r_, r_);
+  A = -J_rr;
+  A.diagonal().array() += lambda_c.real();
+  A.leftCols(m_) -= mu_re_ * J_rq_;
+  B.setZero();
+  B.diagonal().setConstant(lambda_c.imag());
+  B.leftCols(m_) -= mu_im_ * J_rq_;
+  C_.bottomRightCorner(r_, r_) = A;
+  C_.topRightCorner(r_, r_) = -B;
   lu_E_.compute(E_);
   lu_C_.compute(C_);
   invert(lu_E_, E_inv_);
@@ -222,11 +246,49 @@ void Radau5::decompose(double h) noexcept {
   have_decomposition_ = true;
 }
 
+void Radau5::solve_real(const Eigen::Ref<const Eigen::VectorXd>& g,
+                        Eigen::Ref<Eigen::VectorXd> w) noexcept {
+  if (m_ == 0) {
+    w.noalias() = E_inv_ * g;
+    return;
+  }
+  auto rho = rho_.head(r_);
+  rho = g.tail(r_);
+  rho.noalias() += (1.0 / lambda_) * (J_rq_ * g.head(m_));
+  w.tail(r_).noalias() = E_inv_ * rho;
+  w.head(m_) = (g.head(m_) + w.segment(m_, m_)) / lambda_;
+}
+
 void Radau5::solve_stages() noexcept {
-  // ((Λ/h)⊗I − I⊗J) ΔW = G: ΔW₁ = E⁻¹ G₁, (ΔW₂, ΔW₃) = C⁻¹ (G₂, G₃); then ΔZ = (T⊗I) ΔW.
+  // ((Λ/h)⊗I − I⊗J) ΔW = G: ΔW₁ = (γ/h − J)⁻¹ G₁, ΔW₂ + iΔW₃ = ((α − iβ)/h − J)⁻¹ (G₂ + iG₃);
+  // then ΔZ = (T⊗I) ΔW.
   const StageBasis& b = stage_basis();
-  dW_.head(n_).noalias() = E_inv_ * rhs3_.head(n_);
-  dW_.tail(2 * n_).noalias() = C_inv_ * rhs3_.tail(2 * n_);
+  solve_real(rhs3_.head(n_), dW_.head(n_));
+  if (m_ == 0) {
+    dW_.tail(2 * n_).noalias() = C_inv_ * rhs3_.tail(2 * n_);
+  } else {
+    const auto g2 = rhs3_.segment(n_, n_);
+    const auto g3 = rhs3_.segment(2 * n_, n_);
+    auto w2 = dW_.segment(n_, n_);
+    auto w3 = dW_.segment(2 * n_, n_);
+    // g_q/λ = (g2_q + i g3_q)(μ_re + i μ_im); ρ = g_r + J_rq g_q/λ
+    auto a = gq_.head(m_);
+    auto c = gq_.tail(m_);
+    a = mu_re_ * g2.head(m_) - mu_im_ * g3.head(m_);
+    c = mu_im_ * g2.head(m_) + mu_re_ * g3.head(m_);
+    rho_.head(r_) = g2.tail(r_);
+    rho_.head(r_).noalias() += J_rq_ * a;
+    rho_.tail(r_) = g3.tail(r_);
+    rho_.tail(r_).noalias() += J_rq_ * c;
+    w_.noalias() = C_inv_ * rho_;
+    w2.tail(r_) = w_.head(r_);
+    w3.tail(r_) = w_.tail(r_);
+    // w_q = (g_q + w_v)/λ
+    a = g2.head(m_) + w_.head(m_);
+    c = g3.head(m_) + w_.segment(r_, m_);
+    w2.head(m_) = mu_re_ * a - mu_im_ * c;
+    w3.head(m_) = mu_im_ * a + mu_re_ * c;
+  }
   for (int i = 0; i < 3; ++i) {
     dZ_.segment(i * n_, n_) = b.T[i][0] * dW_.head(n_) + b.T[i][1] * dW_.segment(n_, n_) +
                               b.T[i][2] * dW_.segment(2 * n_, n_);
@@ -353,13 +415,13 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
       fs_[k] = (kD1 * Z_[k] + kD2 * Z_[n_ + k] + kD3 * Z_[2 * n_ + k]) / h;
     }
     xs_ = f0_ + fs_;
-    err_.noalias() = lu_E_.solve(xs_);
+    solve_real(xs_, err_);
     double err = std::max(scaled_norm(err_, 1), 1e-10);
     if (err >= 1.0 && (first_ || last_rejected_)) {
       xs_ = x_ + err_;
       evaluate(system, t_, xs_, f_pert_);
       xs_ = f_pert_ + fs_;
-      err_.noalias() = lu_E_.solve(xs_);
+      solve_real(xs_, err_);
       err = std::max(scaled_norm(err_, 1), 1e-10);
     }
     // h_new = h / quot, with a safety factor that accounts for the Newton effort.

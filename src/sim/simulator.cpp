@@ -34,8 +34,9 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
         controller(control),
         data(plant_model),
         controlled(Controlled::error_checker_type(options.tolerance, options.tolerance)),
+        // x = (q, q̇, object): ẋ_q = q̇ exactly (plant_dynamics()), the first nq rows of ẋ
         radau(plant_model.state_size(), {options.tolerance, options.tolerance, options.step,
-                                         options.min_step, options.max_step}),
+                                         options.min_step, options.max_step, plant_model.nq()}),
         x(static_cast<std::size_t>(plant_model.state_size()), 0.0),
         x_kinematics(plant_model.state_size()),
         tau(plant_model.nq()),

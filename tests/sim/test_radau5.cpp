@@ -5,6 +5,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
 
 #include "coop/sim/radau5.hpp"
 #include "coop/sim/simulator.hpp"
@@ -129,6 +132,79 @@ TEST(Radau5, EachStepOnALinearSystemIsThePadeApproximant) {
   EXPECT_EQ(st.rejected, 0);
   EXPECT_LE(static_cast<double>(st.evaluations - 4 * st.jacobians),
             5.5 * static_cast<double>(st.steps));
+}
+
+// ẋ = J x with x = (q, v, y): q̇ = v, v̇ = −K q − D v + c y, ẏ = −300 y + dᵀ v, two damped
+// oscillators (|λ| up to ≈ 230 s⁻¹) coupled to a stiff real mode.
+class LinearSecondOrder final : public OdeSystem {
+ public:
+  LinearSecondOrder() {
+    J.setZero();
+    J.block<2, 2>(0, 2).setIdentity();
+    J.block<2, 2>(2, 0) << -4e4, 1e4, 1e4, -2e4;
+    J.block<2, 2>(2, 2) << -50.0, 10.0, 10.0, -30.0;
+    J.block<2, 1>(2, 4) << 100.0, -50.0;
+    J.block<1, 2>(4, 2) << 1.0, 2.0;
+    J(4, 4) = -3000.0;
+  }
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+    dx = J * x;
+  }
+  Eigen::Matrix<double, 5, 5> J;
+};
+
+// Declaring q̇ = v (second_order = 2) changes only how each stage system is solved: 3 of the 5
+// unknowns per block instead of 5, with those rows of J exact instead of forward differences
+// (relative errors ~1e-8). Every step must then be the Padé approximant R(hJ) x₀, as above, and
+// the run the same as without the declaration: the same steps, evaluations and factorizations
+// (the Newton matrix decides how many iterations), and step sizes equal up to the effect of the
+// finite differences on the error estimate. A wrong reduced matrix or back-substitution costs
+// Newton iterations; a wrong error-estimate solve changes the step sizes.
+TEST(Radau5, SecondOrderStructureSolvesTheSameStepsWithSmallerSystems) {
+  LinearSecondOrder sys;
+  Eigen::VectorXd x0(5);
+  x0 << 0.01, -0.02, 0.5, 0.3, 1.0;
+  std::vector<double> steps[2];
+  Radau5Stats stats[2];
+  for (int m : {0, 2}) {
+    Radau5 radau(5, {1e-8, 1e-8, 1e-5, 1e-14, 1.0, m});
+    radau.reset(0.0, x0);
+    double worst = 0.0;
+    while (radau.time() < 0.5) {
+      const Eigen::VectorXd x = radau.state();
+      ASSERT_EQ(radau.step(sys, 0.5), Radau5Status::kOk);
+      const double h = radau.time() - radau.t_previous();
+      const Eigen::Matrix<double, 5, 5> Z = h * sys.J;
+      const Eigen::Matrix<double, 5, 5> I = Eigen::Matrix<double, 5, 5>::Identity();
+      const Eigen::Matrix<double, 5, 5> P = I + 0.4 * Z + Z * Z / 20.0;
+      const Eigen::Matrix<double, 5, 5> Q = I - 0.6 * Z + 0.15 * Z * Z - Z * Z * Z / 60.0;
+      const Eigen::VectorXd expected = Q.partialPivLu().solve(P * x);
+      worst = std::max(worst, (radau.state() - expected).norm() / x0.norm());
+      steps[m / 2].push_back(h);
+    }
+    stats[m / 2] = radau.stats();
+    // Measured 2e-14 for both.
+    EXPECT_LT(worst, 1e-12) << "second_order = " << m;
+  }
+  ASSERT_EQ(stats[0].steps, stats[1].steps);
+  EXPECT_EQ(stats[0].rejected, stats[1].rejected);
+  EXPECT_EQ(stats[0].evaluations, stats[1].evaluations);
+  EXPECT_EQ(stats[0].decompositions, stats[1].decompositions);
+  double worst = 0.0;
+  for (std::size_t k = 0; k + 1 < steps[0].size(); ++k) {  // the last step ends at t = 0.5
+    worst = std::max(worst, std::abs(steps[1][k] / steps[0][k] - 1.0));
+  }
+  std::printf("steps %ld, evaluations %ld, largest relative step difference %.2g\n", stats[1].steps,
+              stats[1].evaluations, worst);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(stats[0].steps, 20);
+}
+
+TEST(Radau5, SecondOrderStructureMustFitTheState) {
+  EXPECT_THROW(Radau5(5, {1e-8, 1e-8, 1e-5, 1e-14, 1.0, 3}), std::invalid_argument);
+  EXPECT_THROW(Radau5(5, {1e-8, 1e-8, 1e-5, 1e-14, 1.0, -1}), std::invalid_argument);
+  EXPECT_NO_THROW(Radau5(4, {1e-8, 1e-8, 1e-5, 1e-14, 1.0, 2}));
 }
 
 TEST(Radau5, ErrorFollowsTheTolerance) {
