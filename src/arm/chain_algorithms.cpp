@@ -257,6 +257,28 @@ COOP_FLATTEN void rnea_pass(const ChainModel<S>& model, ChainData<S>& data,
   }
 }
 
+// g(q): Newton–Euler at rest (q̇ = q̈ = 0, A_0 = (−g, 0)), which leaves of each body's wrench
+// only F_k = (−m_k g, h_k × (−g)), h_k = m_k c_k (world origin); τ_k = S_kᵀ Σ_{j ≥ k} F_j. The
+// same numbers as rnea_pass() with zero rates, without the rotated inertias and the rates.
+template <int N, class S>
+COOP_FLATTEN void gravity_pass(const ChainModel<S>& model, ChainData<S>& data,
+                               const Gravity<S>& gravity) {
+  using Vec = typename S::Vector;
+  const int n = joints<N>(model);
+  const Vec av = -gravity;
+  typename S::Motion F = S::Motion::Zero();
+  for (int k = n - 1; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const Inertia<S>& b = model.bodies[ku];
+    const Vec h = b.mass * data.X_W[ku + 1].act(b.com);
+    typename S::Motion F_k;
+    F_k.template head<S::kLinear>() = b.mass * av;
+    F_k.template tail<S::kAngular>() = S::cross(h, av);
+    F = F_k + F;
+    data.g[k] = data.S_W.col(k).dot(F);
+  }
+}
+
 // CRBA with the world inertias ready: composites I^c_j = Σ_{k ≥ j} I_k (origin form, summed in
 // `I` in place), M_ij = S_iᵀ I^c_j S_j for i ≤ j. Writes data.I_composite when asked.
 template <int N, class S>
@@ -451,13 +473,7 @@ const JointVector& rnea(const ChainModel<S>& model, ChainData<S>& data,
 template <class S>
 const JointVector& compute_gravity(const ChainModel<S>& model, ChainData<S>& data,
                                    const Gravity<S>& gravity) {
-  const JointVector zero = JointVector::Zero(model.nq());
-  with_size(model.nq(), [&](auto N) {
-    OriginInertias<S> I;
-    world_inertias<decltype(N)::value>(model, data, I);
-    rnea_pass<decltype(N)::value>(model, data, I, zero, nullptr, gravity, S::Motion::Zero());
-  });
-  data.g = data.tau;
+  with_size(model.nq(), [&](auto N) { gravity_pass<decltype(N)::value>(model, data, gravity); });
   return data.g;
 }
 
@@ -530,34 +546,33 @@ double total_mass(const ChainModel<S>& model) {
   return m;
 }
 
-#define COOP_INSTANTIATE_CHAIN_ALGORITHMS(S)                                                   \
-  template void forward_kinematics<S>(const ChainModel<S>&, ChainData<S>&,                     \
-                                      const Eigen::Ref<const Eigen::VectorXd>&);               \
-  template const ChainData<S>::MotionColumns& compute_tip_jacobian<S>(const ChainModel<S>&,    \
-                                                                      ChainData<S>&);          \
-  template void compute_point_jacobian<S>(                                                     \
-      const ChainModel<S>&, const ChainData<S>&, int, const S::Vector&,                        \
-      Eigen::Ref<Eigen::Matrix<double, S::kDim, Eigen::Dynamic>>);                             \
-  template const JointVector& rnea<S>(const ChainModel<S>&, ChainData<S>&,                     \
-                                      const Eigen::Ref<const Eigen::VectorXd>&,                \
-                                      const Eigen::Ref<const Eigen::VectorXd>&,                \
-                                      const Gravity<S>&, const S::Motion&);                    \
-  template const JointVector& compute_gravity<S>(const ChainModel<S>&, ChainData<S>&,          \
-                                                 const Gravity<S>&);                           \
-  template const JointVector& compute_bias<S>(const ChainModel<S>&, ChainData<S>&,             \
-                                              const Eigen::Ref<const Eigen::VectorXd>&,        \
-                                              const Gravity<S>&);                              \
-  template const JointMatrix& crba<S>(const ChainModel<S>&, ChainData<S>&);                    \
-  template const JointVector& forward_dynamics<S>(                                             \
-      const ChainModel<S>&, ChainData<S>&, const Eigen::Ref<const Eigen::VectorXd>&,           \
-      const Eigen::Ref<const Eigen::VectorXd>&, const Gravity<S>&, const S::Motion&);          \
-  template const JointVector& forward_dynamics_aba<S>(                                         \
-      const ChainModel<S>&, ChainData<S>&, const Eigen::Ref<const Eigen::VectorXd>&,           \
-      const Eigen::Ref<const Eigen::VectorXd>&, const Gravity<S>&, const S::Motion&);          \
-  template double kinetic_energy<S>(const ChainData<S>&,                                       \
-                                    const Eigen::Ref<const Eigen::VectorXd>&);                 \
-  template double potential_energy<S>(const ChainModel<S>&, const ChainData<S>&,               \
-                                      const Gravity<S>&);                                      \
+#define COOP_INSTANTIATE_CHAIN_ALGORITHMS(S)                                                \
+  template void forward_kinematics<S>(const ChainModel<S>&, ChainData<S>&,                  \
+                                      const Eigen::Ref<const Eigen::VectorXd>&);            \
+  template const ChainData<S>::MotionColumns& compute_tip_jacobian<S>(const ChainModel<S>&, \
+                                                                      ChainData<S>&);       \
+  template void compute_point_jacobian<S>(                                                  \
+      const ChainModel<S>&, const ChainData<S>&, int, const S::Vector&,                     \
+      Eigen::Ref<Eigen::Matrix<double, S::kDim, Eigen::Dynamic>>);                          \
+  template const JointVector& rnea<S>(                                                      \
+      const ChainModel<S>&, ChainData<S>&, const Eigen::Ref<const Eigen::VectorXd>&,        \
+      const Eigen::Ref<const Eigen::VectorXd>&, const Gravity<S>&, const S::Motion&);       \
+  template const JointVector& compute_gravity<S>(const ChainModel<S>&, ChainData<S>&,       \
+                                                 const Gravity<S>&);                        \
+  template const JointVector& compute_bias<S>(const ChainModel<S>&, ChainData<S>&,          \
+                                              const Eigen::Ref<const Eigen::VectorXd>&,     \
+                                              const Gravity<S>&);                           \
+  template const JointMatrix& crba<S>(const ChainModel<S>&, ChainData<S>&);                 \
+  template const JointVector& forward_dynamics<S>(                                          \
+      const ChainModel<S>&, ChainData<S>&, const Eigen::Ref<const Eigen::VectorXd>&,        \
+      const Eigen::Ref<const Eigen::VectorXd>&, const Gravity<S>&, const S::Motion&);       \
+  template const JointVector& forward_dynamics_aba<S>(                                      \
+      const ChainModel<S>&, ChainData<S>&, const Eigen::Ref<const Eigen::VectorXd>&,        \
+      const Eigen::Ref<const Eigen::VectorXd>&, const Gravity<S>&, const S::Motion&);       \
+  template double kinetic_energy<S>(const ChainData<S>&,                                    \
+                                    const Eigen::Ref<const Eigen::VectorXd>&);              \
+  template double potential_energy<S>(const ChainModel<S>&, const ChainData<S>&,            \
+                                      const Gravity<S>&);                                   \
   template double total_mass<S>(const ChainModel<S>&);
 
 COOP_INSTANTIATE_CHAIN_ALGORITHMS(Planar)

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <cstdio>
 #include <random>
 
@@ -62,9 +61,9 @@ TEST(PlanarChain, MatchesThePlanarArmAlgorithms) {
       EXPECT_LT(max_abs(compute_gravity(chain, cd, gravity) -
                         compute_gravity_from_kinematics(arm, ad, gravity)),
                 1e-12);
-      EXPECT_LT(max_abs(compute_bias(chain, cd, dq, gravity) -
-                        compute_bias(arm, ad, q, dq, gravity)),
-                1e-12);
+      EXPECT_LT(
+          max_abs(compute_bias(chain, cd, dq, gravity) - compute_bias(arm, ad, q, dq, gravity)),
+          1e-12);
       const Planar::Motion h_tip(1.5, -2.0, 0.3);
       forward_kinematics(chain, cd, q);
       EXPECT_LT(max_abs(rnea(chain, cd, dq, ddq, gravity, h_tip) -
@@ -72,7 +71,8 @@ TEST(PlanarChain, MatchesThePlanarArmAlgorithms) {
                 1e-11);
       // The planar arm's forward dynamics includes the joint damping D q̇; the chain's does not.
       JointVector tau_damped = tau;
-      for (int k = 0; k < n; ++k) tau_damped[k] -= arm.links[static_cast<std::size_t>(k)].damping * dq[k];
+      for (int k = 0; k < n; ++k)
+        tau_damped[k] -= arm.links[static_cast<std::size_t>(k)].damping * dq[k];
       forward_kinematics(chain, cd, q);
       const JointVector ddq_chain = forward_dynamics(chain, cd, dq, tau_damped, gravity);
       const JointVector ddq_arm = forward_dynamics(arm, ad, q, dq, tau, gravity);
@@ -227,6 +227,10 @@ TEST(SpatialChain, InverseDynamicsIsMassMatrixTimesAccelerationPlusBias) {
     // g(q) is the gradient of the potential energy (central differences).
     forward_kinematics(chain, data, q);
     const JointVector g = compute_gravity(chain, data, gravity);
+    // The dedicated pass is Newton–Euler at rest: the numbers of rnea(q, 0, 0), bit for bit.
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+    const JointVector g_rnea = rnea(chain, data, zero, zero, gravity);
+    for (int k = 0; k < 7; ++k) EXPECT_EQ(g[k], g_rnea[k]) << k;
     ChainData<Spatial> probe(chain);
     for (int k = 0; k < 7; ++k) {
       constexpr double h = 1e-6;
@@ -370,7 +374,8 @@ TEST(SpatialChain, ArticulatedBodyAlgorithmEqualsCrbaAndCholesky) {
       EXPECT_LT(err, 1e-10) << "n = " << n << ", trial " << trial;
       // Not a copy: the CRBA path's M, and ABA's body twists equal rnea's.
       rnea(chain, crba_data, dq, dq, gravity);
-      EXPECT_LT(max_abs(aba_data.V[static_cast<std::size_t>(n)] - crba_data.V[static_cast<std::size_t>(n)]),
+      EXPECT_LT(max_abs(aba_data.V[static_cast<std::size_t>(n)] -
+                        crba_data.V[static_cast<std::size_t>(n)]),
                 1e-12);
     }
   }
