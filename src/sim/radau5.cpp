@@ -262,7 +262,6 @@ void Radau5::solve_real(const Eigen::Ref<const Eigen::VectorXd>& g,
 void Radau5::solve_stages() noexcept {
   // ((Λ/h)⊗I − I⊗J) ΔW = G: ΔW₁ = (γ/h − J)⁻¹ G₁, ΔW₂ + iΔW₃ = ((α − iβ)/h − J)⁻¹ (G₂ + iG₃);
   // then ΔZ = (T⊗I) ΔW.
-  const StageBasis& b = stage_basis();
   solve_real(rhs3_.head(n_), dW_.head(n_));
   if (m_ == 0) {
     dW_.tail(2 * n_).noalias() = C_inv_ * rhs3_.tail(2 * n_);
@@ -289,10 +288,49 @@ void Radau5::solve_stages() noexcept {
     w2.head(m_) = mu_re_ * a - mu_im_ * c;
     w3.head(m_) = mu_im_ * a + mu_re_ * c;
   }
+  transform_stages();
+}
+
+void Radau5::transform_stages() noexcept {
+  // ΔZ = (T⊗I) ΔW
+  const StageBasis& b = stage_basis();
   for (int i = 0; i < 3; ++i) {
     dZ_.segment(i * n_, n_) = b.T[i][0] * dW_.head(n_) + b.T[i][1] * dW_.segment(n_, n_) +
                               b.T[i][2] * dW_.segment(2 * n_, n_);
   }
+}
+
+void Radau5::solve_jump(const Eigen::VectorXd& df) noexcept {
+  // solve_stages() for G = (T⁻¹ 1)⊗Δf, with Δf's first m rows taken as zero: there Δf = q̇(x) −
+  // F₃,q is the last Newton correction of q̇ = v, within the Newton tolerance, and Δf only moves
+  // the starting values. Each block's right-hand side is then a multiple of f = Δf_r: ΔW₁ =
+  // (T⁻¹1)₁ E⁻¹ f, and with C⁻¹ = [P −Q; Q P], the real form of S⁻¹ = P + iQ,
+  // ΔW₂ + iΔW₃ = ((T⁻¹1)₂ + i(T⁻¹1)₃)(P f + i Q f); the rows of q follow as w_q = w_v/λ.
+  const StageBasis& b = stage_basis();
+  const auto f = df.tail(r_);
+  auto Ef = rho_.head(r_);
+  auto Pf = w_.head(r_);
+  auto Qf = w_.tail(r_);
+  Ef.noalias() = E_inv_ * f;
+  Pf.noalias() = C_inv_.topLeftCorner(r_, r_) * f;
+  Qf.noalias() = C_inv_.bottomLeftCorner(r_, r_) * f;
+  auto w1 = dW_.head(n_);
+  auto w2 = dW_.segment(n_, n_);
+  auto w3 = dW_.segment(2 * n_, n_);
+  w1.tail(r_) = b.Ti1[0] * Ef;
+  w2.tail(r_) = b.Ti1[1] * Pf - b.Ti1[2] * Qf;
+  w3.tail(r_) = b.Ti1[2] * Pf + b.Ti1[1] * Qf;
+  if (m_ > 0) {
+    w1.head(m_) = w1.segment(m_, m_) / lambda_;
+    // (w₂ + i w₃)_q = (w₂ + i w₃)_v μ
+    auto a = gq_.head(m_);
+    auto c = gq_.tail(m_);
+    a = w2.segment(m_, m_);
+    c = w3.segment(m_, m_);
+    w2.head(m_) = mu_re_ * a - mu_im_ * c;
+    w3.head(m_) = mu_im_ * a + mu_re_ * c;
+  }
+  transform_stages();
 }
 
 double Radau5::scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept {
@@ -340,8 +378,7 @@ Radau5Status Radau5::step(OdeSystem& system, double t_limit) noexcept {
         // ẋ jumped by Δf = f(t, x) − F₃ (the last stage of the last step, before the jump): the
         // Newton step for it, (I − h A⊗J) δZ = h (A⊗I)(1⊗Δf), i.e. G = (T⁻¹ 1)⊗Δf.
         fs_ = f0_ - F_.segment(2 * n_, n_);
-        for (int k = 0; k < 3; ++k) rhs3_.segment(k * n_, n_) = b.Ti1[k] * fs_;
-        solve_stages();
+        solve_jump(fs_);
         Z_ += dZ_;
       }
     }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
 #include "coop/sim/radau5.hpp"
@@ -280,6 +281,60 @@ TEST(Radau5, ZeroOrderHoldRestartsKeepTheNewtonMatrixAndStayExact) {
   const Radau5Stats& st = radau.stats();
   EXPECT_LE(st.decompositions, 50);
   EXPECT_LE(static_cast<double>(st.evaluations), 4.3 * samples);
+}
+
+// The same under the zero-order hold, with q̇ = v declared: the held input acts on v̇ (a torque),
+// and the starting values' correction for the jump of ẋ (solve_jump(), which takes the jump of
+// q̇ as zero) must keep Newton as short as without the declaration. Exact samples from the
+// augmented exponential, exp([J b; 0 0] T) (x; 1).
+TEST(Radau5, ZeroOrderHoldWithSecondOrderStructureStaysExact) {
+  class Held final : public OdeSystem {
+   public:
+    void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::VectorXd> dx) noexcept override {
+      dx = plant.J * x + b;
+    }
+    LinearSecondOrder plant;
+    Eigen::Matrix<double, 5, 1> b = Eigen::Matrix<double, 5, 1>::Zero();
+  } sys;
+  const double T = 1e-3;
+  const int samples = 1000;
+  long evaluations[2] = {0, 0};
+  for (int m : {0, 2}) {
+    Radau5 radau(5, {1e-8, 1e-8, 1e-4, 1e-14, 0.1, m});
+    Eigen::VectorXd x(5);
+    x << 0.01, -0.02, 0.5, 0.3, 1.0;
+    Eigen::VectorXd exact = x;
+    radau.reset(0.0, x);
+    double worst = 0.0, x_max = 0.0;
+    for (int k = 0; k < samples; ++k) {
+      const double u = 50.0 * std::cos(0.003 * k);
+      sys.b << 0.0, 0.0, u, -0.5 * u, 0.0;
+      if (k > 0) radau.restart(radau.time(), radau.state());
+      const double t_next = static_cast<double>(k + 1) * T;
+      while (radau.time() < t_next) ASSERT_EQ(radau.step(sys, t_next), Radau5Status::kOk);
+      Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+      M.topLeftCorner<5, 5>() = sys.plant.J * T;
+      M.block<5, 1>(0, 5) = sys.b * T;
+      Eigen::Matrix<double, 6, 1> xa;
+      xa << exact, 1.0;
+      exact = (M.exp() * xa).head<5>();
+      worst = std::max(worst, (radau.state() - exact).norm());
+      x_max = std::max(x_max, exact.norm());
+    }
+    evaluations[m / 2] = radau.stats().evaluations;
+    std::printf("second_order = %d: error %.2g x_max, %.3f evaluations per sample, %ld steps\n", m,
+                worst / x_max, static_cast<double>(evaluations[m / 2]) / samples,
+                radau.stats().steps);
+    // Measured 1.7e-8 x_max for both: the global error of 1,165 steps (two per sample in the
+    // first transient) at the local tolerance 1e-8.
+    EXPECT_LT(worst, 5e-8 * x_max) << m;
+    // Measured 5.42 evaluations per sample for both; 5.79 without the correction, 5.78 with the
+    // sign of its imaginary part flipped.
+    EXPECT_LE(static_cast<double>(evaluations[m / 2]), 5.55 * samples) << m;
+  }
+  // Dropping the back-substitution of the rows of q costs 2 % (5.53 per sample).
+  EXPECT_LE(evaluations[1], evaluations[0] + samples / 100);
 }
 
 // The paper's closed loop: radau at its default tolerance against Dormand–Prince 1000× tighter,

@@ -101,6 +101,10 @@ class Radau5 {
   /// ΔZ = (I − h A⊗J)⁻¹ ((h A)⁻¹⊗I)⁻¹ G for G = ((h A)⁻¹⊗I) r given in the eigenbasis of A⁻¹,
   /// i.e. G_W = (T⁻¹⊗I) G in rhs3_; the result in dZ_.
   void solve_stages() noexcept;
+  /// solve_stages() for the starting values' correction after a jump Δf of ẋ (G = (T⁻¹1)⊗Δf).
+  void solve_jump(const Eigen::VectorXd& df) noexcept;
+  /// dZ_ = (T⊗I) dW_.
+  void transform_stages() noexcept;
   double scaled_norm(const Eigen::VectorXd& v, int blocks) const noexcept;
 
   int n_;
