@@ -185,7 +185,8 @@ TEST(Radau5, SecondOrderStructureSolvesTheSameStepsWithSmallerSystems) {
       steps[m / 2].push_back(h);
     }
     stats[m / 2] = radau.stats();
-    // Measured 2e-14 for both.
+    std::printf("second_order = %d: largest step error against R(hJ) x0: %.2g |x0|\n", m, worst);
+    // Measured 1.4e-13 |x0| for both, as in the test above.
     EXPECT_LT(worst, 1e-12) << "second_order = " << m;
   }
   ASSERT_EQ(stats[0].steps, stats[1].steps);
