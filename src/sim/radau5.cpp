@@ -100,6 +100,14 @@ void lagrange(double th, double w[3]) {
   w[2] = th * (th - kC1) * (th - kC2) / (1.0 * (1.0 - kC1) * (1.0 - kC2));
 }
 
+// out = μ v for complex μ and v = v_re + i v_im, as real and imaginary parts (no aliasing).
+template <class In, class Out>
+void complex_scale(double mu_re, double mu_im, const In& v_re, const In& v_im, Out out_re,
+                   Out out_im) {
+  out_re = mu_re * v_re - mu_im * v_im;
+  out_im = mu_im * v_re + mu_re * v_im;
+}
+
 int checked_second_order(int n, const Radau5Options& options) {
   if (n < 1 || options.second_order < 0 || 2 * options.second_order > n) {
     throw std::invalid_argument(
@@ -248,10 +256,6 @@ void Radau5::decompose(double h) noexcept {
 
 void Radau5::solve_real(const Eigen::Ref<const Eigen::VectorXd>& g,
                         Eigen::Ref<Eigen::VectorXd> w) noexcept {
-  if (m_ == 0) {
-    w.noalias() = E_inv_ * g;
-    return;
-  }
   auto rho = rho_.head(r_);
   rho = g.tail(r_);
   rho.noalias() += (1.0 / lambda_) * (J_rq_ * g.head(m_));
@@ -263,31 +267,25 @@ void Radau5::solve_stages() noexcept {
   // ((Λ/h)⊗I − I⊗J) ΔW = G: ΔW₁ = (γ/h − J)⁻¹ G₁, ΔW₂ + iΔW₃ = ((α − iβ)/h − J)⁻¹ (G₂ + iG₃);
   // then ΔZ = (T⊗I) ΔW.
   solve_real(rhs3_.head(n_), dW_.head(n_));
-  if (m_ == 0) {
-    dW_.tail(2 * n_).noalias() = C_inv_ * rhs3_.tail(2 * n_);
-  } else {
-    const auto g2 = rhs3_.segment(n_, n_);
-    const auto g3 = rhs3_.segment(2 * n_, n_);
-    auto w2 = dW_.segment(n_, n_);
-    auto w3 = dW_.segment(2 * n_, n_);
-    // g_q/λ = (g2_q + i g3_q)(μ_re + i μ_im); ρ = g_r + J_rq g_q/λ
-    auto a = gq_.head(m_);
-    auto c = gq_.tail(m_);
-    a = mu_re_ * g2.head(m_) - mu_im_ * g3.head(m_);
-    c = mu_im_ * g2.head(m_) + mu_re_ * g3.head(m_);
-    rho_.head(r_) = g2.tail(r_);
-    rho_.head(r_).noalias() += J_rq_ * a;
-    rho_.tail(r_) = g3.tail(r_);
-    rho_.tail(r_).noalias() += J_rq_ * c;
-    w_.noalias() = C_inv_ * rho_;
-    w2.tail(r_) = w_.head(r_);
-    w3.tail(r_) = w_.tail(r_);
-    // w_q = (g_q + w_v)/λ
-    a = g2.head(m_) + w_.head(m_);
-    c = g3.head(m_) + w_.segment(r_, m_);
-    w2.head(m_) = mu_re_ * a - mu_im_ * c;
-    w3.head(m_) = mu_im_ * a + mu_re_ * c;
-  }
+  const auto g2 = rhs3_.segment(n_, n_);
+  const auto g3 = rhs3_.segment(2 * n_, n_);
+  auto w2 = dW_.segment(n_, n_);
+  auto w3 = dW_.segment(2 * n_, n_);
+  // ρ = g_r + J_rq g_q/λ, g_q/λ = μ (g2_q + i g3_q)
+  auto a = gq_.head(m_);
+  auto c = gq_.tail(m_);
+  complex_scale(mu_re_, mu_im_, g2.head(m_), g3.head(m_), a, c);
+  rho_.head(r_) = g2.tail(r_);
+  rho_.head(r_).noalias() += J_rq_ * a;
+  rho_.tail(r_) = g3.tail(r_);
+  rho_.tail(r_).noalias() += J_rq_ * c;
+  w_.noalias() = C_inv_ * rho_;
+  w2.tail(r_) = w_.head(r_);
+  w3.tail(r_) = w_.tail(r_);
+  // w_q = (g_q + w_v)/λ
+  a = g2.head(m_) + w_.head(m_);
+  c = g3.head(m_) + w_.segment(r_, m_);
+  complex_scale(mu_re_, mu_im_, a, c, w2.head(m_), w3.head(m_));
   transform_stages();
 }
 
@@ -320,16 +318,9 @@ void Radau5::solve_jump(const Eigen::VectorXd& df) noexcept {
   w1.tail(r_) = b.Ti1[0] * Ef;
   w2.tail(r_) = b.Ti1[1] * Pf - b.Ti1[2] * Qf;
   w3.tail(r_) = b.Ti1[2] * Pf + b.Ti1[1] * Qf;
-  if (m_ > 0) {
-    w1.head(m_) = w1.segment(m_, m_) / lambda_;
-    // (w₂ + i w₃)_q = (w₂ + i w₃)_v μ
-    auto a = gq_.head(m_);
-    auto c = gq_.tail(m_);
-    a = w2.segment(m_, m_);
-    c = w3.segment(m_, m_);
-    w2.head(m_) = mu_re_ * a - mu_im_ * c;
-    w3.head(m_) = mu_im_ * a + mu_re_ * c;
-  }
+  // the rows of q: w_q = w_v/λ
+  w1.head(m_) = w1.segment(m_, m_) / lambda_;
+  complex_scale(mu_re_, mu_im_, w2.segment(m_, m_), w3.segment(m_, m_), w2.head(m_), w3.head(m_));
   transform_stages();
 }
 

@@ -127,7 +127,7 @@ class Radau5 {
   double lambda_ = 0.0;               // γ/h of the factorization
   double mu_re_ = 0.0, mu_im_ = 0.0;  // 1/λ of the complex pair, λ = (α − iβ)/h
   Eigen::VectorXd rho_, w_;           // the reduced right-hand sides and solutions (2r)
-  Eigen::VectorXd gq_;                // g_q / λ of the complex pair, real and imaginary parts (2m)
+  Eigen::VectorXd gq_;                // the complex pair's rows of q, real and imaginary parts (2m)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_E_, lu_C_;
   bool jacobian_fresh_ = false;  // J evaluated at the current x_
   bool jacobian_valid_ = false;  // J may be used (fresh, or reused after a fast Newton)
