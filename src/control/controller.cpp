@@ -71,20 +71,35 @@ class ControllerBase : public ControllerTpl<S> {
     h_o_weight_.setZero(S::kDim * setup_.model.n_arms());
     h_s_weight_.setZero(S::kDim * setup_.model.n_arms());
     configure_gains(params);
+    stick_kinematics_ = weight_feedforward_ || uses_stick_kinematics();
+    q_at_data_.setZero(setup_.model.nq());
+    g_.setZero(setup_.model.nq());
+    have_kinematics_ = false;
   }
 
   Status update(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& dq,
                 Eigen::Ref<Eigen::VectorXd> tau) noexcept final {
     const SystemModelTpl<S>& model = setup_.model;
-    // Kinematics, stick tips and their Jacobians at q, shared by g(q) and the schemes.
-    compute_stick_kinematics(model, *data_, q);
-    // g(q), exact arm model (docs/model.md §6)
+    // Per arm, the terms of q alone: kinematics (stick tips and their Jacobians when the scheme
+    // uses them) and g(q), exact arm model (docs/model.md §6). An arm whose joints equal those of
+    // the last update keeps them (a finite-difference Jacobian of the closed loop moves one
+    // entry of the state at a time).
     for (int i = 0; i < model.n_arms(); ++i) {
       const auto iu = static_cast<std::size_t>(i);
-      tau.segment(model.q_offsets[iu], model.arms[iu].nq()) =
-          compute_gravity(model.arms[iu], data_->arms[iu], model.gravity);
+      const int offset = model.q_offsets[iu];
+      const int n = model.arms[iu].nq();
+      if (have_kinematics_ && same_arm_joints(model, q, q_at_data_, i)) continue;
+      if (stick_kinematics_) {
+        compute_stick_kinematics(model, *data_, q, i);
+      } else {
+        compute_tip_kinematics(model, *data_, q, i);
+      }
+      g_.segment(offset, n) = compute_gravity(model.arms[iu], data_->arms[iu], model.gravity);
+      q_at_data_.segment(offset, n) = q.segment(offset, n);
     }
+    have_kinematics_ = true;
+    tau = g_;
     if (weight_feedforward_) add_weight_feedforward(tau);
     return add_control(t, q, dq, tau);
   }
@@ -93,6 +108,8 @@ class ControllerBase : public ControllerTpl<S> {
 
  protected:
   virtual void configure_gains(const ControllerParams& params) = 0;
+  /// Whether add_control() reads the stick tips and their Jacobians (data_->X_s, J_s).
+  virtual bool uses_stick_kinematics() const { return true; }
   /// Adds the control action to tau, which holds g(q); data_ holds the stick kinematics at q.
   virtual Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                              const Eigen::Ref<const Eigen::VectorXd>& dq,
@@ -119,6 +136,10 @@ class ControllerBase : public ControllerTpl<S> {
 
   bool weight_feedforward_ = false;
   StackedMotion<S> h_o_weight_, h_s_weight_;  ///< (−w_a; 0) and U (−w_a; 0)
+  bool stick_kinematics_ = true;  ///< update() computes the stick tips (else the tips only)
+  bool have_kinematics_ = false;  ///< data_ and g_ hold the terms of q at q_at_data_
+  StackedJointVector q_at_data_;
+  StackedJointVector g_;  ///< g(q_at_data_)
 };
 
 template <class S>
@@ -127,6 +148,7 @@ class NoneController final : public ControllerBase<S> {
   NoneController() : ControllerBase<S>(ControllerType::kNone) {}
 
  protected:
+  bool uses_stick_kinematics() const override { return false; }
   void configure_gains(const ControllerParams& p) override {
     if (p.kp.size() != 0 || p.kd.size() != 0) {
       throw std::invalid_argument("none: takes no gains");
@@ -146,6 +168,7 @@ class GravityController final : public ControllerBase<S> {
   GravityController() : ControllerBase<S>(ControllerType::kGravity) {}
 
  protected:
+  bool uses_stick_kinematics() const override { return false; }
   void configure_gains(const ControllerParams& p) override {
     if (p.kp.size() != 0 || p.kd.size() != 0) {
       throw std::invalid_argument("gravity: takes no gains");
@@ -347,6 +370,7 @@ class JointSpaceController final : public JointReferenceController<S> {
   JointSpaceController() : JointReferenceController<S>(ControllerType::kJointSpace) {}
 
  protected:
+  bool uses_stick_kinematics() const override { return false; }
   void configure_gains(const ControllerParams& p) override {
     this->configure_reference();
     check_gains(p.kp, this->setup_.model.nq(), "kp", this->type_);

@@ -50,9 +50,10 @@ void SystemModelTpl<S>::finalize() {
     }
   }
   if (sticks.size() != arms.size()) {
-    throw std::invalid_argument(fmt::format("one virtual stick per arm is required: {} arms, {} "
-                                            "sticks",
-                                            arms.size(), sticks.size()));
+    throw std::invalid_argument(
+        fmt::format("one virtual stick per arm is required: {} arms, {} "
+                    "sticks",
+                    arms.size(), sticks.size()));
   }
   for (const Pose<S>& s : sticks) {
     if (!is_rigid_transform(s)) {
@@ -93,15 +94,19 @@ SystemDataTpl<S>::SystemDataTpl(const SystemModelTpl<S>& model) {
 
 template <class S>
 void compute_tip_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                            const Eigen::Ref<const Eigen::VectorXd>& q, int i) {
+  const auto iu = static_cast<std::size_t>(i);
+  const ChainModel<S>& arm = model.arms[iu];
+  ChainData<S>& ad = data.arms[iu];
+  const auto q_i = q.segment(model.q_offsets[iu], arm.nq());
+  forward_kinematics(arm, ad, q_i);
+  if constexpr (kPlanar<S>) data.x_tip[iu] = tip_pose(arm, ad, model.tip_angle_offsets[iu], q_i);
+}
+
+template <class S>
+void compute_tip_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                             const Eigen::Ref<const Eigen::VectorXd>& q) {
-  for (int i = 0; i < model.n_arms(); ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    const ChainModel<S>& arm = model.arms[iu];
-    ChainData<S>& ad = data.arms[iu];
-    const auto q_i = q.segment(model.q_offsets[iu], arm.nq());
-    forward_kinematics(arm, ad, q_i);
-    if constexpr (kPlanar<S>) data.x_tip[iu] = tip_pose(arm, ad, model.tip_angle_offsets[iu], q_i);
-  }
+  for (int i = 0; i < model.n_arms(); ++i) compute_tip_kinematics(model, data, q, i);
 }
 
 template <class S>
@@ -126,18 +131,22 @@ void compute_contact_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& 
 
 template <class S>
 void compute_stick_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                              const Eigen::Ref<const Eigen::VectorXd>& q, int i) {
+  compute_tip_kinematics(model, data, q, i);
+  const auto iu = static_cast<std::size_t>(i);
+  const ChainData<S>& ad = data.arms[iu];
+  const auto& J = compute_tip_jacobian(model.arms[iu], data.arms[iu]);
+  // docs/model.md §4: X_is = X_i stick_i; J_is = J_i referred to p_is (v + ω × r per column)
+  data.X_s[iu] = ad.X_W_tip * model.sticks[iu];
+  const typename S::Vector r = data.X_s[iu].p - ad.X_W_tip.p;
+  auto& J_s = data.J_s[iu];
+  for (int k = 0; k < J.cols(); ++k) J_s.col(k) = shift_twist<S>(J.col(k), r);
+}
+
+template <class S>
+void compute_stick_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q) {
-  compute_tip_kinematics(model, data, q);
-  for (int i = 0; i < model.n_arms(); ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    const ChainData<S>& ad = data.arms[iu];
-    const auto& J = compute_tip_jacobian(model.arms[iu], data.arms[iu]);
-    // docs/model.md §4: X_is = X_i stick_i; J_is = J_i referred to p_is (v + ω × r per column)
-    data.X_s[iu] = ad.X_W_tip * model.sticks[iu];
-    const typename S::Vector r = data.X_s[iu].p - ad.X_W_tip.p;
-    auto& J_s = data.J_s[iu];
-    for (int k = 0; k < J.cols(); ++k) J_s.col(k) = shift_twist<S>(J.col(k), r);
-  }
+  for (int i = 0; i < model.n_arms(); ++i) compute_stick_kinematics(model, data, q, i);
 }
 
 template <class S>
@@ -185,21 +194,25 @@ void add_stick_wrench_torques(const SystemModelTpl<S>& model, const SystemDataTp
   }
 }
 
-#define COOP_INSTANTIATE_SYSTEM(S)                                                             \
-  template struct SystemModelTpl<S>;                                                           \
-  template struct SystemDataTpl<S>;                                                            \
-  template void compute_tip_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,         \
-                                          const Eigen::Ref<const Eigen::VectorXd>&);           \
-  template void compute_contact_wrenches<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&);      \
-  template void compute_stick_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,       \
-                                            const Eigen::Ref<const Eigen::VectorXd>&);         \
-  template void stick_tip_motion<S>(const Pose<S>&, const S::Motion&, const Pose<S>&,          \
-                                    Pose<S>&, S::Motion&);                                     \
+#define COOP_INSTANTIATE_SYSTEM(S)                                                                 \
+  template struct SystemModelTpl<S>;                                                               \
+  template struct SystemDataTpl<S>;                                                                \
+  template void compute_tip_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,             \
+                                          const Eigen::Ref<const Eigen::VectorXd>&);               \
+  template void compute_tip_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,             \
+                                          const Eigen::Ref<const Eigen::VectorXd>&, int);          \
+  template void compute_contact_wrenches<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&);          \
+  template void compute_stick_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,           \
+                                            const Eigen::Ref<const Eigen::VectorXd>&);             \
+  template void compute_stick_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,           \
+                                            const Eigen::Ref<const Eigen::VectorXd>&, int);        \
+  template void stick_tip_motion<S>(const Pose<S>&, const S::Motion&, const Pose<S>&, Pose<S>&,    \
+                                    S::Motion&);                                                   \
   template void joint_error<S>(const SystemModelTpl<S>&, const Eigen::Ref<const Eigen::VectorXd>&, \
-                               const Eigen::Ref<const Eigen::VectorXd>&, StackedJointVector&); \
-  template void stick_velocities<S>(const SystemModelTpl<S>&, const SystemDataTpl<S>&,         \
-                                    const Eigen::Ref<const Eigen::VectorXd>&, StackedMotion<S>&); \
-  template void add_stick_wrench_torques<S>(const SystemModelTpl<S>&, const SystemDataTpl<S>&, \
+                               const Eigen::Ref<const Eigen::VectorXd>&, StackedJointVector&);     \
+  template void stick_velocities<S>(const SystemModelTpl<S>&, const SystemDataTpl<S>&,             \
+                                    const Eigen::Ref<const Eigen::VectorXd>&, StackedMotion<S>&);  \
+  template void add_stick_wrench_torques<S>(const SystemModelTpl<S>&, const SystemDataTpl<S>&,     \
                                             const StackedMotion<S>&, Eigen::Ref<Eigen::VectorXd>);
 COOP_INSTANTIATE_SYSTEM(Planar)
 COOP_INSTANTIATE_SYSTEM(Spatial)

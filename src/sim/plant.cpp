@@ -65,11 +65,17 @@ void compute_grasp_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& da
 }  // namespace
 
 template <class S>
+void plant_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                    const Eigen::Ref<const Eigen::VectorXd>& x) {
+  compute_contact_wrenches(model, data);
+  if (model.object.type == ObjectType::kRigid) compute_grasp_wrenches(model, data, x);
+}
+
+template <class S>
 void plant_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x) {
   compute_tip_kinematics(model, data, x.head(model.nq()));
-  compute_contact_wrenches(model, data);
-  if (model.object.type == ObjectType::kRigid) compute_grasp_wrenches(model, data, x);
+  plant_wrenches(model, data, x);
 }
 
 template <class S>
@@ -150,6 +156,8 @@ double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
       const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>);                \
   template void plant_kinematics<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,             \
                                     const Eigen::Ref<const Eigen::VectorXd>&);               \
+  template void plant_wrenches<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,               \
+                                  const Eigen::Ref<const Eigen::VectorXd>&);                 \
   template double plant_energy<S>(const SystemModelTpl<S>&, SystemDataTpl<S>&,               \
                                   const Eigen::Ref<const Eigen::VectorXd>&, bool);
 

@@ -39,6 +39,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
                                          options.min_step, options.max_step, plant_model.nq()}),
         x(static_cast<std::size_t>(plant_model.state_size()), 0.0),
         x_kinematics(plant_model.state_size()),
+        q_kinematics(plant_model.nq()),
         tau(plant_model.nq()),
         continuous(options.control_period <= 0.0) {}
 
@@ -57,7 +58,18 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
       // evaluation of a step after an output instant): the same numbers, computed once.
       plant_dynamics(plant, data, xm, tau, dxm);
     } else {
-      plant_derivative(plant, data, xm, tau, dxm);
+      // plant_derivative(), with the forward kinematics of each arm whose joints are those of
+      // the last evaluation kept (a finite-difference Jacobian moves one entry of x at a time).
+      const auto q = xm.head(nq);
+      for (int i = 0; i < plant.n_arms(); ++i) {
+        if (!have_q_kinematics || !same_arm_joints(plant, q, q_kinematics, i)) {
+          compute_tip_kinematics(plant, data, q, i);
+        }
+      }
+      q_kinematics = q;
+      have_q_kinematics = true;
+      plant_wrenches(plant, data, xm);
+      plant_dynamics(plant, data, xm, tau, dxm);
     }
     kinematics_at_x = false;
   }
@@ -66,6 +78,8 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   void compute_kinematics(const Eigen::VectorXd& xk) noexcept {
     plant_kinematics(plant, data, xk);
     x_kinematics = xk;
+    q_kinematics = xk.head(tau.size());
+    have_q_kinematics = true;
     kinematics_at_x = true;
   }
 
@@ -87,6 +101,10 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   /// compute_kinematics(), cleared by every evaluation).
   Eigen::VectorXd x_kinematics;
   bool kinematics_at_x = false;
+  /// The joints at which data holds each arm's forward kinematics, while have_q_kinematics (set
+  /// by every evaluation and by compute_kinematics()).
+  Eigen::VectorXd q_kinematics;
+  bool have_q_kinematics = false;
   Eigen::VectorXd tau;
   bool continuous;
   bool torque_limits = false;

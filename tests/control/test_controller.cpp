@@ -1,15 +1,15 @@
 // Controllers of docs/model.md §6 against the zero-error property τ = g(q) and against independent,
 // explicitly written 6×6 formulations of Eqs. (8), (9), (15) and (16).
 
-#include "coop/control/controller.hpp"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
+#include "coop/control/controller.hpp"
 #include "planar_arm/dynamics.hpp"
 #include "planar_arm/kinematics.hpp"
 #include "support/compare.hpp"
@@ -241,8 +241,8 @@ Eigen::Vector3d gravity3(const ArmModel& arm, const Eigen::Vector3d& q, const Ve
 // q_1 = atan2(w) − θ_b − atan2(ℓ_2 sin q_2, ℓ_1 + ℓ_2 cos q_2), q_3 = φ − θ_b − q_1 − q_2.
 Eigen::Vector3d ik3(const ArmModel& arm, const Vector3& x, double elbow_sign) {
   const double l1 = arm.links[0].length, l2 = arm.links[1].length, l3 = arm.links[2].length;
-  const Vector2 w = x.head<2>() - l3 * Vector2(std::cos(x.z()), std::sin(x.z())) -
-                    arm.base.head<2>();
+  const Vector2 w =
+      x.head<2>() - l3 * Vector2(std::cos(x.z()), std::sin(x.z())) - arm.base.head<2>();
   const double q2 = elbow_sign * std::acos((w.squaredNorm() - l1 * l1 - l2 * l2) / (2 * l1 * l2));
   const double q1 = std::atan2(w.y(), w.x()) - arm.base.z() -
                     std::atan2(l2 * std::sin(q2), l1 + l2 * std::cos(q2));
@@ -250,7 +250,7 @@ Eigen::Vector3d ik3(const ArmModel& arm, const Vector3& x, double elbow_sign) {
 }
 
 struct OtherReference {
-  Vector3 x_tip[2], dx_tip[2];   // reference tip poses and twists, Eqs. (10)–(14) inverted
+  Vector3 x_tip[2], dx_tip[2];  // reference tip poses and twists, Eqs. (10)–(14) inverted
   Vector3 x_stick[2], dx_stick[2];
   Vector6 q_bar, dq_bar;
 };
@@ -292,7 +292,8 @@ OtherReference other_reference(const ControllerSetup& s, double t) {
 Matrix6 other_stick_jacobian(const ControllerSetup& s, const Vector6& q, Vector6& x_s) {
   Matrix6 J = Matrix6::Zero();
   for (int i = 0; i < 2; ++i) {
-    const Chain3 ch = chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), q.segment<3>(3 * i));
+    const Chain3 ch =
+        chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), q.segment<3>(3 * i));
     const Vector2& st = s.model.sticks[static_cast<std::size_t>(i)].p;
     const double phi = ch.x.z();
     x_s.segment<2>(3 * i) = ch.x.head<2>() + rotation(phi) * st;
@@ -306,8 +307,8 @@ Matrix6 other_stick_jacobian(const ControllerSetup& s, const Vector6& q, Vector6
 Vector6 other_gravity(const ControllerSetup& s, const Vector6& q) {
   Vector6 g;
   for (int i = 0; i < 2; ++i) {
-    g.segment<3>(3 * i) =
-        gravity3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), q.segment<3>(3 * i), s.model.gravity);
+    g.segment<3>(3 * i) = gravity3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]),
+                                   q.segment<3>(3 * i), s.model.gravity);
   }
   return g;
 }
@@ -356,8 +357,8 @@ TEST(OtherTask, WrittenOutReferenceIsTheTask) {
   for (double t : {0.0, 0.4, 0.75, 1.5, 2.0}) {
     const OtherReference r = other_reference(s, t);
     for (int i = 0; i < 2; ++i) {
-      const Chain3 ch =
-          chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]), r.q_bar.segment<3>(3 * i));
+      const Chain3 ch = chain3(to_arm_model(s.model.arms[static_cast<std::size_t>(i)]),
+                               r.q_bar.segment<3>(3 * i));
       EXPECT_MATRIX_NEAR(ch.x, r.x_tip[i], 1e-14) << "t = " << t;
       EXPECT_MATRIX_NEAR(Vector3(ch.J * r.dq_bar.segment<3>(3 * i)), r.dx_tip[i], 1e-14);
     }
@@ -408,10 +409,9 @@ TEST(OtherTask, EachSchemeMatchesItsWrittenOutFormulaAwayFromTheReference) {
         const bool clik = inversion == InversionMethod::kClik;
         // Measured worst 9.0e-12 N·m for both inversions (round-off of ~1e3 N·m torques built
         // from gains up to 2e5); bound 5e-11 (5.5×).
-        EXPECT_LE(err, 5e-11)
-            << to_string(type) << " t = " << t << (clik ? " clik" : "") << "\n"
-            << Vector6(tau).transpose() << "\n"
-            << expected.transpose();
+        EXPECT_LE(err, 5e-11) << to_string(type) << " t = " << t << (clik ? " clik" : "") << "\n"
+                              << Vector6(tau).transpose() << "\n"
+                              << expected.transpose();
         // A nontrivial control action was compared (not just g(q)).
         if (type != ControllerType::kNone && type != ControllerType::kGravity) {
           EXPECT_GT((Vector6(tau) - other_gravity(s, q)).cwiseAbs().maxCoeff(), 1.0);
@@ -443,6 +443,50 @@ TEST(ControllerUpdate, IsDeclaredNoexcept) {
   using Update = Status (Controller::*)(double, CRef, CRef, Eigen::Ref<Eigen::VectorXd>) noexcept;
   static_assert(std::is_same_v<decltype(&Controller::update), Update>);
   SUCCEED();
+}
+
+TEST(ControllerUpdate, ASequenceOfUpdatesGivesTheTorquesOfFreshControllersBitForBit) {
+  // update() keeps the kinematics and g(q) of an arm whose joints are bit for bit those of the
+  // last call. Along a sequence that moves arm 2 only, then one joint of arm 1 by one ulp, then
+  // only q̇ and t, then a joint from +0.0 to −0.0, every scheme's τ must equal, to the last bit,
+  // that of a controller configured afresh for each state. A cache that keeps an arm whose
+  // joints moved (keyed on the wrong joints, or on one joint per arm) gives torques off by
+  // 1e-14 … 1e-12 here at the one-ulp step.
+  const ControllerSetup s = test::paper_controller_setup();
+  const Reference r = joint_reference(0.8);
+  std::vector<Eigen::VectorXd> qs, dqs;
+  std::vector<double> ts;
+  Eigen::VectorXd q = r.q_bar;
+  q[0] = 0.0;  // a joint at exactly +0.0 for the last state
+  q[4] += 0.03;
+  Eigen::VectorXd dq = Eigen::VectorXd::LinSpaced(6, -0.4, 0.6);
+  const auto push = [&](double t) {
+    qs.push_back(q);
+    dqs.push_back(dq);
+    ts.push_back(t);
+  };
+  push(0.8);
+  q.segment(3, 3) += Eigen::Vector3d(0.02, -0.01, 0.015);  // arm 2 only
+  push(0.8);
+  q[1] = std::nextafter(q[1], 10.0);  // arm 1, one ulp
+  push(0.8);
+  dq[2] += 0.1;  // q unchanged
+  push(0.81);
+  q[0] = -0.0;  // arm 1: the same value, another bit pattern
+  push(0.81);
+  for (ControllerType type :
+       {ControllerType::kNone, ControllerType::kGravity, ControllerType::kObjectSpace,
+        ControllerType::kJointSpace, ControllerType::kObjectSpaceTaskSpec}) {
+    auto c = make_configured_controller(s, test::paper_params(type));
+    Eigen::VectorXd tau(6), tau_fresh(6);
+    for (std::size_t k = 0; k < qs.size(); ++k) {
+      ASSERT_EQ(c->update(ts[k], qs[k], dqs[k], tau), Status::kOk);
+      auto fresh = make_configured_controller(s, test::paper_params(type));
+      ASSERT_EQ(fresh->update(ts[k], qs[k], dqs[k], tau_fresh), Status::kOk);
+      EXPECT_TRUE((tau.array() == tau_fresh.array()).all())
+          << to_string(type) << ", state " << k << ": " << (tau - tau_fresh).transpose();
+    }
+  }
 }
 
 TEST(ControllerUpdate, ReportsAFailedInversionAndFallsBackToGravity) {

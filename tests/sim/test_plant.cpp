@@ -205,6 +205,45 @@ TEST(Plant, DynamicsFromComputedKinematicsAreTheDerivativeBitForBit) {
   }
 }
 
+TEST(Plant, OneArmsKinematicsThenTheWrenchesAreTheDerivativeBitForBit) {
+  // The simulator keeps an arm's forward kinematics while its joints stay bit for bit the same
+  // (compute_tip_kinematics() of the other arms, then plant_wrenches() and plant_dynamics()).
+  // From data left at x_a, with only arm 2's joints, every rate and the object's state moved,
+  // that must give plant_derivative()'s ẋ at x_b to the last bit: arm 1's entries untouched by
+  // arm 2's kinematics, and every wrench (the grasp dampers read the rates) recomputed.
+  const test::PandasHoldingBox box = test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
+  const SpatialSystemModel elastic = test::passive_pandas_holding_elastic_object(2e3, 60.0);
+  const SpatialSystemModel* models[] = {&box.model, &elastic};
+  const Eigen::VectorXd states[] = {perturbed_box_state(box), perturbed_pandas_state(elastic)};
+  for (int k = 0; k < 2; ++k) {
+    const SpatialSystemModel& m = *models[k];
+    const Eigen::VectorXd& x_a = states[k];
+    const int n = m.nq();
+    Eigen::VectorXd x_b = x_a;
+    for (int j = 7; j < n; ++j) x_b[j] += 0.01 * std::cos(0.9 * j);           // arm 2's joints
+    for (int j = n; j < x_b.size(); ++j) x_b[j] += 0.02 * std::sin(1.3 * j);  // rates, object
+    if (m.object_has_state()) {
+      const int o = m.object_state_offset();
+      x_b.segment(o + 3, 4).normalize();  // the object's unit quaternion
+    }
+    Eigen::VectorXd tau(n);
+    for (int j = 0; j < n; ++j) tau[j] = 3.0 * std::sin(1.7 * j + 0.3);
+    SpatialSystemData reference(m), d(m);
+    Eigen::VectorXd dx_ref(m.state_size()), dx_a(m.state_size()), dx(m.state_size());
+    plant_derivative(m, reference, x_b, tau, dx_ref);
+    plant_derivative(m, d, x_a, tau, dx_a);
+    // arm 2's kinematics left at x_a would be O(0.1) off
+    EXPECT_GT((dx_a - dx_ref).tail(m.state_size() - n).cwiseAbs().maxCoeff(), 0.1);
+    ASSERT_TRUE(same_arm_joints(m, x_a.head(n), x_b.head(n), 0));
+    ASSERT_FALSE(same_arm_joints(m, x_a.head(n), x_b.head(n), 1));
+    compute_tip_kinematics(m, d, x_b.head(n), 1);
+    plant_wrenches(m, d, x_b);
+    plant_dynamics(m, d, x_b, tau, dx);
+    EXPECT_TRUE((dx.array() == dx_ref.array()).all())
+        << "model " << k << ": " << (dx - dx_ref).cwiseAbs().maxCoeff();
+  }
+}
+
 TEST(Plant, GraspDampersDissipateExactlyTheirQuadraticForm) {
   // dE/dt along ẋ (τ = 0, no joint friction) = −Σ_i ΔV_iᵀ D_W,i ΔV_i, with ΔV_i the grasp
   // point's twist minus the tip's at the tip, the tip's from its Jacobian (J q̇, not the S_W

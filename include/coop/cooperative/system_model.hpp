@@ -12,6 +12,7 @@
 /// object frame as modelled, so that in the nominal grasp every stick-tip frame is the object
 /// frame (docs/model.md §4, §4.1).
 
+#include <cstring>
 #include <type_traits>
 #include <vector>
 
@@ -48,10 +49,10 @@ struct SystemModelTpl {
   std::vector<Pose<S>> sticks;
 
   // --- derived by finalize() ---
-  std::vector<int> q_offsets;           ///< arm i's first joint in stacked joint vectors
+  std::vector<int> q_offsets;             ///< arm i's first joint in stacked joint vectors
   std::vector<double> tip_angle_offsets;  ///< planar: θ_0 of each arm [rad]; empty in space
-  StackedMotionMatrix<S> U;             ///< U = (W† V), kDim·N square (Eq. (3))
-  int nq_total = 0;                     ///< Σ nq_i
+  StackedMotionMatrix<S> U;               ///< U = (W† V), kDim·N square (Eq. (3))
+  int nq_total = 0;                       ///< Σ nq_i
 
   int n_arms() const { return static_cast<int>(arms.size()); }
   /// Total number of joints Σ nq_i. @pre finalize()
@@ -95,13 +96,13 @@ struct SystemDataTpl {
   /// h_i: the wrench hand i exerts on the object, world-aligned at its contact (tip) origin
   std::vector<typename S::Motion> hand_wrenches;
   // --- plant_kinematics(), rigid object only ---
-  Pose<S> X_WO;                ///< the object's pose
-  typename S::Motion V_O;      ///< its body twist (object frame, at the object origin)
-  typename S::Motion F_O;      ///< the total wrench on it, gravity included (same frame)
-  double grasp_energy = 0.0;   ///< Σ of the grasp springs' energies [J]
+  Pose<S> X_WO;               ///< the object's pose
+  typename S::Motion V_O;     ///< its body twist (object frame, at the object origin)
+  typename S::Motion F_O;     ///< the total wrench on it, gravity included (same frame)
+  double grasp_energy = 0.0;  ///< Σ of the grasp springs' energies [J]
   // --- compute_stick_kinematics() ---
-  std::vector<Pose<S>> X_s;         ///< stick-tip frames X_is = X_i stick_i, world
-  std::vector<MotionColumns> J_s;   ///< J_is: kDim × nq_i, world-aligned, at the stick tip
+  std::vector<Pose<S>> X_s;        ///< stick-tip frames X_is = X_i stick_i, world
+  std::vector<MotionColumns> J_s;  ///< J_is: kDim × nq_i, world-aligned, at the stick tip
   // scratch of the controllers
   StackedMotion<S> v_s, h_s, h_o;
 };
@@ -116,6 +117,24 @@ template <class S>
 void compute_tip_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                             const Eigen::Ref<const Eigen::VectorXd>& q);
 
+/// Whether arm i's joints are bit for bit the same in q and q_ref (so that its kinematics at
+/// q_ref stand for q; -0.0 and 0.0 differ, one NaN equals itself). Both of size model.nq().
+template <class S>
+bool same_arm_joints(const SystemModelTpl<S>& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                     const Eigen::Ref<const Eigen::VectorXd>& q_ref, int i) noexcept {
+  const auto iu = static_cast<std::size_t>(i);
+  const int offset = model.q_offsets[iu];
+  return std::memcmp(q.data() + offset, q_ref.data() + offset,
+                     sizeof(double) * static_cast<std::size_t>(model.arms[iu].nq())) == 0;
+}
+
+/// compute_tip_kinematics() of arm i alone (data.arms[i], planar data.x_tip[i]); the other arms'
+/// entries are left as they are. @param[in] q stacked joints, size model.nq()
+/// @note Real-time safe.
+template <class S>
+void compute_tip_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                            const Eigen::Ref<const Eigen::VectorXd>& q, int i);
+
 /// The hands' wrenches on the elastic object at the tip poses of the last
 /// compute_tip_kinematics() (data.wrenches, data.hand_wrenches; zero for the other objects: the
 /// rigid object's grasp wrenches need its state, plant_kinematics()). @note Real-time safe.
@@ -129,6 +148,12 @@ void compute_contact_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& 
 template <class S>
 void compute_stick_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// compute_stick_kinematics() of arm i alone (data.arms[i], X_s[i], J_s[i]).
+/// @note Real-time safe.
+template <class S>
+void compute_stick_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                              const Eigen::Ref<const Eigen::VectorXd>& q, int i);
 
 /// The stick-tip frame and twist of a tip frame X moving with twist V (world-aligned, at the
 /// tip): (X stick, V shifted to the stick tip, v + ω × (R s)). The reference stick tips of the

@@ -44,6 +44,13 @@ template <class S>
 void plant_kinematics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
                       const Eigen::Ref<const Eigen::VectorXd>& x);
 
+/// plant_kinematics() from the tip kinematics that data holds for x's joints: the hands' wrenches
+/// alone. @pre data holds compute_tip_kinematics(model, data, x.head(model.nq())).
+/// @note Real-time safe.
+template <class S>
+void plant_wrenches(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
+                    const Eigen::Ref<const Eigen::VectorXd>& x);
+
 /// Total mechanical energy: kinetic (arms and rigid object) + elastic (object or grasp springs)
 /// (+ gravitational if include_gravity).
 template <class S>
