@@ -14,6 +14,12 @@ quantity; ratios are other/coop (> 1: coop is faster). Uses the median aggregate
 log-log slope, a least-squares line t = a + b n (b: time per joint) and benchmark's own BigO fit,
 and the case-study runs with their counters.
 
+Issue 10's absolute targets (BM_ClosedLoopRhs/dual_arm_box ≤ 5 µs, BM_DualArmBoxRun ≤ 100 ms of
+integration, the paper's three Radau runs ≤ 10 ms) are printed as measured and divided by the
+machine factor: this run's KDL and MuJoCo Panda forward dynamics (BM_Arm7ForwardDynamics/kdl,
+/mujoco, wall time) over their idle-machine figures, an estimate of the idle machine's times on a
+shared one whose speed changes by the hour.
+
 Spatial chains (bench/bench_chain.cpp, issue 9): BM_Arm7<Quantity>/<library> (the 7-joint
 Panda; coop's forward dynamics also as BM_Arm7ForwardDynamicsABA/coop) against the issue's
 targets (KDL / coop >= 10, MuJoCo / coop >= 2), and BM_Paper3RForwardDynamics/{planar, chain,
@@ -234,6 +240,66 @@ def case_study_table(runs):
     print()
 
 
+# The machine's speed: KDL's and MuJoCo's forward dynamics of the Panda (BM_Arm7ForwardDynamics)
+# on the idle machine, ns (docs/performance.md, "Panda, 7 joints, idle machine").
+IDLE_YARDSTICK_NS = {"kdl": 2668.0, "mujoco": 1736.0}
+# Issue 10's absolute targets.
+RHS_TARGET_US = 5.0
+DUAL_ARM_RUN_TARGET_MS = 100.0
+PAPER_TARGET_MS = 10.0
+
+
+def machine_factor(runs):
+    """Median over the yardsticks of (this run's wall ns) / (the idle machine's ns), or None."""
+    factors = []
+    for lib, idle in IDLE_YARDSTICK_NS.items():
+        b = runs.get(f"BM_Arm7ForwardDynamics/{lib}")
+        if b is not None:
+            factors.append(ns(b, "real_time") / idle)
+    if not factors:
+        return None
+    factors.sort()
+    k = len(factors)
+    return factors[k // 2] if k % 2 else 0.5 * (factors[k // 2 - 1] + factors[k // 2])
+
+
+def absolute_targets_table(runs):
+    rows = []  # (what, measured, unit, target)
+    for n, b in runs.items():
+        if n.startswith("BM_ClosedLoopRhs/dual_arm_box/"):
+            rows.append((f"`{n}` ({b.get('label', '')})", ns(b, "real_time") / 1e3, "µs",
+                         RHS_TARGET_US))
+    for n, b in runs.items():
+        if n.startswith("BM_DualArmBoxRun/") and "integration_ms" in b:
+            rows.append((f"`{n.split('/iterations')[0]}` ({b.get('label', '')}), integration",
+                         b["integration_ms"], "ms", DUAL_ARM_RUN_TARGET_MS))
+    paper = [b for n, b in runs.items()
+             if n.startswith("BM_CaseStudy/") and "integrator:2" in n and "integration_s" in b]
+    if len(paper) == 3:
+        rows.append(("the paper's three Radau runs, integration",
+                     sum(1e3 * b["integration_s"] for b in paper), "ms", PAPER_TARGET_MS))
+    if not rows:
+        return
+    f = machine_factor(runs)
+    print("### Issue 10's absolute targets, as measured and at the idle machine's speed\n")
+    if f is None:
+        print("(no BM_Arm7ForwardDynamics/kdl or /mujoco in this run: no machine factor)\n")
+    else:
+        yard = ", ".join(
+            f"{lib} {ns(runs[f'BM_Arm7ForwardDynamics/{lib}'], 'real_time'):,.0f} ns "
+            f"(idle {idle:,.0f})" for lib, idle in IDLE_YARDSTICK_NS.items()
+            if f"BM_Arm7ForwardDynamics/{lib}" in runs)
+        print(f"Machine factor {f:.2f}: this run's Panda forward dynamics by {yard}; "
+              "a figure divided by it estimates the idle machine's.\n")
+    print("| quantity | measured | at idle speed | target | met as measured | met at idle speed |")
+    print("|---|---:|---:|---:|---|---|")
+    for what, v, unit, target in rows:
+        scaled = v / f if f else float("nan")
+        print(f"| {what} | {v:,.2f} {unit} | {scaled:,.2f} {unit} | {target:g} {unit} "
+              f"| {'yes' if v <= target else 'no'} | {'yes' if scaled <= target else 'no'} |")
+    print()
+
+
 def main():
     global TIME_KEY, PLANAR_REFERENCE_NS
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -256,6 +322,7 @@ def main():
     other_table(runs)
     scaling_table(runs, bigo)
     case_study_table(runs)
+    absolute_targets_table(runs)
 
 
 if __name__ == "__main__":
