@@ -171,21 +171,33 @@ TEST(Plant, PassivePandasHoldingARigidBoxConserveEnergy) {
   EXPECT_GT(coarse.drift / fine.drift, 16.0) << coarse.drift << " J, then " << fine.drift;
 }
 
+// Two Pandas holding a rigid box (k = 0) and an elastic object (k = 1), each at a perturbed
+// state, and torques on their joints.
+struct HeldObjects {
+  test::PandasHoldingBox box = test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
+  SpatialSystemModel elastic = test::passive_pandas_holding_elastic_object(2e3, 60.0);
+  const SpatialSystemModel& model(int k) const { return k == 0 ? box.model : elastic; }
+  Eigen::VectorXd state(int k) const {
+    return k == 0 ? perturbed_box_state(box) : perturbed_pandas_state(elastic);
+  }
+  static Eigen::VectorXd torques(int n) {
+    Eigen::VectorXd tau(n);
+    for (int j = 0; j < n; ++j) tau[j] = 3.0 * std::sin(1.7 * j + 0.3);
+    return tau;
+  }
+};
+
 TEST(Plant, DynamicsFromComputedKinematicsAreTheDerivativeBitForBit) {
   // The simulator evaluates a step's f(t, x) from the kinematics its force check has just
   // computed at x (plant_dynamics). That must be plant_derivative's ẋ to the last bit, and the
   // dynamics must leave the kinematics they read as they were (a second call gives the same ẋ,
   // the tip poses and wrenches are unchanged): two Pandas holding a rigid box, then an elastic
   // object.
-  const test::PandasHoldingBox box = test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
-  const SpatialSystemModel elastic = test::passive_pandas_holding_elastic_object(2e3, 60.0);
-  const SpatialSystemModel* models[] = {&box.model, &elastic};
-  const Eigen::VectorXd states[] = {perturbed_box_state(box), perturbed_pandas_state(elastic)};
+  const HeldObjects cases;
   for (int k = 0; k < 2; ++k) {
-    const SpatialSystemModel& m = *models[k];
-    const Eigen::VectorXd& x = states[k];
-    Eigen::VectorXd tau(m.nq());
-    for (int j = 0; j < m.nq(); ++j) tau[j] = 3.0 * std::sin(1.7 * j + 0.3);
+    const SpatialSystemModel& m = cases.model(k);
+    const Eigen::VectorXd x = cases.state(k);
+    const Eigen::VectorXd tau = HeldObjects::torques(m.nq());
     SpatialSystemData reference(m), d(m);
     Eigen::VectorXd dx_ref(m.state_size()), dx(m.state_size()), dx_again(m.state_size());
     plant_derivative(m, reference, x, tau, dx_ref);
@@ -211,13 +223,10 @@ TEST(Plant, OneArmsKinematicsThenTheWrenchesAreTheDerivativeBitForBit) {
   // From data left at x_a, with only arm 2's joints, every rate and the object's state moved,
   // that must give plant_derivative()'s ẋ at x_b to the last bit: arm 1's entries untouched by
   // arm 2's kinematics, and every wrench (the grasp dampers read the rates) recomputed.
-  const test::PandasHoldingBox box = test::passive_pandas_holding_rigid_box(2e3, 60.0, 40.0, 1.5);
-  const SpatialSystemModel elastic = test::passive_pandas_holding_elastic_object(2e3, 60.0);
-  const SpatialSystemModel* models[] = {&box.model, &elastic};
-  const Eigen::VectorXd states[] = {perturbed_box_state(box), perturbed_pandas_state(elastic)};
+  const HeldObjects cases;
   for (int k = 0; k < 2; ++k) {
-    const SpatialSystemModel& m = *models[k];
-    const Eigen::VectorXd& x_a = states[k];
+    const SpatialSystemModel& m = cases.model(k);
+    const Eigen::VectorXd x_a = cases.state(k);
     const int n = m.nq();
     Eigen::VectorXd x_b = x_a;
     for (int j = 7; j < n; ++j) x_b[j] += 0.01 * std::cos(0.9 * j);           // arm 2's joints
@@ -226,8 +235,7 @@ TEST(Plant, OneArmsKinematicsThenTheWrenchesAreTheDerivativeBitForBit) {
       const int o = m.object_state_offset();
       x_b.segment(o + 3, 4).normalize();  // the object's unit quaternion
     }
-    Eigen::VectorXd tau(n);
-    for (int j = 0; j < n; ++j) tau[j] = 3.0 * std::sin(1.7 * j + 0.3);
+    const Eigen::VectorXd tau = HeldObjects::torques(n);
     SpatialSystemData reference(m), d(m);
     Eigen::VectorXd dx_ref(m.state_size()), dx_a(m.state_size()), dx(m.state_size());
     plant_derivative(m, reference, x_b, tau, dx_ref);
