@@ -30,6 +30,7 @@ the planar figure of docs/performance.md (--planar-reference, ns) and within the
 import argparse
 import json
 import math
+import statistics
 import sys
 from collections import OrderedDict
 
@@ -256,11 +257,7 @@ def machine_factor(runs):
         b = runs.get(f"BM_Arm7ForwardDynamics/{lib}")
         if b is not None:
             factors.append(ns(b, "real_time") / idle)
-    if not factors:
-        return None
-    factors.sort()
-    k = len(factors)
-    return factors[k // 2] if k % 2 else 0.5 * (factors[k // 2 - 1] + factors[k // 2])
+    return statistics.median(factors) if factors else None
 
 
 def absolute_targets_table(runs):

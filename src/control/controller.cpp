@@ -82,9 +82,9 @@ class ControllerBase : public ControllerTpl<S> {
                 Eigen::Ref<Eigen::VectorXd> tau) noexcept final {
     const SystemModelTpl<S>& model = setup_.model;
     // Per arm, the terms of q alone: kinematics (stick tips and their Jacobians when the scheme
-    // uses them) and g(q), exact arm model (docs/model.md §6). An arm whose joints equal those of
-    // the last update keeps them (a finite-difference Jacobian of the closed loop moves one
-    // entry of the state at a time).
+    // uses them) and g(q), exact arm model (docs/model.md §6). An arm whose joints are bit for bit
+    // those of the last update keeps them (a finite-difference Jacobian of the closed loop moves
+    // one entry of the state at a time).
     for (int i = 0; i < model.n_arms(); ++i) {
       const auto iu = static_cast<std::size_t>(i);
       const int offset = model.q_offsets[iu];
@@ -110,7 +110,8 @@ class ControllerBase : public ControllerTpl<S> {
   virtual void configure_gains(const ControllerParams& params) = 0;
   /// Whether add_control() reads the stick tips and their Jacobians (data_->X_s, J_s).
   virtual bool uses_stick_kinematics() const { return true; }
-  /// Adds the control action to tau, which holds g(q); data_ holds the stick kinematics at q.
+  /// Adds the control action to tau, which holds g(q); data_ holds the kinematics at q (with
+  /// the stick tips and their Jacobians when uses_stick_kinematics()).
   virtual Status add_control(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                              const Eigen::Ref<const Eigen::VectorXd>& dq,
                              Eigen::Ref<Eigen::VectorXd> tau) noexcept = 0;
