@@ -50,11 +50,13 @@ simulation:
   torque_limits: true               # clamp at <limit effort> (87 N m shoulder/elbow, 12 N m wrist)
 
 # Gains stable at 1 kHz: the wrist joints have little inertia (a few 1e-3 kg m²), so their
-# damping stays below about I / T (joint space) and the orientation gains are small.
+# damping stays below about I / T (joint space) and the orientation gains are small. Each Panda
+# has one joint more than the task needs: schemes 1 and 3 hold that self-motion with the
+# null-space term (null_space_kp [N m/rad], null_space_kd [N m s/rad], docs/model.md §6.1).
 runs:
-  object_space:           {controller: object_space, kp: &kp_o [3000, 3000, 3000, 150, 150, 150, 800, 800, 800, 40, 40, 40], kd: &kd_o [400, 400, 400, 8, 8, 8, 100, 100, 100, 3, 3, 3]}
+  object_space:           {controller: object_space, kp: &kp_o [3000, 3000, 3000, 150, 150, 150, 800, 800, 800, 40, 40, 40], kd: &kd_o [400, 400, 400, 8, 8, 8, 100, 100, 100, 3, 3, 3], null_space_kp: 20, null_space_kd: 5}
   joint_space:            {controller: joint_space, kp: &kp_j [400, 400, 400, 400, 150, 100, 40, 400, 400, 400, 400, 150, 100, 40], kd: &kd_j [40, 40, 40, 40, 10, 5, 2, 40, 40, 40, 40, 10, 5, 2]}
-  object_space_task_spec: {controller: object_space_task_spec, kp: *kp_o, kd: *kd_o}
-  object_space_ff:           {controller: object_space, kp: *kp_o, kd: *kd_o, weight_feedforward: true}
+  object_space_task_spec: {controller: object_space_task_spec, kp: *kp_o, kd: *kd_o, null_space_kp: 20, null_space_kd: 5}
+  object_space_ff:           {controller: object_space, kp: *kp_o, kd: *kd_o, null_space_kp: 20, null_space_kd: 5, weight_feedforward: true}
   joint_space_ff:            {controller: joint_space, kp: *kp_j, kd: *kd_j, weight_feedforward: true}
-  object_space_task_spec_ff: {controller: object_space_task_spec, kp: *kp_o, kd: *kd_o, weight_feedforward: true}
+  object_space_task_spec_ff: {controller: object_space_task_spec, kp: *kp_o, kd: *kd_o, null_space_kp: 20, null_space_kd: 5, weight_feedforward: true}

@@ -42,6 +42,6 @@ simulation:
   output_step: 0.001
 
 runs:
-  object_space:           {controller: object_space, kp: [20000, 20000, 2000, 0, 0, 0], kd: [15000, 15000, 1500, 5000, 5000, 1250]}
+  object_space:           {controller: object_space, kp: [20000, 20000, 2000, 0, 0, 0], kd: [15000, 15000, 1500, 5000, 5000, 1250], null_space_kp: 50, null_space_kd: 10}
   joint_space:            {controller: joint_space, kp: [25000, 25000, 25000, 25000, 25000, 25000, 25000, 25000], kd: [500, 500, 500, 500, 500, 500, 500, 500]}
-  object_space_task_spec: {controller: object_space_task_spec, kp: [360000, 360000, 36000, 0, 0, 0], kd: [5000, 5000, 500, 2500, 2500, 625]}
+  object_space_task_spec: {controller: object_space_task_spec, kp: [360000, 360000, 36000, 0, 0, 0], kd: [5000, 5000, 500, 2500, 2500, 625], null_space_kp: 50, null_space_kd: 10}

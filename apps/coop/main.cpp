@@ -81,6 +81,23 @@ std::vector<const coop::RunSpec*> select_runs(const coop::Scenario& sc,
 }
 
 void print_summary_line(const coop::RunSummary& s) {
+  const auto excursions = [](const auto& hits, const char* unit) {
+    std::string joints;
+    for (const auto& [joint, z] : hits) {
+      joints +=
+          fmt::format("{}{} (from t = {:.3g} s, {} steps, peak {:.3g}{})",
+                      joints.empty() ? "" : ", ", joint, z.first_time, z.instants, z.peak, unit);
+    }
+    return joints;
+  };
+  if (!s.position_limits_hit.empty()) {
+    fmt::print(stderr, "coop: run '{}': joints beyond their position limits: {}\n", s.name,
+               excursions(s.position_limits_hit, " rad (m if prismatic) past the limit"));
+  }
+  if (!s.velocity_limits_hit.empty()) {
+    fmt::print(stderr, "coop: run '{}': joints above their velocity limits: {}\n", s.name,
+               excursions(s.velocity_limits_hit, "× the limit"));
+  }
   if (!s.torque_limits_hit.empty()) {
     std::string joints;
     for (const auto& [joint, z] : s.torque_limits_hit) {
@@ -134,6 +151,47 @@ void check_output_paths(const std::string& file, const std::filesystem::path& di
   }
 }
 
+// Removes what an earlier invocation left of the runs about to be made (<run>.csv and
+// <run>.partial.csv) and the report drawn from it (report.html, figures/), and says so: a folder
+// never holds two invocations' results of one run (a stale <run>.csv beside the
+// <run>.partial.csv of a run that now fails would read as its result). figures/ goes only when
+// it holds nothing but coop plot's kinds of file.
+void remove_stale_outputs(const std::filesystem::path& dir,
+                          const std::vector<const coop::RunSpec*>& runs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> removed;
+  std::error_code ec;
+  auto remove_file = [&](const fs::path& p) {
+    if (!fs::is_regular_file(fs::symlink_status(p, ec))) return;
+    if (!fs::remove(p, ec) || ec) {
+      throw BadInput(
+          fmt::format("{}: --out: cannot remove the earlier result: {}", p.string(), ec.message()));
+    }
+    removed.push_back(p.filename().string());
+  };
+  for (const coop::RunSpec* run : runs) {
+    remove_file(dir / (run->name + ".csv"));
+    remove_file(dir / (run->name + ".partial.csv"));
+  }
+  remove_file(dir / "report.html");
+  const fs::path figures = dir / "figures";
+  if (fs::is_directory(fs::symlink_status(figures, ec))) {
+    bool only_figures = true;
+    for (const fs::directory_entry& e : fs::directory_iterator(figures, ec)) {
+      const std::string ext = e.path().extension().string();
+      only_figures = only_figures && e.is_regular_file() &&
+                     (ext == ".png" || ext == ".svg" || ext == ".gif" || ext == ".mp4");
+    }
+    if (only_figures && !ec && fs::remove_all(figures, ec) > 0 && !ec) {
+      removed.push_back("figures/");
+    }
+  }
+  if (!removed.empty()) {
+    fmt::print(stderr, "coop: removed {} of an earlier invocation from {}\n",
+               fmt::join(removed, ", "), dir.string());
+  }
+}
+
 // Warnings about the start and the reference that the loader's checks found.
 void print_start_warnings(const coop::Scenario& sc, const coop::SimulationSetup& setup) {
   for (const coop::ReferenceBranch& b : sc.branches) {
@@ -183,11 +241,17 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
                                ec ? ec.message() : "not a directory"));
   }
   const std::filesystem::path dir(out_dir);
+  remove_stale_outputs(dir, runs);
   const coop::SimulationSetup setup =
       sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
   const coop::SpatialSimulationSetup spatial_setup =
       sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
   if (!sc.is_object_space()) print_start_warnings(sc, setup);
+  for (const coop::RunSpec* run : runs) {
+    for (const std::string& w : coop::run_warnings(sc, *run)) {
+      fmt::print(stderr, "coop: warning: {}\n", w);
+    }
+  }
   std::vector<coop::RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;

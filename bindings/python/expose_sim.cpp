@@ -38,6 +38,29 @@ py::dict to_python(const SimulationStats& s) {
   d["jacobians"] = s.jacobians;
   d["decompositions"] = s.decompositions;
   d["wall_time"] = s.wall_time_s;
+  // per joint, stacked order (summary.json names the joints)
+  const auto excursions = [](const std::vector<LimitExcursion>& zs) {
+    py::list out;
+    for (const LimitExcursion& z : zs) {
+      py::dict e;
+      e["instants"] = z.instants;
+      e["first_time"] = z.first_time;
+      e["peak"] = z.peak;
+      out.append(e);
+    }
+    return out;
+  };
+  d["position_limits"] = excursions(s.position_limits);
+  d["velocity_limits"] = excursions(s.velocity_limits);
+  py::list saturation;
+  for (const TorqueSaturation& z : s.torque_saturation) {
+    py::dict e;
+    e["instants"] = z.instants;
+    e["first_time"] = z.first_time;
+    e["peak_ratio"] = z.peak_ratio;
+    saturation.append(e);
+  }
+  d["torque_saturation"] = saturation;
   return d;
 }
 
@@ -52,7 +75,8 @@ Recording recording_from_python(const py::dict& signals, double min_task_singula
     Array a = Array::ensure(value);
     if (!a || a.ndim() != 1) {
       PyErr_Clear();
-      throw std::invalid_argument(fmt::format("signals['{}']: expected a 1-D array of numbers", name));
+      throw std::invalid_argument(
+          fmt::format("signals['{}']: expected a 1-D array of numbers", name));
     }
     if (rows >= 0 && a.shape(0) != rows) {
       throw std::invalid_argument(fmt::format("signals['{}']: {} values, but '{}' has {}", name,
@@ -80,6 +104,25 @@ SimulationStats stats_from_python(const py::handle& stats) {
   s.jacobians = count("jacobians");
   s.decompositions = count("decompositions");
   s.wall_time_s = d.contains("wall_time") ? d["wall_time"].cast<double>() : 0.0;
+  const auto excursions = [&d](const char* key) {
+    std::vector<LimitExcursion> out;
+    if (!d.contains(key)) return out;
+    for (const py::handle& h : d[key]) {
+      const py::dict e = py::reinterpret_borrow<py::dict>(h);
+      out.push_back(
+          {e["instants"].cast<long>(), e["first_time"].cast<double>(), e["peak"].cast<double>()});
+    }
+    return out;
+  };
+  s.position_limits = excursions("position_limits");
+  s.velocity_limits = excursions("velocity_limits");
+  if (d.contains("torque_saturation")) {
+    for (const py::handle& h : d["torque_saturation"]) {
+      const py::dict e = py::reinterpret_borrow<py::dict>(h);
+      s.torque_saturation.push_back({e["instants"].cast<long>(), e["first_time"].cast<double>(),
+                                     e["peak_ratio"].cast<double>()});
+    }
+  }
   return s;
 }
 
@@ -120,39 +163,38 @@ void check_options(const SimulationOptions& o, const SystemModel& plant) {
         "rows; at most {:.0f} rows are allowed (increase output_step)",
         o.duration, o.output_step, rows, kMaxOutputRows));
   }
-  require(std::isfinite(o.control_period) && o.control_period >= 0.0 &&
-              o.control_period <= o.duration,
-          "control_period",
-          fmt::format("a number >= 0 and <= duration = {:g} (0 for continuous control)",
-                      o.duration),
-          o.control_period);
-  require(positive(o.max_joint_speed), "max_joint_speed", "a finite number > 0",
-          o.max_joint_speed);
+  require(
+      std::isfinite(o.control_period) && o.control_period >= 0.0 && o.control_period <= o.duration,
+      "control_period",
+      fmt::format("a number >= 0 and <= duration = {:g} (0 for continuous control)", o.duration),
+      o.control_period);
+  require(positive(o.max_joint_speed), "max_joint_speed", "a finite number > 0", o.max_joint_speed);
   require(positive(o.max_force), "max_force", "a finite number > 0", o.max_force);
   require(positive(o.max_recorded_values), "max_recorded_values", "a finite number > 0",
           o.max_recorded_values);
   const double values =
       (std::floor(rows) + 1.0) * static_cast<double>(recording_columns(plant).size());
   if (values > o.max_recorded_values) {
-    throw std::invalid_argument(fmt::format(
-        "SimulationOptions.max_recorded_values: the recording would hold {:.0f} values "
-        "(rows x columns), more than max_recorded_values = {:g}",
-        values, o.max_recorded_values));
+    throw std::invalid_argument(
+        fmt::format("SimulationOptions.max_recorded_values: the recording would hold {:.0f} values "
+                    "(rows x columns), more than max_recorded_values = {:g}",
+                    values, o.max_recorded_values));
   }
 }
 
 py::object simulation_error(const SimulationError& e, const std::string& run,
                             const std::string& controller) {
   const py::object type = py::module_::import("coop._coop").attr("SimulationError");
-  const std::string text = run.empty() ? std::string(e.what())
-                                       : fmt::format("run '{}': {}", run, e.what());
+  const std::string text =
+      run.empty() ? std::string(e.what()) : fmt::format("run '{}': {}", run, e.what());
   py::object err = type(text);
   err.attr("time") = e.time();
   err.attr("message") = std::string(e.what());
   err.attr("run") = run.empty() ? py::object(py::none()) : py::object(py::str(run));
   err.attr("partial") = to_python(e.partial());
   err.attr("stats") = to_python(e.stats());
-  err.attr("summary") = summary_entry(run.empty() ? "run" : run, controller, e.partial(), e.stats());
+  err.attr("summary") =
+      summary_entry(run.empty() ? "run" : run, controller, e.partial(), e.stats());
   PyErr_SetObject(type.ptr(), err.ptr());
   return err;
 }
@@ -210,10 +252,9 @@ void expose_sim(py::module_& m) {
   py::class_<SimulationOptions>(m, "SimulationOptions",
                                 "Options of a simulation run (scenario key `simulation`, "
                                 "docs/scenario.md). Every field is a keyword argument.")
-      .def(py::init([](double duration, const py::object& integrator, double step,
-                       double tolerance, double min_step, double max_step, double output_step,
-                       double control_period, double max_joint_speed, double max_force,
-                       double max_recorded_values) {
+      .def(py::init([](double duration, const py::object& integrator, double step, double tolerance,
+                       double min_step, double max_step, double output_step, double control_period,
+                       double max_joint_speed, double max_force, double max_recorded_values) {
              SimulationOptions o;
              o.duration = duration;
              o.integrator = integrator_from(integrator);
@@ -258,18 +299,18 @@ void expose_sim(py::module_& m) {
                      "a contact force |f_i| beyond this is divergence [N]")
       .def_readwrite("max_recorded_values", &SimulationOptions::max_recorded_values,
                      "largest recording, rows × columns")
-      .def("validate", [](const SimulationOptions& o, const SystemModel& plant) {
-             check_options(o, plant);
-           }, py::arg("plant"),
-           "Raises ValueError naming the first field `coop run` would reject for this plant.")
+      .def(
+          "validate",
+          [](const SimulationOptions& o, const SystemModel& plant) { check_options(o, plant); },
+          py::arg("plant"),
+          "Raises ValueError naming the first field `coop run` would reject for this plant.")
       .def("__repr__", [](const SimulationOptions& o) {
         return fmt::format(
             "SimulationOptions(duration={}, integrator='{}', step={}, tolerance={}, "
             "min_step={}, max_step={}, output_step={}, control_period={}, max_joint_speed={}, "
             "max_force={}, max_recorded_values={})",
-            o.duration, integrator_name(o.integrator), o.step, o.tolerance, o.min_step,
-            o.max_step, o.output_step, o.control_period, o.max_joint_speed, o.max_force,
-            o.max_recorded_values);
+            o.duration, integrator_name(o.integrator), o.step, o.tolerance, o.min_step, o.max_step,
+            o.output_step, o.control_period, o.max_joint_speed, o.max_force, o.max_recorded_values);
       });
 
   py::class_<SimulationSetup>(m, "SimulationSetup")
@@ -287,7 +328,8 @@ void expose_sim(py::module_& m) {
       .def_readwrite("q0", &SimulationSetup::q0)
       .def_readwrite("dq0", &SimulationSetup::dq0);
 
-  m.def("initial_state", &initial_state<Planar>, py::arg("setup"), "x(0) = (q(0), q̇(0)), shape (2 nq,).");
+  m.def("initial_state", &initial_state<Planar>, py::arg("setup"),
+        "x(0) = (q(0), q̇(0)), shape (2 nq,).");
 
   m.def(
       "simulate",

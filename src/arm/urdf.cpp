@@ -363,6 +363,136 @@ class XmlCheck {
   std::vector<Open> open_;
 };
 
+/// The elements and attributes of the URDF XML specification (wiki.ros.org/urdf/XML) that may
+/// appear inside each element. Extension elements (`gazebo`, `transmission`, `ros2_control`
+/// under <robot>; any element or attribute with a namespace prefix, `drake:…`) are not read, nor
+/// checked inside.
+struct UrdfSchemaEntry {
+  std::string_view element;
+  std::vector<std::string_view> children;
+  std::vector<std::string_view> attributes;
+};
+
+constexpr std::string_view kUrdfExtensions[] = {"gazebo", "transmission", "ros2_control"};
+
+const UrdfSchemaEntry* urdf_schema(std::string_view element) {
+  static const UrdfSchemaEntry schema[] = {
+      {"robot", {"link", "joint", "material"}, {"name", "version"}},
+      {"link", {"inertial", "visual", "collision"}, {"name"}},
+      {"inertial", {"origin", "mass", "inertia"}, {}},
+      {"visual", {"origin", "geometry", "material"}, {"name"}},
+      {"collision", {"origin", "geometry"}, {"name"}},
+      {"geometry", {"box", "cylinder", "sphere", "mesh", "capsule"}, {}},
+      {"material", {"color", "texture"}, {"name"}},
+      {"joint",
+       {"origin", "parent", "child", "axis", "calibration", "dynamics", "limit", "mimic",
+        "safety_controller"},
+       {"name", "type"}},
+      {"origin", {}, {"xyz", "rpy"}},
+      {"mass", {}, {"value"}},
+      {"inertia", {}, {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+      {"box", {}, {"size"}},
+      {"cylinder", {}, {"radius", "length"}},
+      {"capsule", {}, {"radius", "length"}},
+      {"sphere", {}, {"radius"}},
+      {"mesh", {}, {"filename", "scale"}},
+      {"color", {}, {"rgba"}},
+      {"texture", {}, {"filename"}},
+      {"parent", {}, {"link"}},
+      {"child", {}, {"link"}},
+      {"axis", {}, {"xyz"}},
+      {"calibration", {}, {"rising", "falling", "reference_position"}},
+      {"dynamics", {}, {"damping", "friction"}},
+      {"limit", {}, {"lower", "upper", "effort", "velocity"}},
+      {"mimic", {}, {"joint", "multiplier", "offset"}},
+      {"safety_controller",
+       {},
+       {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"}},
+  };
+  for (const UrdfSchemaEntry& e : schema) {
+    if (e.element == element) return &e;
+  }
+  return nullptr;
+}
+
+bool has_prefix(std::string_view name) { return name.find(':') != std::string_view::npos; }
+
+bool listed(const std::vector<std::string_view>& names, std::string_view name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+/// "joint 'j1'" / "link 'l'" for the <joint>/<link> an element lies in, else "".
+std::string enclosing_element(const TiXmlElement* e) {
+  for (const TiXmlNode* n = e; n != nullptr; n = n->Parent()) {
+    const TiXmlElement* el = n->ToElement();
+    if (el == nullptr) continue;
+    const std::string_view tag = el->ValueStr();
+    if (tag != "joint" && tag != "link") continue;
+    if (el->Parent() == nullptr || el->Parent()->ValueStr() != "robot") continue;
+    const char* name = el->Attribute("name");
+    return tag == "joint" ? joint_element(name != nullptr ? name : "")
+                          : link_element(name != nullptr ? name : "");
+  }
+  return {};
+}
+
+/// Refuses an element or attribute the URDF specification does not have where it stands: a
+/// misspelt <orign> or <dynamcs> that urdfdom would skip without a word, leaving the default
+/// it stands for (a zero origin, no damping). The message names the element, its line and the
+/// names allowed there. TinyXML parses the text that XmlCheck accepted.
+void check_urdf_schema(const std::string& xml, const std::string& source) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.Error() ? nullptr : doc.FirstChildElement("robot");
+  if (robot == nullptr) return;  // urdfdom says what is wrong
+  auto names = [](const std::vector<std::string_view>& list) {
+    std::string out;
+    for (std::string_view n : list) out += fmt::format("{}<{}>", out.empty() ? "" : ", ", n);
+    return out.empty() ? std::string("none") : out;
+  };
+  std::vector<const TiXmlElement*> stack{robot};
+  while (!stack.empty()) {
+    const TiXmlElement* e = stack.back();
+    stack.pop_back();
+    const UrdfSchemaEntry* entry = urdf_schema(e->ValueStr());
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+      const std::string_view name = a->NameTStr();
+      if (has_prefix(name) || name.substr(0, 5) == "xmlns" || listed(entry->attributes, name)) {
+        continue;
+      }
+      std::string attrs;
+      for (std::string_view n : entry->attributes)
+        attrs += (attrs.empty() ? "" : ", ") + std::string(n);
+      fail(source, enclosing_element(e),
+           fmt::format("line {}: <{}> has no attribute '{}' in the URDF specification "
+                       "(attributes of <{}>: {})",
+                       e->Row(), printable(e->ValueStr()), printable(name), e->ValueStr(),
+                       attrs.empty() ? std::string("none") : attrs));
+    }
+    for (const TiXmlElement* c = e->FirstChildElement(); c != nullptr;
+         c = c->NextSiblingElement()) {
+      const std::string_view tag = c->ValueStr();
+      if (has_prefix(tag)) continue;
+      if (e == robot && std::find(std::begin(kUrdfExtensions), std::end(kUrdfExtensions), tag) !=
+                            std::end(kUrdfExtensions)) {
+        continue;
+      }
+      if (!listed(entry->children, tag) || urdf_schema(tag) == nullptr) {
+        fail(source, enclosing_element(c),
+             fmt::format("line {}: <{}> is not an element of <{}> in the URDF specification "
+                         "(elements of <{}>: {}{}); a misspelt element would be skipped, "
+                         "leaving its default",
+                         c->Row(), printable(tag), e->ValueStr(), e->ValueStr(),
+                         names(entry->children),
+                         e == robot ? "; extensions <gazebo>, <transmission>, <ros2_control> "
+                                      "and namespaced elements are not read"
+                                    : ""));
+      }
+      stack.push_back(c);
+    }
+  }
+}
+
 /// Refuses joints that form a loop (parent → child edges of the <joint> elements of <robot>, as
 /// urdfdom reads them) before urdfdom builds its link tree: urdfdom's links own their children
 /// through shared_ptr, so a loop is an ownership cycle that it leaks when it then gives up on
@@ -892,6 +1022,7 @@ ChainModel<Spatial> parse_urdf(const std::string& xml, const std::string& source
   }
   check_text(xml, source);
   XmlCheck(xml, source).run();
+  check_urdf_schema(xml, source);
   check_joint_loops(xml, source);
   Model parsed;
   parse_with_urdfdom(xml, source, parsed);

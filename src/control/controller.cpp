@@ -37,6 +37,14 @@ void check_gains(const Eigen::VectorXd& k, Eigen::Index size, const char* name,
   }
 }
 
+}  // namespace
+
+bool accepts_null_space(ControllerType type) {
+  return type == ControllerType::kObjectSpace || type == ControllerType::kObjectSpaceTaskSpec;
+}
+
+namespace {
+
 // Common part of every controller: the modelled system, its workspace, the object task and
 // gravity compensation.
 template <class S>
@@ -47,9 +55,10 @@ class ControllerBase : public ControllerTpl<S> {
   void configure(const ControllerSetupTpl<S>& setup, const ControllerParams& params) override {
     if (params.type != type_) throw std::invalid_argument("controller type mismatch");
     const bool null_space = params.null_space_kp != 0.0 || params.null_space_kd != 0.0;
-    if (null_space && type_ != ControllerType::kObjectSpace) {
+    if (null_space && !accepts_null_space(type_)) {
       throw std::invalid_argument(std::string(to_string(type_)) +
-                                  ": null_space_kp and null_space_kd are object_space gains");
+                                  ": null_space_kp and null_space_kd are gains of object_space "
+                                  "and object_space_task_spec");
     }
     setup_ = setup;
     setup_.model.finalize();
@@ -116,6 +125,48 @@ class ControllerBase : public ControllerTpl<S> {
                              const Eigen::Ref<const Eigen::VectorXd>& dq,
                              Eigen::Ref<Eigen::VectorXd> tau) noexcept = 0;
 
+  // docs/model.md §6.1: k_n, d_n ≥ 0; the term is on when some arm is redundant (nq_i > kDim)
+  // and k_n or d_n is positive.
+  void configure_null_space(const ControllerParams& p) {
+    const SystemModelTpl<S>& model = setup_.model;
+    for (double k : {p.null_space_kp, p.null_space_kd}) {
+      if (!std::isfinite(k) || k < 0.0) {
+        throw std::invalid_argument(std::string(to_string(type_)) +
+                                    ": null_space_kp and null_space_kd must be finite and >= 0");
+      }
+    }
+    kn_ = p.null_space_kp;
+    dn_ = p.null_space_kd;
+    bool redundant = false;
+    for (const ChainModel<S>& arm : model.arms) redundant = redundant || arm.nq() > S::kDim;
+    null_space_ = redundant && (kn_ > 0.0 || dn_ > 0.0);
+  }
+
+  /// docs/model.md §6.1: per redundant arm, τ_i += N_iᵀ τ_0,i with τ_0,i = k_n e_i + d_n ė_i and
+  /// N_iᵀ = I − J_isᵀ (J_is J_isᵀ)⁻¹ J_is, e and ė stacked joint errors (the posture error and
+  /// −q̇ for scheme 1, q̄ − q and q̄̇ − q̇ for scheme 3). Reads data_'s stick Jacobians at q.
+  void add_null_space_torques(const Eigen::Ref<const Eigen::VectorXd>& e,
+                              const Eigen::Ref<const Eigen::VectorXd>& de,
+                              Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+    if (!null_space_) return;
+    const SystemModelTpl<S>& model = setup_.model;
+    for (int i = 0; i < model.n_arms(); ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      const int n = model.arms[iu].nq();
+      if (n <= S::kDim) continue;
+      const int o = model.q_offsets[iu];
+      const auto& J = data_->J_s[iu];
+      const JointVector tau_0 = kn_ * e.segment(o, n) + dn_ * de.segment(o, n);
+      // (J Jᵀ)⁻¹, damped near singularities as the inverse kinematics is (docs/model.md §5.3)
+      normal_.compute(J, setup_.inversion.ik.velocity, nullptr);
+      const typename S::Motion y = normal_.ldlt.solve(J * tau_0);
+      tau.segment(o, n) += tau_0 - J.transpose() * y;
+    }
+  }
+
+  bool null_space_on() const { return null_space_; }
+  double null_space_kp() const { return kn_; }
+
   ControllerType type_;
   ControllerSetupTpl<S> setup_;
   bool task_from_reference_ = false;  ///< the task is the paper's of setup_.reference
@@ -135,6 +186,9 @@ class ControllerBase : public ControllerTpl<S> {
     add_stick_wrench_torques(model, *data_, h_s_weight_, tau);
   }
 
+  bool null_space_ = false;
+  double kn_ = 0.0, dn_ = 0.0;
+  detail::DampedNormalMatrix<S::kDim> normal_;
   bool weight_feedforward_ = false;
   StackedMotion<S> h_o_weight_, h_s_weight_;  ///< (−w_a; 0) and U (−w_a; 0)
   bool stick_kinematics_ = true;  ///< update() computes the stick tips (else the tips only)
@@ -201,7 +255,7 @@ class ObjectSpaceController final : public ControllerBase<S> {
     }
     kp_ = p.kp;
     kd_ = p.kd;
-    configure_null_space(p);
+    configure_posture(p);
     X_s_ref_.assign(static_cast<std::size_t>(n), Pose<S>::identity());
     V_s_ref_.assign(static_cast<std::size_t>(n), S::Motion::Zero());
     v_s_ref_.setZero(m);
@@ -232,71 +286,56 @@ class ObjectSpaceController final : public ControllerBase<S> {
     // Eq. (3): h_s = U h_o ; Eq. (9): τ = J_sᵀ h_s + g(q)
     d.h_s.noalias() = model.U * d.h_o;
     add_stick_wrench_torques(model, d, d.h_s, tau);
-    if (null_space_) add_null_space_torques(q, dq, tau);
+    if (this->null_space_on()) {
+      // docs/model.md §6.1: τ_0 = k_n (q_n − q) − d_n q̇
+      joint_error(model, posture_, q, e_q_);
+      dq_neg_ = -dq;
+      this->add_null_space_torques(e_q_, dq_neg_, tau);
+    }
     return Status::kOk;
   }
 
  private:
-  // docs/model.md §6.1: k_n, d_n ≥ 0; the posture q_n from the inversion seeds when k_n > 0.
-  void configure_null_space(const ControllerParams& p) {
+  // docs/model.md §6.1: the posture q_n from the inversion seeds when k_n > 0.
+  void configure_posture(const ControllerParams& p) {
     const SystemModelTpl<S>& model = this->setup_.model;
-    for (double k : {p.null_space_kp, p.null_space_kd}) {
-      if (!std::isfinite(k) || k < 0.0) {
-        throw std::invalid_argument(
-            "object_space: null_space_kp and null_space_kd must be "
-            "finite and >= 0");
-      }
-    }
-    kn_ = p.null_space_kp;
-    dn_ = p.null_space_kd;
-    bool redundant = false;
-    for (const ChainModel<S>& arm : model.arms) redundant = redundant || arm.nq() > S::kDim;
-    null_space_ = redundant && (kn_ > 0.0 || dn_ > 0.0);
+    this->configure_null_space(p);
     posture_.setZero(model.nq());
-    if (kn_ > 0.0) {
-      const auto& seeds = this->setup_.inversion.seeds;
-      if (seeds.size() != model.arms.size()) {
-        throw std::invalid_argument(
-            "object_space: null_space_kp needs the posture, one inversion seed per arm");
-      }
-      for (int i = 0; i < model.n_arms(); ++i) {
-        const auto iu = static_cast<std::size_t>(i);
-        if (seeds[iu].size() != model.arms[iu].nq() || !seeds[iu].allFinite()) {
-          throw std::invalid_argument("object_space: the posture of arm " + std::to_string(i + 1) +
-                                      " needs " + std::to_string(model.arms[iu].nq()) +
-                                      " finite values");
+    e_q_.setZero(model.nq());
+    dq_neg_.setZero(model.nq());
+    if (!this->null_space_on() || this->null_space_kp() == 0.0) return;
+    const auto& seeds = this->setup_.inversion.seeds;
+    if constexpr (std::is_same_v<S, Planar>) {
+      if (seeds.empty() && this->task_from_reference_) {
+        // the paper's task without seeds: the posture is its joint reference at t = 0
+        JointReferenceData reference(model);
+        const Status s = compute_joint_reference(model, this->setup_.reference, reference, 0.0);
+        if (!ok(s)) {
+          throw std::invalid_argument(
+              "object_space: null_space_kp needs the posture, and the task reference cannot be "
+              "inverted at t = 0: " +
+              std::string(to_string(s)));
         }
-        posture_.segment(model.q_offsets[iu], model.arms[iu].nq()) = seeds[iu];
+        posture_ = reference.q_bar;
+        return;
       }
     }
-    e_q_.setZero(model.nq());
-  }
-
-  // τ_i += τ_0 − J_isᵀ (J_is J_isᵀ)⁻¹ J_is τ_0, τ_0 = k_n (q_n − q) − d_n q̇, per redundant arm.
-  void add_null_space_torques(const Eigen::Ref<const Eigen::VectorXd>& q,
-                              const Eigen::Ref<const Eigen::VectorXd>& dq,
-                              Eigen::Ref<Eigen::VectorXd> tau) noexcept {
-    const SystemModelTpl<S>& model = this->setup_.model;
-    const SystemDataTpl<S>& d = *this->data_;
-    joint_error(model, posture_, q, e_q_);
+    if (seeds.size() != model.arms.size()) {
+      throw std::invalid_argument(
+          "object_space: null_space_kp needs the posture, one inversion seed per arm");
+    }
     for (int i = 0; i < model.n_arms(); ++i) {
       const auto iu = static_cast<std::size_t>(i);
-      const int n = model.arms[iu].nq();
-      if (n <= S::kDim) continue;
-      const int o = model.q_offsets[iu];
-      const auto& J = d.J_s[iu];
-      const JointVector tau_0 = kn_ * e_q_.segment(o, n) - dn_ * dq.segment(o, n);
-      // (J Jᵀ)⁻¹, damped near singularities as the inverse kinematics is (docs/model.md §5.3)
-      normal_.compute(J, this->setup_.inversion.ik.velocity, nullptr);
-      const typename S::Motion y = normal_.ldlt.solve(J * tau_0);
-      tau.segment(o, n) += tau_0 - J.transpose() * y;
+      if (seeds[iu].size() != model.arms[iu].nq() || !seeds[iu].allFinite()) {
+        throw std::invalid_argument("object_space: the posture of arm " + std::to_string(i + 1) +
+                                    " needs " + std::to_string(model.arms[iu].nq()) +
+                                    " finite values");
+      }
+      posture_.segment(model.q_offsets[iu], model.arms[iu].nq()) = seeds[iu];
     }
   }
 
-  bool null_space_ = false;
-  double kn_ = 0.0, dn_ = 0.0;
-  detail::DampedNormalMatrix<S::kDim> normal_;
-  StackedJointVector posture_, e_q_;
+  StackedJointVector posture_, e_q_, dq_neg_;
   std::vector<Pose<S>> X_s_ref_;
   std::vector<typename S::Motion> V_s_ref_;
   StackedMotion<S> v_s_ref_, e_o_, dx_o_ref_, dx_o_;
@@ -412,6 +451,7 @@ class ObjectSpaceTaskSpecController final : public JointReferenceController<S> {
     check_gains(p.kd, m, "kd", this->type_);
     kp_ = p.kp;
     kd_ = p.kd;
+    this->configure_null_space(p);
     e_o_.setZero(m);
     de_o_.setZero(m);
   }
@@ -435,6 +475,8 @@ class ObjectSpaceTaskSpecController final : public JointReferenceController<S> {
     // Eq. (3), Eq. (9)
     d.h_s.noalias() = model.U * d.h_o;
     add_stick_wrench_torques(model, d, d.h_s, tau);
+    // docs/model.md §6.1: the self-motion part of q̄ − q, which Uᵀ J_s cannot see
+    this->add_null_space_torques(e_, de_, tau);
     return s;
   }
 

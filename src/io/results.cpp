@@ -82,6 +82,22 @@ RunSummary summarize(const std::string& name, const std::string& controller,
   s.stats = stats;
   s.rows = recording.rows();
   s.min_task_singular_value = recording.min_task_singular_value;
+  // q_<arm>_<k> columns name the joints, in stacked order (else "joint <k>", 1-based).
+  std::vector<std::string> joints;
+  for (const std::string& c : recording.columns) {
+    if (c.rfind("q_", 0) == 0) joints.push_back(c.substr(2));
+  }
+  const auto joint_name = [&joints](std::size_t k) {
+    return k < joints.size() ? joints[k] : fmt::format("joint {}", k + 1);
+  };
+  for (std::size_t k = 0; k < stats.position_limits.size(); ++k) {
+    const LimitExcursion& z = stats.position_limits[k];
+    if (z.instants > 0) s.position_limits_hit.emplace_back(joint_name(k), z);
+  }
+  for (std::size_t k = 0; k < stats.velocity_limits.size(); ++k) {
+    const LimitExcursion& z = stats.velocity_limits[k];
+    if (z.instants > 0) s.velocity_limits_hit.emplace_back(joint_name(k), z);
+  }
   // tau_<arm>_<k> columns name the joints, in stacked order.
   std::size_t joint = 0;
   for (const std::string& c : recording.columns) {
@@ -186,6 +202,18 @@ void add_counters(nlohmann::ordered_json& run, const RunSummary& s) {
   run["decompositions"] = s.stats.decompositions;
   run["wall_time"] = s.stats.wall_time_s;
   run["rows"] = s.rows;
+  const auto excursions = [](const std::vector<std::pair<std::string, LimitExcursion>>& hits,
+                             const char* peak) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const auto& [joint, z] : hits) {
+      j[joint] = {{"instants", z.instants}, {"first_time", z.first_time}, {peak, z.peak}};
+    }
+    return j;
+  };
+  if (!s.stats.position_limits.empty()) {
+    run["position_limits_hit"] = excursions(s.position_limits_hit, "peak_beyond_limit");
+    run["velocity_limits_hit"] = excursions(s.velocity_limits_hit, "peak_rate_over_limit");
+  }
   if (s.stats.torque_saturation.empty()) return;
   nlohmann::ordered_json hits = nlohmann::ordered_json::object();
   for (const auto& [joint, z] : s.torque_limits_hit) {

@@ -91,9 +91,10 @@ RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int ta
   }
   for (const char* key : {"null_space_kp", "null_space_kd"}) {
     if (auto f = m.get(key)) {
-      if (type != ControllerType::kObjectSpace) {
-        r.fail(*f,
-               fmt::format("'{}' belongs to controller object_space (docs/model.md §6.1)", key));
+      if (!accepts_null_space(type)) {
+        r.fail(*f, fmt::format("'{}' belongs to controllers object_space and "
+                               "object_space_task_spec (docs/model.md §6.1)",
+                               key));
       }
       (std::string_view(key) == "null_space_kp" ? run.controller.null_space_kp
                                                 : run.controller.null_space_kd) =
@@ -436,11 +437,33 @@ void read_task(const Reader& r, const Field& field, Scenario& sc) {
   }
 }
 
-void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim) {
+/// A scenario's joint stops without simulation.joint_limits: on, at the default stiffness and
+/// damping (JointStops), wherever the URDF gives position limits.
+JointStops default_joint_stops() {
+  JointStops stops;
+  stops.enabled = true;
+  return stops;
+}
+
+/// The simulation options, and the plant's joint stops that simulation.joint_limits and
+/// joint_stop_* give (docs/scenario.md): stop (the default) puts stops at the URDF's position
+/// limits and counts the excursions, report counts them only, off does neither.
+void read_simulation(const Reader& r, const Field& field, SimulationOptions& sim,
+                     JointStops& stops) {
   const MapView m(
       r, field,
       {"duration", "integrator", "step", "tolerance", "min_step", "output_step", "control_period",
-       "max_joint_speed", "max_force", "max_step", "max_recorded_values", "torque_limits"});
+       "max_joint_speed", "max_force", "max_step", "max_recorded_values", "torque_limits",
+       "joint_limits", "joint_stop_stiffness", "joint_stop_damping"});
+  if (auto f = m.get("joint_limits")) {
+    enum class Mode { kStop, kReport, kOff };
+    const Mode mode =
+        r.choice<Mode>(*f, {{"stop", Mode::kStop}, {"report", Mode::kReport}, {"off", Mode::kOff}});
+    stops.enabled = mode == Mode::kStop;
+    sim.count_joint_limits = mode != Mode::kOff;
+  }
+  if (auto f = m.get("joint_stop_stiffness")) stops.stiffness = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("joint_stop_damping")) stops.damping = r.number(*f, Sign::kNonNegative);
   if (auto f = m.get("duration")) sim.duration = r.number(*f, Sign::kPositive);
   if (auto f = m.get("integrator")) {
     sim.integrator = r.choice<IntegratorType>(*f, {{"rk4", IntegratorType::kRk4},
@@ -545,8 +568,15 @@ template <class S>
 void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
                             SimulationSetupTpl<S> setup) {
   const std::optional<Field> simulation = top.get("simulation");
-  if (simulation) read_simulation(r, *simulation, sc.simulation);
+  JointStops stops = default_joint_stops();
+  if (simulation) read_simulation(r, *simulation, sc.simulation, stops);
   setup.options = sc.simulation;
+  setup.plant.joint_stops = stops;
+  if constexpr (std::is_same_v<S, Spatial>) {
+    sc.spatial->plant.joint_stops = stops;
+  } else {
+    sc.plant.joint_stops = stops;
+  }
   const double rows = std::floor(sc.simulation.duration / sc.simulation.output_step + 0.5) + 1.0;
   const double columns = static_cast<double>(recording_columns(setup).size());
   if (rows * columns > sc.simulation.max_recorded_values) {
@@ -678,7 +708,9 @@ Scenario read_scenario(const Reader& r, const MapView& top, const std::string& s
   }
 
   const std::optional<Field> simulation = top.get("simulation");
-  if (simulation) read_simulation(r, *simulation, sc.simulation);
+  JointStops stops = default_joint_stops();
+  if (simulation) read_simulation(r, *simulation, sc.simulation, stops);
+  sc.plant.joint_stops = stops;
   check_recording_size(r, simulation, sc);
 
   // runs, in file order
@@ -744,6 +776,33 @@ Scenario read_scenario(const Reader& r, const MapView& top, const std::string& s
 }
 
 }  // namespace
+
+namespace {
+
+template <class S>
+void add_self_motion_warnings(const std::vector<ChainModel<S>>& arms, const RunSpec& run,
+                              std::vector<std::string>& out) {
+  if (!accepts_null_space(run.controller.type) || run.controller.null_space_kp > 0.0) return;
+  for (const ChainModel<S>& arm : arms) {
+    if (arm.nq() <= S::kDim) continue;
+    out.push_back(fmt::format(
+        "run '{}': arm '{}' is redundant ({} joints for a task of {}) and {} leaves its "
+        "self-motion free: give the run null_space_kp and null_space_kd (docs/model.md §6.1)",
+        run.name, arm.name, arm.nq(), S::kDim, to_string(run.controller.type)));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> run_warnings(const Scenario& sc, const RunSpec& run) {
+  std::vector<std::string> out;
+  if (sc.is_spatial()) {
+    add_self_motion_warnings(sc.spatial->plant.arms, run, out);
+  } else {
+    add_self_motion_warnings(sc.plant.arms, run, out);
+  }
+  return out;
+}
 
 ControllerSetup Scenario::controller_setup() const {
   ControllerSetup setup;

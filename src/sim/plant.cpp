@@ -1,7 +1,9 @@
 #include "coop/sim/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "coop/arm/chain_algorithms.hpp"
 
@@ -16,6 +18,47 @@ JointVector joint_friction(const ChainModel<S>& arm, const Eigen::Ref<const Eige
     if (j.friction != 0.0) tau_f[k] += j.friction * std::tanh(dq[k] / kCoulombSpeed);
   }
   return tau_f;
+}
+
+namespace {
+
+/// Penetration δ ≥ 0 beyond joint k's limits and the sign σ of the stop's push (−1 at the upper
+/// limit, +1 at the lower); δ = 0 inside.
+std::pair<double, double> stop_penetration(const JointLimits& l, double q) {
+  if (q > l.upper) return {q - l.upper, -1.0};
+  if (q < l.lower) return {l.lower - q, 1.0};
+  return {0.0, 0.0};
+}
+
+}  // namespace
+
+template <class S>
+JointVector joint_stop_torque(const ChainModel<S>& arm, const JointStops& stops,
+                              const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& dq) {
+  JointVector tau = JointVector::Zero(arm.nq());
+  if (!stops.enabled) return tau;
+  for (int k = 0; k < arm.nq(); ++k) {
+    const auto [delta, sigma] =
+        stop_penetration(arm.joints[static_cast<std::size_t>(k)].limits, q[k]);
+    if (delta <= 0.0) continue;
+    // δ̇ = −σ q̇; Hunt–Crossley k δ (1 + c δ̇), never pulling
+    tau[k] = sigma * std::max(0.0, stops.stiffness * delta * (1.0 - sigma * stops.damping * dq[k]));
+  }
+  return tau;
+}
+
+template <class S>
+double joint_stop_energy(const ChainModel<S>& arm, const JointStops& stops,
+                         const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (!stops.enabled) return 0.0;
+  double E = 0.0;
+  for (int k = 0; k < arm.nq(); ++k) {
+    const double delta =
+        stop_penetration(arm.joints[static_cast<std::size_t>(k)].limits, q[k]).first;
+    E += 0.5 * stops.stiffness * delta * delta;
+  }
+  return E;
 }
 
 namespace {
@@ -99,7 +142,10 @@ void plant_dynamics(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
     const int n = arm.nq();
     const typename S::Motion& h = data.hand_wrenches[iu];
     const auto dq = x.segment(nq + offset, n);
-    const JointVector tau_net = tau.segment(offset, n) - joint_friction(arm, dq);
+    JointVector tau_net = tau.segment(offset, n) - joint_friction(arm, dq);
+    if (model.joint_stops.enabled) {
+      tau_net += joint_stop_torque(arm, model.joint_stops, x.segment(offset, n), dq);
+    }
     // docs/model.md §2: M q̈ + c + g = τ − τ_f − J_tipᵀ h; the environment's wrench on the tip
     // is −h.
     dx.segment(offset, n) = dq;
@@ -132,6 +178,7 @@ double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
     const ChainModel<S>& arm = model.arms[iu];
     crba(arm, data.arms[iu]);
     E += kinetic_energy<S>(data.arms[iu], x.segment(nq + model.q_offsets[iu], arm.nq()));
+    E += joint_stop_energy(arm, model.joint_stops, x.segment(model.q_offsets[iu], arm.nq()));
     if (include_gravity) E += potential_energy(arm, data.arms[iu], model.gravity);
   }
   if (model.object.type == ObjectType::kRigid) {
@@ -148,6 +195,11 @@ double plant_energy(const SystemModelTpl<S>& model, SystemDataTpl<S>& data,
 #define COOP_INSTANTIATE_PLANT(S)                                                            \
   template JointVector joint_friction<S>(const ChainModel<S>&,                               \
                                          const Eigen::Ref<const Eigen::VectorXd>&);          \
+  template JointVector joint_stop_torque<S>(const ChainModel<S>&, const JointStops&,         \
+                                            const Eigen::Ref<const Eigen::VectorXd>&,        \
+                                            const Eigen::Ref<const Eigen::VectorXd>&);       \
+  template double joint_stop_energy<S>(const ChainModel<S>&, const JointStops&,              \
+                                       const Eigen::Ref<const Eigen::VectorXd>&);            \
   template void plant_derivative<S>(                                                         \
       const SystemModelTpl<S>&, SystemDataTpl<S>&, const Eigen::Ref<const Eigen::VectorXd>&, \
       const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>);                \

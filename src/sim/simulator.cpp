@@ -123,12 +123,18 @@ SimulatorTpl<S>::SimulatorTpl(const SystemModelTpl<S>& plant, ControllerTpl<S>& 
       x_(Eigen::VectorXd::Zero(plant.state_size())),
       tau_(Eigen::VectorXd::Zero(plant.nq())),
       effort_(Eigen::VectorXd::Constant(plant.nq(), std::numeric_limits<double>::infinity())),
-      saturation_(static_cast<std::size_t>(plant.nq())) {
+      saturation_(static_cast<std::size_t>(plant.nq())),
+      position_limits_(static_cast<std::size_t>(plant.nq())),
+      velocity_limits_(static_cast<std::size_t>(plant.nq())),
+      limits_(static_cast<std::size_t>(plant.nq())),
+      step_tau_(Eigen::VectorXd::Zero(plant.nq())) {
   impl_->torque_limits = options.torque_limits;
   for (int i = 0; i < plant.n_arms(); ++i) {
     const ChainModel<S>& arm = plant.arms[static_cast<std::size_t>(i)];
     for (int k = 0; k < arm.nq(); ++k) {
-      effort_[plant.joint_offset(i) + k] = arm.joints[static_cast<std::size_t>(k)].limits.effort;
+      const JointLimits& l = arm.joints[static_cast<std::size_t>(k)].limits;
+      effort_[plant.joint_offset(i) + k] = l.effort;
+      limits_[static_cast<std::size_t>(plant.joint_offset(i) + k)] = l;
     }
   }
   // Size the steppers' internal buffers now, so that stepping never allocates.
@@ -154,6 +160,8 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   failure_ = StepStatus::kOk;
   stats_ = {};
   for (TorqueSaturation& z : saturation_) z = TorqueSaturation{};
+  for (LimitExcursion& z : position_limits_) z = LimitExcursion{};
+  for (LimitExcursion& z : velocity_limits_) z = LimitExcursion{};
   impl_->evaluations = 0;
   impl_->compute_kinematics(x_);
   sample_index_ = 0;
@@ -177,9 +185,10 @@ const SystemDataTpl<S>& SimulatorTpl<S>::plant_data() const noexcept {
 template <class S>
 const Eigen::VectorXd& SimulatorTpl<S>::torque() noexcept {
   if (impl_->continuous) {
+    // counted at the accepted steps (check_step()), not here
     const Eigen::Index nq = tau_.size();
     controller_.update(t_, x_.head(nq), x_.segment(nq, nq), tau_);
-    saturate(t_, tau_, true);
+    saturate(t_, tau_, false);
   } else {
     tau_ = impl_->tau;
   }
@@ -232,6 +241,50 @@ StepStatus SimulatorTpl<S>::check_state() noexcept {
   return StepStatus::kOk;
 }
 
+namespace {
+
+void count_excursion(LimitExcursion& z, double t, double amount) noexcept {
+  if (z.instants == 0) z.first_time = t;
+  ++z.instants;
+  z.peak = std::max(z.peak, amount);
+}
+
+}  // namespace
+
+template <class S>
+StepStatus SimulatorTpl<S>::check_step(double t,
+                                       const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
+  const Eigen::Index nq = tau_.size();
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double v = x[i];
+    const bool joint_rate = i >= nq && i < 2 * nq;
+    if (!std::isfinite(v) || (joint_rate && std::abs(v) > options_.max_joint_speed)) {
+      t_ = t;
+      x_ = x;
+      failed_index_ = static_cast<int>(i);
+      return StepStatus::kDiverged;
+    }
+  }
+  if (options_.count_joint_limits) {
+    for (Eigen::Index k = 0; k < nq; ++k) {
+      const JointLimits& l = limits_[static_cast<std::size_t>(k)];
+      const double q = x[k];
+      const double beyond = q > l.upper ? q - l.upper : (q < l.lower ? l.lower - q : 0.0);
+      if (beyond > 0.0) count_excursion(position_limits_[static_cast<std::size_t>(k)], t, beyond);
+      const double rate = std::abs(x[nq + k]);
+      if (rate > l.velocity) {
+        count_excursion(velocity_limits_[static_cast<std::size_t>(k)], t, rate / l.velocity);
+      }
+    }
+  }
+  if (options_.torque_limits && impl_->continuous) {
+    // the demand at the step's end (SimulationStats::torque_saturation)
+    const Status s = controller_.update(t, x.head(nq), x.segment(nq, nq), step_tau_);
+    if (ok(s)) saturate(t, step_tau_, true);
+  }
+  return StepStatus::kOk;
+}
+
 template <class S>
 StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
   Impl& im = *impl_;
@@ -266,6 +319,8 @@ StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
         x_ = im.radau.state();
         return StepStatus::kStepTooSmall;
       }
+      const StepStatus s = check_step(im.radau.time(), im.radau.state());
+      if (s != StepStatus::kOk) return s;
     }
     im.radau.interpolate(t_end, x_);
     t_ = t_end;
@@ -275,10 +330,15 @@ StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
     // Whole number of equal steps no longer than options.step.
     const long n = std::max(1L, static_cast<long>(std::ceil(length / options_.step - 1e-9)));
     const double h = length / static_cast<double>(n);
+    const double t_0 = t_;
     for (long k = 0; k < n; ++k) {
-      const double t = t_ + static_cast<double>(k) * h;
+      const double t = t_0 + static_cast<double>(k) * h;
       im.rk4.do_step(system, im.x, t, h);
       ++stats_.steps;
+      const StepStatus s = check_step(
+          k + 1 == n ? t_end : t + h,
+          Eigen::Map<const Eigen::VectorXd>(im.x.data(), static_cast<Eigen::Index>(im.x.size())));
+      if (s != StepStatus::kOk) return s;
     }
     t_ = t_end;
   } else {
@@ -295,7 +355,8 @@ StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
         // Keep the proposal of an unclamped step; a clamped one must not shrink it.
         im.dt_adaptive = clamped ? std::max(im.dt_adaptive, dt) : dt;
         x_ = Eigen::Map<const Eigen::VectorXd>(im.x.data(), x_.size());
-        const StepStatus s = check_state();
+        StepStatus s = check_step(t, x_);
+        if (s == StepStatus::kOk) s = check_state();
         if (s != StepStatus::kOk) {
           t_ = t;
           return s;
@@ -673,6 +734,10 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
   const auto final_stats = [&sim, &opt] {
     SimulationStats s = sim.stats();
     if (opt.torque_limits) s.torque_saturation = sim.torque_saturation();
+    if (opt.count_joint_limits) {
+      s.position_limits = sim.position_limits();
+      s.velocity_limits = sim.velocity_limits();
+    }
     return s;
   };
   // The metrics' columns hold no torque: the controller is not evaluated at the output instants.

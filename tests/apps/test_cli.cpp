@@ -153,6 +153,78 @@ TEST(Cli, SimulationFailureExitsWithThreeAndKeepsAPartialCsv) {
   EXPECT_TRUE(j["failed"].contains("joint_space"));
 }
 
+// A rerun into the same folder removes the run's earlier files before writing: the joint_space
+// run that now fails leaves its .partial.csv and no stale .csv beside it; a later good run
+// removes the .partial.csv; the earlier report goes too, and stderr says what went. Catches a
+// removal that is missing, that forgets one of the two names, or that happens silently.
+TEST(Cli, RerunIntoAFolderLeavesNoResultOfTheEarlierRun) {
+  const fs::path out = fresh_dir("rerun");
+  const std::string base = "run " + kPaper + " --run joint_space --out " + out.string();
+  ASSERT_EQ(run(base).code, 0);
+  ASSERT_TRUE(fs::exists(out / "joint_space.csv"));
+  std::ofstream(out / "report.html") << "earlier";
+  fs::create_directories(out / "figures");
+  std::ofstream(out / "figures" / "h_r.png") << "earlier";
+  std::ofstream(out / "notes.txt") << "the user's";
+  const Result failing = run(base + " --set simulation.integrator=rk4 --set simulation.step=0.001");
+  EXPECT_EQ(failing.code, 3) << failing.out;
+  EXPECT_FALSE(fs::exists(out / "joint_space.csv"));
+  EXPECT_TRUE(fs::exists(out / "joint_space.partial.csv"));
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_FALSE(fs::exists(out / "figures"));
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_NE(failing.out.find("coop: removed joint_space.csv, report.html, figures/ of an earlier "
+                             "invocation"),
+            std::string::npos)
+      << failing.out;
+  const Result good = run(base);
+  EXPECT_EQ(good.code, 0) << good.out;
+  EXPECT_TRUE(fs::exists(out / "joint_space.csv"));
+  EXPECT_FALSE(fs::exists(out / "joint_space.partial.csv"));
+  EXPECT_NE(good.out.find("removed joint_space.partial.csv"), std::string::npos) << good.out;
+  fs::remove_all(out);
+}
+
+// A 100 kg box on dual_arm_box's Pandas (as the trial: the shoulders saturate and the
+// arms sag onto their joint-2 limits at ±1.7628 rad). With the default stops the joints stay
+// within 0.05 rad of their limits and summary.json and stderr name them; with `report` the same
+// joints go on past the limits (0.46 rad measured); with `off` nothing is counted. Catches
+// stops that are off by default, counters not written to summary.json, and `report` stopping.
+TEST(Cli, JointLimitsAreStoppedAndReported) {
+  const std::string box = std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml";
+  const auto limits_of = [&](const std::string& mode, std::string* out_text) {
+    const fs::path out = fresh_dir("limits_" + mode);
+    std::string args =
+        "run " + box + " --run joint_space --set object.mass=100 --out " + out.string();
+    if (!mode.empty()) args += " --set simulation.joint_limits=" + mode;
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 0) << r.out;
+    *out_text = r.out;
+    std::ifstream in(out / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in)["runs"]["joint_space"];
+    fs::remove_all(out);
+    return j;
+  };
+  std::string text;
+  const nlohmann::json stopped = limits_of("", &text);
+  ASSERT_TRUE(stopped.contains("position_limits_hit")) << stopped.dump();
+  for (const char* joint : {"left_2", "right_2"}) {
+    ASSERT_TRUE(stopped["position_limits_hit"].contains(joint)) << stopped.dump();
+    const double peak = stopped["position_limits_hit"][joint]["peak_beyond_limit"];
+    EXPECT_GT(peak, 0.0);
+    EXPECT_LT(peak, 0.05);
+    EXPECT_GT(stopped["position_limits_hit"][joint]["instants"].get<long>(), 0);
+  }
+  EXPECT_FALSE(stopped["velocity_limits_hit"].empty());
+  EXPECT_NE(text.find("joints beyond their position limits: left_2"), std::string::npos) << text;
+  EXPECT_NE(text.find("joints above their velocity limits"), std::string::npos) << text;
+  const nlohmann::json reported = limits_of("report", &text);
+  EXPECT_GT(reported["position_limits_hit"]["left_2"]["peak_beyond_limit"].get<double>(), 0.3);
+  const nlohmann::json off = limits_of("off", &text);
+  EXPECT_FALSE(off.contains("position_limits_hit"));
+  EXPECT_EQ(text.find("position limits"), std::string::npos) << text;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;

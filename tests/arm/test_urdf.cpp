@@ -697,6 +697,60 @@ TEST(UrdfReject, LimitsAndDynamics) {
   EXPECT_EQ(arm.joints[1].limits.effort, 30.0);
 }
 
+// A misspelt element or attribute is refused with its line: urdfdom skips it silently and keeps
+// the default it stands for (the issue's <orign> moved a 7-DOF arm's reach from 1.06 to 0.87 m).
+// Catches a schema check that is missing, that stops at the first level (<origon> in
+// <inertial>), or that checks elements but not attributes.
+TEST(UrdfReject, ElementsAndAttributesOutsideTheSpecification) {
+  const UrdfError joint_origin = rejection(
+      with(kTwoLink, R"(<origin xyz="0 0 0.2" rpy="0 0 0"/>)", R"(<orign xyz="0 0 0.2"/>)"));
+  EXPECT_EQ(joint_origin.element(), "joint 'j2'");
+  EXPECT_TRUE(contains(joint_origin.message(),
+                       "line 21: <orign> is not an element of <joint> in the URDF specification"))
+      << joint_origin.message();
+  EXPECT_TRUE(contains(joint_origin.message(), "<origin>, <parent>")) << joint_origin.message();
+  EXPECT_TRUE(contains(std::string(joint_origin.what()), "test.urdf: joint 'j2': line 21"));
+  const UrdfError inertial_origin =
+      rejection(with(kTwoLink, R"(<origin xyz="0.1 0 0" rpy="0 0 0"/>)",
+                     R"(<origon xyz="0.1 0 0" rpy="0 0 0"/>)"));
+  EXPECT_EQ(inertial_origin.element(), "link 'link2'");
+  EXPECT_TRUE(contains(inertial_origin.message(),
+                       "line 27: <origon> is not an element of "
+                       "<inertial>"))
+      << inertial_origin.message();
+  const std::string limit = R"(<limit lower="-2" upper="2" velocity="2" effort="30"/>)";
+  const UrdfError dynamics =
+      rejection(with(kTwoLink, limit, std::string(limit) + R"(<dynamcs damping="0.5"/>)"));
+  EXPECT_TRUE(contains(dynamics.message(), "<dynamcs> is not an element of <joint>"))
+      << dynamics.message();
+  const UrdfError in_robot =
+      rejection(with(kTwoLink, R"(<link name="tip"/>)", R"(<link name="tip"/><jiont name="x"/>)"));
+  EXPECT_TRUE(contains(in_robot.message(), "<jiont> is not an element of <robot>"))
+      << in_robot.message();
+  EXPECT_TRUE(contains(in_robot.message(), "extensions <gazebo>")) << in_robot.message();
+  const UrdfError attribute =
+      rejection(with(kTwoLink, limit, R"(<limit lowr="-2" upper="2" velocity="2" effort="30"/>)"));
+  EXPECT_EQ(attribute.element(), "joint 'j2'");
+  EXPECT_TRUE(contains(attribute.message(),
+                       "<limit> has no attribute 'lowr' in the URDF specification (attributes "
+                       "of <limit>: lower, upper, effort, velocity)"))
+      << attribute.message();
+  const UrdfError leaf_child = rejection(
+      with(kTwoLink, R"(<mass value="1"/>)", R"(<mass value="1"><value>1</value></mass>)"));
+  EXPECT_TRUE(contains(leaf_child.message(), "<value> is not an element of <mass>"))
+      << leaf_child.message();
+  // Extensions are not read: <gazebo>, <transmission>, namespaced elements and attributes.
+  const std::string extended =
+      with(with(kTwoLink, R"(<robot name="two">)",
+                R"(<robot name="two" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <gazebo reference="link1"><mu1>0.2</mu1><anything/></gazebo>
+  <transmission name="t"><type>x</type><joint name="j1"/></transmission>)"),
+           R"(<axis xyz="0 0 1"/>)",
+           R"(<axis xyz="0 0 1" drake:acceleration="2"/><drake:rotor_inertia value="1"/>)");
+  const ChainModel<Spatial> arm = parse_urdf(extended, "t", {});
+  EXPECT_EQ(arm.nq(), 2);
+}
+
 TEST(UrdfReject, ValuesThatOverflowAreNotFinite) {
   // Each mass is finite; merged, link2 + a fixed twin weigh more than the largest double.
   std::string xml = with(kTwoLink, "<mass value=\"1\"/>", "<mass value=\"1e308\"/>");
@@ -776,8 +830,9 @@ TEST(UrdfLimits, SizeNestingAndBinary) {
   // took minutes. The 65th attribute (name, x1 … x63, then x64 at byte 31 + 9 · 7 + 54 · 8 = 526)
   // is refused. Reproducer: many_attributes.urdf.
   const UrdfError attributes = rejection(read_file(kCorpus + "many_attributes.urdf"));
-  EXPECT_EQ(attributes.message(), "line 1, column 527: malformed XML: more than 64 attributes in "
-                                  "<link>");
+  EXPECT_EQ(attributes.message(),
+            "line 1, column 527: malformed XML: more than 64 attributes in "
+            "<link>");
   const UrdfError binary =
       rejection(with(kTwoLink, "name=\"two\"", std::string("name=\"t\0o\"", 10)));
   EXPECT_EQ(binary.message(),

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
@@ -343,8 +343,7 @@ TEST(SpatialController, NullSpaceTermIsTheProjectedPostureTorque) {
     compute_stick_kinematics(m, d, q);
     for (int i = 0; i < 2; ++i) {
       const Eigen::MatrixXd J = d.J_s[static_cast<std::size_t>(i)];
-      const Eigen::VectorXd tau_0 =
-          30.0 * (q_n - q).segment(7 * i, 7) - 4.0 * dq.segment(7 * i, 7);
+      const Eigen::VectorXd tau_0 = 30.0 * (q_n - q).segment(7 * i, 7) - 4.0 * dq.segment(7 * i, 7);
       const Eigen::MatrixXd N =
           Eigen::MatrixXd::Identity(7, 7) -
           Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(J).pseudoInverse() * J;
@@ -378,15 +377,81 @@ TEST(SpatialController, NullSpaceTermLeavesArmsWithoutRedundancyAlone) {
 
 TEST(SpatialController, NullSpaceGainsAreChecked) {
   SpatialControllerSetup s = test::two_pandas_setup();
-  EXPECT_THROW(make_configured_controller(s, null_space_params(-1.0, 0.0)),
-               std::invalid_argument);
+  EXPECT_THROW(make_configured_controller(s, null_space_params(-1.0, 0.0)), std::invalid_argument);
   ControllerParams j = test::spatial_joint_space_params();
-  j.null_space_kd = 1.0;
+  j.null_space_kd = 1.0;  // scheme 2 holds every joint already
   EXPECT_THROW(make_configured_controller(s, j), std::invalid_argument);
+  ControllerParams three = test::spatial_task_spec_params();
+  three.null_space_kp = 10.0;
+  three.null_space_kd = -1.0;
+  EXPECT_THROW(make_configured_controller(s, three), std::invalid_argument);
+  three.null_space_kd = 1.0;
+  EXPECT_NO_THROW(make_configured_controller(s, three));
   s.inversion.seeds.clear();  // k_n needs the posture
-  EXPECT_THROW(make_configured_controller(s, null_space_params(10.0, 1.0)),
-               std::invalid_argument);
+  EXPECT_THROW(make_configured_controller(s, null_space_params(10.0, 1.0)), std::invalid_argument);
   EXPECT_NO_THROW(make_configured_controller(s, null_space_params(0.0, 1.0)));  // damping only
+}
+
+TEST(SpatialController, SchemeThreeNullSpaceTermIsTheProjectedJointError) {
+  // Scheme 3 (docs/model.md §6.1): Δτ_i = τ(k_n, d_n) − τ(0, 0) equals N_iᵀ (k_n (q̄ − q) +
+  // d_n (q̄̇ − q̇)), N_i from Eigen's complete orthogonal decomposition. q̄ − q and q̄̇ − q̇ are read
+  // from scheme 2 with unit gains (τ_2 − g = q̄ − q for K_P = I, K_D = 0, and q̄̇ − q̇ for K_P = 0,
+  // K_D = I), the same joint reference by another controller. Catches the rate term's sign, the
+  // posture of scheme 1 (seeds) used instead of q̄, and a missing projection.
+  const SpatialControllerSetup s = test::two_pandas_setup();
+  ControllerParams p = test::spatial_task_spec_params();
+  auto plain = make_configured_controller(s, p);
+  p.null_space_kp = 30.0;
+  p.null_space_kd = 4.0;
+  auto with = make_configured_controller(s, p);
+  ControllerParams gravity;
+  gravity.type = ControllerType::kGravity;
+  auto g = make_configured_controller(s, gravity);
+  ControllerParams unit_p = test::spatial_joint_space_params();
+  unit_p.kp.setOnes();
+  unit_p.kd.setZero();
+  ControllerParams unit_d = unit_p;
+  unit_d.kp.setZero();
+  unit_d.kd.setOnes();
+  auto e_of = make_configured_controller(s, unit_p);
+  auto de_of = make_configured_controller(s, unit_d);
+  SpatialSystemModel m = s.model;
+  m.finalize();
+  SpatialSystemData d(m);
+  std::mt19937 rng(53);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::VectorXd q_n = test::two_pandas().q_nominal;
+  for (int trial = 0; trial < 30; ++trial) {
+    Eigen::VectorXd q = q_n, dq(14), tau(14), tau_n(14), tau_g(14), tau_e(14), tau_de(14);
+    for (int k = 0; k < 14; ++k) {
+      q[k] += 0.2 * u(rng);
+      dq[k] = u(rng);
+    }
+    const double t = 0.05 * trial;
+    ASSERT_EQ(plain->update(t, q, dq, tau), Status::kOk);
+    ASSERT_EQ(with->update(t, q, dq, tau_n), Status::kOk);
+    ASSERT_EQ(g->update(t, q, dq, tau_g), Status::kOk);
+    ASSERT_EQ(e_of->update(t, q, dq, tau_e), Status::kOk);
+    ASSERT_EQ(de_of->update(t, q, dq, tau_de), Status::kOk);
+    const Eigen::VectorXd e = tau_e - tau_g, de = tau_de - tau_g;
+    compute_stick_kinematics(m, d, q);
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::MatrixXd J = d.J_s[static_cast<std::size_t>(i)];
+      const Eigen::VectorXd tau_0 = 30.0 * e.segment(7 * i, 7) + 4.0 * de.segment(7 * i, 7);
+      const Eigen::MatrixXd N =
+          Eigen::MatrixXd::Identity(7, 7) -
+          Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(J).pseudoInverse() * J;
+      const Eigen::VectorXd expected = N.transpose() * tau_0;
+      const Eigen::VectorXd delta = (tau_n - tau).segment(7 * i, 7);
+      ASSERT_GT(delta.norm(), 1e-3);
+      // e and ė read back from scheme 2 carry the round-off of τ_2 − g, ≈ ε |g| each, times
+      // k_n + d_n = 34 in τ_0
+      EXPECT_MATRIX_NEAR(delta, expected, 1e-12 * tau_0.norm() + 1e-14 * 34.0 * tau_g.norm())
+          << "trial " << trial;
+      EXPECT_MATRIX_NEAR(Eigen::VectorXd(J * delta), Eigen::VectorXd::Zero(6),
+                         1e-12 * tau_0.norm() * J.norm());
+    }
+  }
 }
 
 // Σ_i ‖N_i q̇_i‖ (self-motion speed) after `duration` s of scheme 1 on two Pandas holding an

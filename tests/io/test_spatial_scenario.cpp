@@ -151,6 +151,52 @@ TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
   }
 }
 
+// The largest change of the joints [rad] and of the internal wrench's components (world and
+// object frame) [N, N m] between t = 8 s and t = 12 s of a run of dual_arm_box held for 12 s.
+std::pair<double, double> drift_of_the_hold(const Recording& rec) {
+  const std::size_t a = 8000, b = 12000;  // rows at 8 s and 12 s (1 ms output)
+  EXPECT_EQ(rec.rows(), 12001u);
+  EXPECT_DOUBLE_EQ(rec.at(a, 0), 8.0);
+  double dq = 0.0, dh = 0.0;
+  for (std::size_t c = 0; c < rec.columns.size(); ++c) {
+    const std::string& n = rec.columns[c];
+    const double d = std::abs(rec.at(b, c) - rec.at(a, c));
+    if (n.rfind("q_", 0) == 0) dq = std::max(dq, d);
+    if (n.rfind("h_r_", 0) == 0) dh = std::max(dh, d);
+  }
+  return {dq, dh};
+}
+
+// docs/model.md §6.1: every run of dual_arm_box holds the Pandas' self-motion. Held for 12 s,
+// the joints move by at most 1e-3 rad and the internal wrench by at most 0.05 N between 8 and
+// 12 s. Without the null-space term scheme 3's left shoulder drifted 0.12 → 0.76 rad and
+// h_r_obj_fx 6.05 → 17.8 N over that time: the same check on scheme 3 with null_space_kp = 0
+// fails, which shows the test can.
+TEST(SpatialScenario, DualArmBoxEveryRunHoldsItsSelfMotion) {
+  const Scenario sc = load_scenario(kScenarios + "dual_arm_box.yaml", {"simulation.duration=12"});
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  for (const RunSpec& run : sc.runs) {
+    EXPECT_TRUE(run_warnings(sc, run).empty()) << run.name;
+    const auto [dq, dh] = drift_of_the_hold(simulate(setup, run.controller));
+    EXPECT_LE(dq, 1e-3) << run.name;
+    EXPECT_LE(dh, 0.05) << run.name;
+    RecordProperty(run.name + "_joint_drift_rad", test::sci(dq));
+    RecordProperty(run.name + "_wrench_drift_N", test::sci(dh));
+  }
+  for (const RunSpec& run : sc.runs) {
+    if (run.controller.type != ControllerType::kObjectSpaceTaskSpec) continue;
+    ControllerParams without = run.controller;
+    without.null_space_kp = 0.0;
+    without.null_space_kd = 0.0;
+    RunSpec bare{run.name, without};
+    EXPECT_EQ(run_warnings(sc, bare).size(), 2u);  // both Pandas are redundant
+    const auto [dq, dh] = drift_of_the_hold(simulate(setup, without));
+    EXPECT_GT(dq, 0.1) << run.name;
+    EXPECT_GT(dh, 1.0) << run.name;
+    break;
+  }
+}
+
 // Scheme 2's steady state in dual_arm_box (as shipped: 1 kHz, torque limits) after a hold of
 // 12 s instead of 2: its internal wrench equals that of an independent static solve (Newton on
 // the joint and box equilibrium, support/static_equilibrium.hpp) with the same controller.

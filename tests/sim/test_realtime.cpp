@@ -353,6 +353,24 @@ TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
   EXPECT_GT(data.wrenches.energy, 0.0);
 }
 
+// The joint stops (docs/model.md §2.1) in the plant: the Pandas with two joints beyond their
+// limits, one at each end, so that the stop torque and its energy are computed at every call.
+TEST(RealTime, PlantDerivativeWithJointStopsDoesNotAllocate) {
+  test::TwoPandas p = test::two_pandas();
+  SpatialSystemModel m = p.model;
+  m.object.type = ObjectType::kElastic;
+  m.object.stiffness = Spatial::Motion::Constant(1e3);
+  m.object.length = 0.3;
+  m.joint_stops.enabled = true;
+  m.finalize();
+  Eigen::VectorXd x(2 * m.nq());
+  x << p.q_nominal, Eigen::VectorXd::Constant(m.nq(), 0.2);
+  x[0] = m.arms[0].joints[0].limits.upper + 0.01;
+  x[8] = m.arms[1].joints[1].limits.lower - 0.02;
+  ASSERT_TRUE(std::isfinite(x[0]) && std::isfinite(x[8]));
+  expect_plant_does_not_allocate(m, x);
+}
+
 // The chain algorithms of both spaces (issue 9): kinematics, Jacobian, RNEA, gravity, bias,
 // CRBA and forward dynamics (CRBA + Cholesky and ABA), after ChainData's construction.
 template <class S>
@@ -596,8 +614,11 @@ TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
   const Eigen::VectorXd x0 = test::box_at_rest(p);
   ControllerParams feedforward = test::spatial_joint_space_params();  // docs/model.md §6.2
   feedforward.weight_feedforward = true;
-  // Torque limits of 5 N m on every joint: the clamp and its counters run at every instant.
+  // Torque limits of 5 N m on every joint: the clamp and its counters run at every instant;
+  // the joint stops and their counters too, at limits the start is beyond.
   SpatialSystemModel weak = p.model;
+  weak.joint_stops.enabled = true;
+  weak.arms[0].joints[3].limits.upper = x0[3] - 0.01;
   for (ChainModel<Spatial>& arm : weak.arms) {
     for (ChainJoint<Spatial>& j : arm.joints) j.limits.effort = 5.0;
   }
@@ -632,6 +653,7 @@ TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
           EXPECT_DOUBLE_EQ(sim.time(), 2e-2);
           if (limits) {
             EXPECT_GT(sim.torque_saturation()[1].instants, 0) << what;
+            EXPECT_GT(sim.position_limits()[3].instants, 0) << what;
           }
         }
       }

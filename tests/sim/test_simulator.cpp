@@ -406,6 +406,53 @@ TEST(Simulator, TorqueLimitsClampTheAppliedTorqueAsAClampingControllerWould) {
   }
 }
 
+// With continuous control the demand is counted at every accepted step, not at the output
+// instants: RK4 at 1e-4 s with a 0.1 s output step sees scheme 2's saturation of the first
+// 0.2 s (an output-instant count gives at most 2 instants, at 0.1 and 0.2 s, and no first time
+// before 0.1 s). Catches counting at the output instants only.
+TEST(Simulator, ContinuousControlCountsSaturationAtEveryAcceptedStep) {
+  constexpr double kLimit = 30.0;
+  SimulationSetup setup = test::paper_setup();
+  for (ChainModel<Planar>& arm : setup.plant.arms) {
+    for (ChainJoint<Planar>& j : arm.joints) j.limits.effort = kLimit;
+  }
+  setup.options.torque_limits = true;
+  setup.options.integrator = IntegratorType::kRk4;
+  setup.options.step = 1e-4;
+  setup.options.output_step = 0.1;
+  setup.options.duration = 0.3;
+  SimulationStats stats;
+  simulate(setup, test::paper_params(ControllerType::kJointSpace), &stats);
+  long most = 0;
+  double first = 1.0;
+  for (const TorqueSaturation& z : stats.torque_saturation) {
+    most = std::max(most, z.instants);
+    if (z.instants > 0) first = std::min(first, z.first_time);
+  }
+  EXPECT_GT(most, 10);
+  EXPECT_LT(first, 0.05);
+}
+
+// Divergence is caught at the accepted step where it happens, not at the next output instant:
+// RK4 at 1e-3 s (unstable) with a 1 s output step stops within the first output interval with
+// a finite |q̇| beyond max_joint_speed, never with a NaN found at t = 1 s. Catches a check at
+// the output instants only.
+TEST(Simulator, DivergenceIsCaughtAtTheStepNotAtTheOutput) {
+  SimulationSetup s = test::paper_setup();
+  s.options.integrator = IntegratorType::kRk4;
+  s.options.step = 1e-3;
+  s.options.output_step = 1.0;
+  try {
+    simulate(s, test::paper_params(ControllerType::kJointSpace));
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(e.time(), 1.0) << what;
+    EXPECT_NE(what.find("exceeds max_joint_speed"), std::string::npos) << what;
+    EXPECT_EQ(what.find("nan"), std::string::npos) << what;
+  }
+}
+
 TEST(Simulator, ContactForceBeyondTheBoundIsDivergence) {
   SimulationSetup s = test::paper_setup();
   s.options.max_force = 150.0;

@@ -31,6 +31,10 @@ enum class ControllerType {
 
 std::string_view to_string(ControllerType type);
 
+/// Whether a scheme takes the null-space term of ControllerParams (docs/model.md §6.1): schemes
+/// 1 and 3, whose task-space action leaves a redundant arm's self-motion free.
+bool accepts_null_space(ControllerType type);
+
 /// Gains: schemes 1 and 3 take (kDim·N)-vectors (diagonals of K_P, K_D on the object-space
 /// error and twist: 3N planar, 6N spatial), scheme 2 nq-vectors (joint space); `none` and
 /// `gravity` take none.
@@ -38,10 +42,11 @@ struct ControllerParams {
   ControllerType type = ControllerType::kGravity;
   Eigen::VectorXd kp;
   Eigen::VectorXd kd;
-  /// Scheme 1 on redundant arms (nq_i > kDim), docs/model.md §6.1: the posture term
-  /// τ_i += N_iᵀ (k_n (q_n,i − q_i) − d_n q̇_i), N_iᵀ = I − J_isᵀ (J_is J_isᵀ)⁻¹ J_is, which
-  /// damps and holds the self-motion without a wrench at the stick tip. The posture q_n is the
-  /// setup's inversion.seeds. 0 (off) by default; arms without redundancy never get it.
+  /// Schemes 1 and 3 on redundant arms (nq_i > kDim), docs/model.md §6.1: the null-space term
+  /// τ_i += N_iᵀ τ_0,i, N_iᵀ = I − J_isᵀ (J_is J_isᵀ)⁻¹ J_is, which holds and damps the
+  /// self-motion without a wrench at the stick tip. Scheme 1: τ_0 = k_n (q_n − q) − d_n q̇ with
+  /// the posture q_n the setup's inversion.seeds; scheme 3: τ_0 = k_n (q̄ − q) + d_n (q̄̇ − q̇).
+  /// 0 (off) by default; arms without redundancy never get it; scheme 2 refuses it.
   double null_space_kp = 0.0;  ///< k_n [N·m/rad]
   double null_space_kd = 0.0;  ///< d_n [N·m·s/rad]
   /// Every scheme, docs/model.md §6.2: τ += J_sᵀ U (−w_a; 0), the modelled object's weight

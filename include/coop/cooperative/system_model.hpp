@@ -32,9 +32,20 @@ typename S::Vector default_gravity() {
   return g;
 }
 
+/// The joints' position limits as hard stops (docs/model.md §2.1): beyond a finite limit, by
+/// δ > 0, the joint meets a unilateral Hunt–Crossley spring–damper, τ_stop = ∓max(0, k δ (1 +
+/// c δ̇)), which pushes back and never pulls, is zero at contact (no jump in the torque) and
+/// only removes energy (its potential ½ k δ² counted). The plant's; the controllers ignore it.
+struct JointStops {
+  bool enabled = false;
+  double stiffness = 1e4;  ///< k [N·m/rad] (revolute) or [N/m] (prismatic)
+  double damping = 1.0;    ///< c [s/rad] or [s/m]
+};
+
 template <class S>
 struct SystemModelTpl {
   std::vector<ChainModel<S>> arms;
+  JointStops joint_stops;  ///< the plant's stops at the arms' position limits (off by default)
   typename S::Vector gravity = default_gravity<S>();  ///< [m/s²], world frame
   /// The object: object.type says which (none by default); for kElastic (two arms) `object`
   /// holds its parameters, for kRigid `rigid_object` does.

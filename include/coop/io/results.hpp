@@ -49,6 +49,9 @@ struct RunSummary {
   double orientation_error_max = 0.0;            ///< object-space form: max of e_R_o [rad]
   /// With torque limits: every joint (named <arm>_<k>) whose demand exceeded its limit.
   std::vector<std::pair<std::string, TorqueSaturation>> torque_limits_hit;
+  /// Every joint (named <arm>_<k>) that went beyond its position limits (by `peak` rad or m at
+  /// most) or above its velocity limit (`peak` = max |q̇| / limit), counted at accepted steps.
+  std::vector<std::pair<std::string, LimitExcursion>> position_limits_hit, velocity_limits_hit;
   /// With torque limits: the joint whose demand came closest to (or furthest beyond) its limit.
   std::string peak_torque_joint;
   double peak_torque_ratio = 0.0;  ///< its max |τ_demanded| / effort

@@ -113,6 +113,11 @@ struct Scenario {
 /// rewrite.
 std::string relocated_text(const Scenario& sc, const std::filesystem::path& folder);
 
+/// What a run of a valid scenario is likely to get wrong, one sentence each ("run 'x': …"): a
+/// redundant arm whose self-motion schemes 1 and 3 leave free (null_space_kp = 0, docs/model.md
+/// §6.1). `coop run` prints them before the run.
+std::vector<std::string> run_warnings(const Scenario& sc, const RunSpec& run);
+
 /// Reads, overrides and validates a scenario file.
 /// @param overrides "key.path=value" strings (`--set`), applied in order before validation;
 ///        value is YAML (a scalar or a flow sequence like [1, 2, 3]).

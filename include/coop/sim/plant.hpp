@@ -16,8 +16,22 @@ inline constexpr double kCoulombSpeed = 1e-3;  ///< v_c [rad/s or m/s]
 template <class S>
 JointVector joint_friction(const ChainModel<S>& arm, const Eigen::Ref<const Eigen::VectorXd>& dq);
 
+/// τ_stop of one arm's joints at the stops of its position limits (docs/model.md §2.1), zero
+/// inside the limits: with δ = q − upper (or lower − q) > 0, τ_stop = −max(0, k δ (1 + c q̇))
+/// at an upper limit and +max(0, k δ (1 − c q̇)) at a lower one. Zero when stops are disabled.
+/// @note Real-time safe.
+template <class S>
+JointVector joint_stop_torque(const ChainModel<S>& arm, const JointStops& stops,
+                              const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& dq);
+
+/// ½ k Σ δ² of one arm's joints beyond their limits: the stops' stored energy [J].
+template <class S>
+double joint_stop_energy(const ChainModel<S>& arm, const JointStops& stops,
+                         const Eigen::Ref<const Eigen::VectorXd>& q);
+
 /// ẋ = f(x, τ): each arm's forward dynamics with the object's wrench at its tip,
-///   M q̈ + c + g + D q̇ + F_c tanh(q̇/v_c) = τ − J_tipᵀ h           (docs/model.md §2)
+///   M q̈ + c + g + D q̇ + F_c tanh(q̇/v_c) = τ + τ_stop − J_tipᵀ h   (docs/model.md §2, §2.1)
 /// Planar arms by CRBA + Cholesky (forward_dynamics()), spatial arms by the articulated-body
 /// algorithm (forward_dynamics_aba(), faster from about four joints on, docs/performance.md).
 /// The rigid object (§3.2): ċ_O from its body twist, M_O V̇_O = F_O − V_O ×_f (M_O V_O).

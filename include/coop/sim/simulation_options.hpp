@@ -14,8 +14,7 @@ enum class IntegratorType {
 enum class RecordingContent {
   kFull,  ///< every column of recording_columns() (docs/output.md)
   /// t, p_a, p̄_a and h_r only: what sweep_metrics() and summarize() read. The controller is
-  /// not evaluated at the output instants (no τ column), so with continuous control and
-  /// torque_limits the saturation counters count no instant.
+  /// not evaluated at the output instants (no τ column).
   kMetrics,
 };
 
@@ -33,6 +32,11 @@ struct SimulationOptions {
   /// The actuators saturate: the applied τ_k is the controller's clamped to ±effort_k, the
   /// plant's joint effort limits (URDF `<limit effort>`; joints without one are not clamped).
   bool torque_limits = false;
+  /// Count, per joint, the accepted steps that end beyond the plant's position limits or above
+  /// its velocity limits (SimulationStats::position_limits, velocity_limits). The stops
+  /// themselves are the plant's (SystemModelTpl::joint_stops); scenario key
+  /// simulation.joint_limits: stop (stops and counts), report (counts), off.
+  bool count_joint_limits = true;
   /// Largest recording, rows × columns (duration/output_step + 1 rows); the scenario loader
   /// refuses a run above it (scenario key simulation.max_recorded_values).
   double max_recorded_values = 2e7;

@@ -27,11 +27,23 @@ enum class StepStatus : int {
 
 /// How often one joint's demanded torque exceeded its effort limit (SimulationOptions::
 /// torque_limits), counted at the control instants: every zero-order-hold sample, or, with
-/// continuous control, every output step.
+/// continuous control, every accepted integrator step.
 struct TorqueSaturation {
   long instants = 0;  ///< control instants at which |τ_demanded| > effort
   double first_time = std::numeric_limits<double>::quiet_NaN();  ///< the first of them [s]
   double peak_ratio = 0.0;  ///< max |τ_demanded| / effort over all control instants
+};
+
+/// How often one joint was beyond its position limits, or faster than its velocity limit
+/// (URDF <limit lower upper velocity>), counted at every accepted integrator step
+/// (SimulationOptions::count_joint_limits). With joint stops (SystemModelTpl::joint_stops) a
+/// position excursion is the stop's penetration; a velocity excursion is what would fault a
+/// drive: the plant does not clamp rates.
+struct LimitExcursion {
+  long instants = 0;  ///< accepted steps that ended beyond the limit
+  double first_time = std::numeric_limits<double>::quiet_NaN();  ///< the first of them [s]
+  /// position: the largest distance beyond the limit [rad or m]; velocity: max |q̇| / limit
+  double peak = 0.0;
 };
 
 /// Counters of one simulation; all measured, none estimated.
@@ -44,6 +56,8 @@ struct SimulationStats {
   double wall_time_s = 0.0;  ///< wall-clock time of the integration (excludes recording I/O)
   /// Per joint (stacked order), with torque_limits: written by simulate(); empty otherwise.
   std::vector<TorqueSaturation> torque_saturation;
+  /// Per joint (stacked order), with count_joint_limits: written by simulate(); empty otherwise.
+  std::vector<LimitExcursion> position_limits, velocity_limits;
 };
 
 /// Steps the closed loop of a planar or spatial system, x as plant_derivative() defines it
@@ -87,11 +101,18 @@ class SimulatorTpl {
   /// Per joint, with options.torque_limits: the control instants so far at which the demand
   /// exceeded the effort limit (sized at construction, zeroed by reset()).
   const std::vector<TorqueSaturation>& torque_saturation() const { return saturation_; }
+  /// Per joint, with options.count_joint_limits: the accepted steps so far that ended beyond
+  /// the position limits or above the velocity limit (sized at construction, zeroed by reset()).
+  const std::vector<LimitExcursion>& position_limits() const { return position_limits_; }
+  const std::vector<LimitExcursion>& velocity_limits() const { return velocity_limits_; }
 
   struct Impl;
 
  private:
   StepStatus check_state() noexcept;
+  /// At the end of every accepted step (t, x): divergence (x not finite, |q̇| > max_joint_speed)
+  /// and the counters of the joint limits and, with continuous control, of the torque limits.
+  StepStatus check_step(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
   StepStatus integrate_segment(double t_end) noexcept;
   /// Clamps tau to the effort limits (options.torque_limits) and, if `count`, records the
   /// joints that were clamped at time t.
@@ -114,6 +135,9 @@ class SimulatorTpl {
   Status controller_status_ = Status::kOk;
   Eigen::VectorXd effort_;  ///< per joint, +∞ where the plant gives none
   std::vector<TorqueSaturation> saturation_;
+  std::vector<LimitExcursion> position_limits_, velocity_limits_;
+  std::vector<JointLimits> limits_;  ///< per joint (stacked), the plant's
+  Eigen::VectorXd step_tau_;         ///< continuous control: τ demanded at a step's end
 };
 
 using Simulator = SimulatorTpl<Planar>;
