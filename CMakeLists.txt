@@ -65,6 +65,7 @@ add_library(coop
   src/io/overrides.cpp
   src/io/scenario.cpp
   src/io/object_space_scenario.cpp
+  src/io/health.cpp
   src/io/results.cpp
   src/sweep/sweep_spec.cpp
   src/sweep/sweep_metrics.cpp

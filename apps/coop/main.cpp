@@ -1,5 +1,6 @@
 // coop: command-line front end over coop::load_scenario() and coop::simulate().
-// Exit codes: 0 success, 2 bad input or usage, 3 simulation failure, 1 anything else.
+// Exit codes: 0 success, 2 bad input or usage, 3 simulation failure, 4 (coop run --strict) a
+// health finding, 1 anything else.
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -34,6 +35,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitOther = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitSimulation = 3;
+constexpr int kExitUnhealthy = 4;
 constexpr int kExitInterrupted = 130;
 
 // Set by SIGINT/SIGTERM; simulate() polls it at every output step.
@@ -227,8 +229,18 @@ void print_start_warnings(const coop::Scenario& sc, const coop::SimulationSetup&
   }
 }
 
+// The findings of a run's health verdict on stderr, one line each.
+void print_findings(const coop::RunSummary& s) {
+  if (!s.health) return;
+  for (const coop::HealthFinding& f : s.health->findings) {
+    fmt::print(stderr, "coop: run '{}': health: {}{}: {}\n", s.name, f.code,
+               std::isnan(f.time) ? std::string() : fmt::format(" at t = {:.4g} s", f.time),
+               f.what);
+  }
+}
+
 int run_command(const std::string& file, const std::vector<std::string>& run_names,
-                std::string out_dir, const std::vector<std::string>& overrides) {
+                std::string out_dir, const std::vector<std::string>& overrides, bool strict) {
   // First: a SIGINT/SIGTERM while the scenario loads stops before the first run, cleanly.
   install_signal_handlers();
   const coop::Scenario sc = coop::load_scenario(file, overrides);
@@ -247,11 +259,16 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   const coop::SpatialSimulationSetup spatial_setup =
       sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
   if (!sc.is_object_space()) print_start_warnings(sc, setup);
+  for (const std::string& w : coop::scenario_warnings(sc)) {
+    fmt::print(stderr, "coop: warning: {}\n", w);
+  }
   for (const coop::RunSpec* run : runs) {
     for (const std::string& w : coop::run_warnings(sc, *run)) {
       fmt::print(stderr, "coop: warning: {}\n", w);
     }
   }
+  const coop::HealthInputs health = coop::health_inputs(sc);
+  int unhealthy = 0;  // runs with a health finding
   std::vector<coop::RunSummary> summaries;
   std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;
@@ -269,7 +286,10 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       coop::write_file_atomically(dir / (run->name + ".csv"), coop::to_csv(rec));
       summaries.push_back(coop::summarize(
           run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
+      summaries.back().health = coop::assess_health(rec, stats, health);
       print_summary_line(summaries.back());
+      print_findings(summaries.back());
+      if (!summaries.back().health->ok()) ++unhealthy;
     } catch (const coop::SimulationInterrupted& e) {
       // The run in progress leaves no file.
       fmt::print(stderr, "coop: run '{}' {}; stopping\n", run->name, e.what());
@@ -291,6 +311,13 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       coop::to_summary_json(sc.source, summaries, failures, interrupted, sc.branches));
   if (!interrupted.empty() || g_stop.load()) return kExitInterrupted;
   fmt::print("wrote {} run(s) and summary.json to {}\n", summaries.size(), dir.string());
+  if (unhealthy > 0) {
+    fmt::print(stderr,
+               "coop: {} of {} run(s) completed with health findings (summary.json \"health\", "
+               "docs/robustness.md){}\n",
+               unhealthy, summaries.size(), strict ? "; --strict: exit 4" : "");
+    if (strict && code == kExitOk) return kExitUnhealthy;
+  }
   return code;
 }
 
@@ -665,6 +692,9 @@ int main(int argc, char** argv) {
   bool no_animation = false;
   run->add_flag("--plot", plot, "also write figures, animation and report.html (coop plot)");
   run->add_flag("--no-animation", no_animation, "with --plot: skip the GIF/MP4");
+  bool strict = false;
+  run->add_flag("--strict", strict,
+                "exit 4 when a completed run has a health finding (docs/robustness.md)");
 
   CLI::App* plot_cmd =
       app.add_subcommand("plot", "figures, animation and report.html for existing results");
@@ -780,10 +810,12 @@ int main(int argc, char** argv) {
       return code == 0 ? kExitOk : (code == 2 ? kExitBadInput : kExitOther);
     }
     if (out_dir.empty()) out_dir = "results/" + std::filesystem::path(file).stem().string();
-    const int code = run_command(file, run_names, out_dir, overrides);
+    const int code = run_command(file, run_names, out_dir, overrides, strict);
     if (plot) {
       const int plot_code = plot_command(out_dir, !no_animation);
-      if (plot_code != 0 && code == kExitOk) return plot_code == 2 ? kExitBadInput : kExitOther;
+      if (plot_code != 0 && (code == kExitOk || code == kExitUnhealthy)) {
+        return plot_code == 2 ? kExitBadInput : kExitOther;
+      }
     }
     return code;
   } catch (const coop::ScenarioError& e) {

@@ -187,6 +187,7 @@ void expose_io(py::module_& m) {
           }
         }
         py::dict out;
+        const HealthInputs health = health_inputs(s);
         for (const RunSpec& r : s.runs) {
           if (!names.empty() && std::find(names.begin(), names.end(), r.name) == names.end()) {
             continue;
@@ -216,7 +217,7 @@ void expose_io(py::module_& m) {
           }
           d["signals"] = to_python(rec);
           d["stats"] = to_python(stats);
-          d["summary"] = summary_entry(r.name, controller, rec, stats);
+          d["summary"] = summary_entry(r.name, controller, rec, stats, &health);
           d["failed"] = py::none();
           d["failed_at"] = py::none();
           out[py::str(r.name)] = d;
@@ -255,6 +256,9 @@ void expose_io(py::module_& m) {
           written.push_back(csv.string());
           if (failed.is_none()) {
             summaries.push_back(summarize(name, controller, rec, stats));
+            if (scenario != nullptr) {
+              summaries.back().health = assess_health(rec, stats, health_inputs(*scenario));
+            }
           } else {
             failures.emplace_back(name, failed.cast<std::string>());
           }

@@ -61,6 +61,15 @@ py::dict to_python(const SimulationStats& s) {
     saturation.append(e);
   }
   d["torque_saturation"] = saturation;
+  py::list chatter;
+  for (const SampledChatter& z : s.chatter) {
+    py::dict e;
+    e["longest"] = z.longest;
+    e["first_time"] = z.first_time;
+    e["amplitude"] = z.amplitude;
+    chatter.append(e);
+  }
+  d["chatter"] = chatter;
   return d;
 }
 
@@ -116,6 +125,13 @@ SimulationStats stats_from_python(const py::handle& stats) {
   };
   s.position_limits = excursions("position_limits");
   s.velocity_limits = excursions("velocity_limits");
+  if (d.contains("chatter")) {
+    for (const py::handle& h : d["chatter"]) {
+      const py::dict e = py::reinterpret_borrow<py::dict>(h);
+      s.chatter.push_back({e["longest"].cast<long>(), e["first_time"].cast<double>(),
+                           e["amplitude"].cast<double>()});
+    }
+  }
   if (d.contains("torque_saturation")) {
     for (const py::handle& h : d["torque_saturation"]) {
       const py::dict e = py::reinterpret_borrow<py::dict>(h);
@@ -127,8 +143,10 @@ SimulationStats stats_from_python(const py::handle& stats) {
 }
 
 py::object summary_entry(const std::string& name, const std::string& controller,
-                         const Recording& rec, const SimulationStats& stats) {
-  const RunSummary s = summarize(name, controller, rec, stats);
+                         const Recording& rec, const SimulationStats& stats,
+                         const HealthInputs* health) {
+  RunSummary s = summarize(name, controller, rec, stats);
+  if (health != nullptr) s.health = assess_health(rec, stats, *health);
   const py::object summary = py::module_::import("json").attr("loads")(to_summary_json("", {s}));
   return summary["runs"][py::str(name)];
 }

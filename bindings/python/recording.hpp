@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "coop/io/health.hpp"
 #include "coop/sim/simulator.hpp"
 
 namespace coop::python {
@@ -22,9 +23,11 @@ Recording recording_from_python(const pybind11::dict& signals, double min_task_s
 SimulationStats stats_from_python(const pybind11::handle& stats);
 
 /// The entry of summary.json for one run ({"controller", "h_r_initial", …, "rows"}), made by
-/// coop::summarize and coop::to_summary_json exactly as `coop run` writes it.
+/// coop::summarize and coop::to_summary_json exactly as `coop run` writes it; with `health`,
+/// the run's health verdict too (a completed run).
 pybind11::object summary_entry(const std::string& name, const std::string& controller,
-                               const Recording& rec, const SimulationStats& stats);
+                               const Recording& rec, const SimulationStats& stats,
+                               const HealthInputs* health = nullptr);
 
 /// Throws std::invalid_argument naming the first field of `options` that `coop run` would
 /// reject for `plant` (the checks of the scenario loader's `simulation` section).

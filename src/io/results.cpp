@@ -214,6 +214,18 @@ void add_counters(nlohmann::ordered_json& run, const RunSummary& s) {
     run["position_limits_hit"] = excursions(s.position_limits_hit, "peak_beyond_limit");
     run["velocity_limits_hit"] = excursions(s.velocity_limits_hit, "peak_rate_over_limit");
   }
+  if (s.health) {
+    nlohmann::ordered_json findings = nlohmann::ordered_json::array();
+    for (const HealthFinding& f : s.health->findings) {
+      findings.push_back({{"code", f.code},
+                          {"time", std::isnan(f.time) ? nlohmann::ordered_json(nullptr)
+                                                      : nlohmann::ordered_json(f.time)},
+                          {"what", f.what},
+                          {"value", f.value},
+                          {"bound", f.bound}});
+    }
+    run["health"] = {{"ok", s.health->ok()}, {"findings", findings}};
+  }
   if (s.stats.torque_saturation.empty()) return;
   nlohmann::ordered_json hits = nlohmann::ordered_json::object();
   for (const auto& [joint, z] : s.torque_limits_hit) {

@@ -598,6 +598,23 @@ void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
   }
 }
 
+/// The bounds of the health verdict (docs/robustness.md, "The health verdict").
+void read_health(const Reader& r, const MapView& top, HealthBounds& h) {
+  const std::optional<Field> field = top.get("health");
+  if (!field) return;
+  const MapView m(r, *field,
+                  {"tracking_error", "orientation_error", "fall_distance", "torque_demand",
+                   "initial_force", "settled_joint_speed"});
+  if (auto f = m.get("tracking_error")) h.tracking_error = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("orientation_error")) h.orientation_error = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("fall_distance")) h.fall_distance = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("torque_demand")) h.torque_demand = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("initial_force")) h.initial_force = r.number(*f, Sign::kPositive);
+  if (auto f = m.get("settled_joint_speed")) {
+    h.settled_joint_speed = r.number(*f, Sign::kPositive);
+  }
+}
+
 /// Whether a planar file is in the object-space form: its task gives `object:`.
 bool has_object_task(const MapView& top) {
   const std::optional<Field> task = top.get("task");
@@ -606,8 +623,8 @@ bool has_object_task(const MapView& top) {
 
 /// The keys of a scenario's top level.
 const std::vector<std::string_view>& top_level_keys() {
-  static const std::vector<std::string_view> keys = {"space", "gravity",    "arms", "object",
-                                                     "task",  "simulation", "runs", "initial"};
+  static const std::vector<std::string_view> keys = {
+      "space", "gravity", "arms", "object", "task", "simulation", "runs", "initial", "health"};
   return keys;
 }
 
@@ -622,6 +639,7 @@ Scenario read_scenario(const Reader& r, const MapView& top, const std::string& s
                        ReferenceCheckCache* checks) {
   Scenario sc;
   sc.source = source;
+  read_health(r, top, sc.health);
   if (auto f = top.get("space")) {
     if (r.choice<bool>(*f, {{"planar", false}, {"spatial", true}})) {
       internal::read_object_space_system(r, top, scenario_folder(source), sc.spatial.emplace());
@@ -793,6 +811,38 @@ void add_self_motion_warnings(const std::vector<ChainModel<S>>& arms, const RunS
 }
 
 }  // namespace
+
+namespace {
+
+template <class S>
+void add_effort_warnings(const std::vector<ChainModel<S>>& arms, std::vector<std::string>& out) {
+  for (const ChainModel<S>& arm : arms) {
+    std::string joints;
+    for (int k = 0; k < arm.nq(); ++k) {
+      if (std::isfinite(arm.joints[static_cast<std::size_t>(k)].limits.effort)) continue;
+      joints += fmt::format("{}{}", joints.empty() ? "" : ", ", k + 1);
+    }
+    if (joints.empty()) continue;
+    out.push_back(fmt::format(
+        "simulation.torque_limits is on, but arm '{}' has joints without an effort limit ({}): "
+        "their torque is not clamped, and a health finding torque_demand cannot see them",
+        arm.name, joints));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> scenario_warnings(const Scenario& sc) {
+  std::vector<std::string> out;
+  if (sc.simulation.torque_limits) {
+    if (sc.is_spatial()) {
+      add_effort_warnings(sc.spatial->plant.arms, out);
+    } else {
+      add_effort_warnings(sc.plant.arms, out);
+    }
+  }
+  return out;
+}
 
 std::vector<std::string> run_warnings(const Scenario& sc, const RunSpec& run) {
   std::vector<std::string> out;

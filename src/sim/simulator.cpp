@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
@@ -127,7 +128,12 @@ SimulatorTpl<S>::SimulatorTpl(const SystemModelTpl<S>& plant, ControllerTpl<S>& 
       position_limits_(static_cast<std::size_t>(plant.nq())),
       velocity_limits_(static_cast<std::size_t>(plant.nq())),
       limits_(static_cast<std::size_t>(plant.nq())),
-      step_tau_(Eigen::VectorXd::Zero(plant.nq())) {
+      step_tau_(Eigen::VectorXd::Zero(plant.nq())),
+      chatter_(static_cast<std::size_t>(plant.nq())),
+      tau_1_(Eigen::VectorXd::Zero(plant.nq())),
+      tau_2_(Eigen::VectorXd::Zero(plant.nq())),
+      d_1_(Eigen::VectorXd::Zero(plant.nq())),
+      chatter_run_(static_cast<std::size_t>(plant.nq()), 0) {
   impl_->torque_limits = options.torque_limits;
   for (int i = 0; i < plant.n_arms(); ++i) {
     const ChainModel<S>& arm = plant.arms[static_cast<std::size_t>(i)];
@@ -162,6 +168,9 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   for (TorqueSaturation& z : saturation_) z = TorqueSaturation{};
   for (LimitExcursion& z : position_limits_) z = LimitExcursion{};
   for (LimitExcursion& z : velocity_limits_) z = LimitExcursion{};
+  for (SampledChatter& z : chatter_) z = SampledChatter{};
+  std::fill(chatter_run_.begin(), chatter_run_.end(), 0L);
+  samples_ = 0;
   impl_->evaluations = 0;
   impl_->compute_kinematics(x_);
   sample_index_ = 0;
@@ -171,6 +180,7 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
     // First zero-order-hold sample at t.
     const Eigen::Index nq = tau_.size();
     controller_status_ = controller_.update(t, x_.head(nq), x_.segment(nq, nq), impl_->tau);
+    count_chatter(t, impl_->tau);
     saturate(t, impl_->tau, true);
     sample_index_ = 1;
     next_sample_ = t + options_.control_period;
@@ -211,6 +221,31 @@ void SimulatorTpl<S>::saturate(double t, Eigen::Ref<Eigen::VectorXd> tau, bool c
     }
     if (beyond) tau[k] = std::copysign(limit, tau[k]);
   }
+}
+
+template <class S>
+void SimulatorTpl<S>::count_chatter(double t, const Eigen::VectorXd& tau) noexcept {
+  if (samples_ >= 2) {
+    for (Eigen::Index k = 0; k < tau.size(); ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      // d_k = τ_k − 2 τ_{k−1} + τ_{k−2}; a period-two cycle of amplitude a gives |d_k| = 4a
+      const double d = tau[k] - 2.0 * tau_1_[k] + tau_2_[k];
+      const bool alternating =
+          std::abs(d) > 4.0 * options_.chatter_amplitude && (samples_ < 3 || d * d_1_[k] < 0.0);
+      long& run = chatter_run_[ku];
+      run = alternating ? run + 1 : 0;
+      SampledChatter& z = chatter_[ku];
+      z.longest = std::max(z.longest, run);
+      if (run >= kChatterSamples) {
+        if (std::isnan(z.first_time)) z.first_time = t;
+        z.amplitude = std::max(z.amplitude, 0.25 * std::abs(d));
+      }
+      d_1_[k] = d;
+    }
+  }
+  tau_2_ = tau_1_;
+  tau_1_ = tau;
+  ++samples_;
 }
 
 template <class S>
@@ -398,6 +433,7 @@ StepStatus SimulatorTpl<S>::advance_to(double t_end) noexcept {
       // Zero-order hold: sample the controller at t_k = t_0 + k T, hold until t_{k+1}.
       const Eigen::Index nq = tau_.size();
       const Status s = controller_.update(t_, x_.head(nq), x_.segment(nq, nq), impl_->tau);
+      count_chatter(t_, impl_->tau);
       saturate(t_, impl_->tau, true);
       if (!ok(s)) {
         controller_status_ = s;
@@ -738,6 +774,7 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
       s.position_limits = sim.position_limits();
       s.velocity_limits = sim.velocity_limits();
     }
+    if (opt.control_period > 0.0) s.chatter = sim.chatter();
     return s;
   };
   // The metrics' columns hold no torque: the controller is not evaluated at the output instants.

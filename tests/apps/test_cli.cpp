@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -223,6 +224,62 @@ TEST(Cli, JointLimitsAreStoppedAndReported) {
   const nlohmann::json off = limits_of("off", &text);
   EXPECT_FALSE(off.contains("position_limits_hit"));
   EXPECT_EQ(text.find("position limits"), std::string::npos) << text;
+}
+
+// Every completed run gets a health verdict in summary.json; a run with findings is reported on
+// stderr and exits 0, or 4 with --strict; a findings-free run exits 0 with --strict. Catches a
+// verdict left out of summary.json, --strict ignored, and --strict failing healthy runs.
+TEST(Cli, HealthVerdictIsInTheSummaryAndStrictExitsFour) {
+  const fs::path out = fresh_dir("health");
+  const Result healthy = run("run " + kPaper + " --run joint_space --strict --out " + out.string());
+  EXPECT_EQ(healthy.code, 0) << healthy.out;
+  {
+    std::ifstream in(out / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in)["runs"]["joint_space"]["health"];
+    EXPECT_EQ(j["ok"], true) << j.dump();
+    EXPECT_TRUE(j["findings"].empty());
+  }
+  const std::string box = std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml";
+  const std::string bad =
+      "run " + box + " --run joint_space --set object.mass=100 --out " + out.string();
+  const Result lenient = run(bad);
+  EXPECT_EQ(lenient.code, 0) << lenient.out;
+  EXPECT_NE(lenient.out.find("coop: run 'joint_space': health: position_limits at t = "),
+            std::string::npos)
+      << lenient.out;
+  EXPECT_NE(lenient.out.find("1 of 1 run(s) completed with health findings"), std::string::npos);
+  const Result strict = run(bad + " --strict");
+  EXPECT_EQ(strict.code, 4) << strict.out;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in)["runs"]["joint_space"]["health"];
+  EXPECT_EQ(j["ok"], false);
+  std::vector<std::string> codes;
+  for (const auto& f : j["findings"]) {
+    codes.push_back(f["code"]);
+    EXPECT_TRUE(f.contains("time") && f.contains("what") && f.contains("value") &&
+                f.contains("bound"));
+  }
+  for (const char* code :
+       {"tracking_error", "object_falling", "torque_demand", "position_limits"}) {
+    EXPECT_NE(std::find(codes.begin(), codes.end(), code), codes.end()) << code << " " << j.dump();
+  }
+  fs::remove_all(out);
+}
+
+// A joint without an effort limit under torque_limits is warned at load: the paper's arms have
+// none, so paper.yaml with torque_limits on names both arms.
+TEST(Cli, TorqueLimitsOnJointsWithoutAnEffortLimitAreWarned) {
+  const fs::path out = fresh_dir("effort");
+  const Result r =
+      run("run " + kPaper + " --run joint_space --set simulation.torque_limits=true --out " +
+          out.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("coop: warning: simulation.torque_limits is on, but arm 'arm1' has joints "
+                       "without an effort limit (1, 2, 3)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("arm 'arm2'"), std::string::npos) << r.out;
+  fs::remove_all(out);
 }
 
 std::string slurp(const fs::path& p) {

@@ -43,6 +43,10 @@ pre { background: #f7f7f7; border: 1px solid #ddd; padding: 0.8em; overflow-x: a
 #status.bad { background: #fbe3e3; color: #8a1616; }
 .meta { color: #555; font-size: 0.9em; }
 .failed { color: #8a1616; }
+#health { margin: 0.8em 0; }
+.healthy { color: #185c18; }
+.unhealthy { border-left: 4px solid #8a1616; padding-left: 0.8em; color: #8a1616; }
+.unhealthy td.what { text-align: left; white-space: normal; }
 """
 
 SCRIPT = """
@@ -220,6 +224,34 @@ def object_space_table(summary, runs):
             + "\n</table></div>")
 
 
+def health_section(summary):
+    """The runs' health verdicts (summary.json's ``health``) as HTML: one line when every
+    assessed run is findings-free, else each run's findings; '' when no run was assessed."""
+    assessed = {name: info["health"] for name, info in summary.get("runs", {}).items()
+                if isinstance(info, dict) and isinstance(info.get("health"), dict)}
+    if not assessed:
+        return ""
+    unhealthy = {name: h for name, h in assessed.items() if not h.get("ok", True)}
+    if not unhealthy:
+        return (f"<p id=\"health\" class=\"healthy\">Health: no findings in the "
+                f"{len(assessed)} completed run(s) (docs/robustness.md).</p>")
+    rows = []
+    for name, h in unhealthy.items():
+        for f in h.get("findings", []):
+            time = f.get("time")
+            when = "" if time is None else f"{time:.4g} s"
+            rows.append(f"<tr><td class=\"name\">{html.escape(name)}</td>"
+                        f"<td class=\"code\">{html.escape(str(f.get('code', '')))}</td>"
+                        f"<td>{html.escape(when)}</td>"
+                        f"<td class=\"what\">{html.escape(str(f.get('what', '')))}</td></tr>")
+    return ("<div id=\"health\" class=\"unhealthy\"><p><b>Health: "
+            f"{len(unhealthy)} of {len(assessed)} completed run(s) have findings</b>: they "
+            "completed, but failed physically; read their numbers with that in mind "
+            "(docs/robustness.md lists the codes).</p>"
+            "<div class=\"scroll\"><table><tr><th>run</th><th>finding</th><th>from</th>"
+            "<th>what</th></tr>" + "".join(rows) + "</table></div></div>")
+
+
 def build_report(results_dir, summary, images, animation=None, runs=None, mp4=None,
                  viewer=None, object_space=False):
     """The report's HTML text.
@@ -269,6 +301,7 @@ def build_report(results_dir, summary, images, animation=None, runs=None, mp4=No
         f"<code>{html.escape(str(results_dir))}</code>, report written "
         f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}.</p>",
         "<p id=\"status\">images: checking\u2026</p>",
+        health_section(summary),
         "<h2>Summary</h2>",
         table,
     ]

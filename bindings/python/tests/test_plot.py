@@ -387,6 +387,29 @@ def test_report_is_self_contained(plotted):
     assert "imagesLoaded" in text
 
 
+def test_report_starts_with_the_health_verdict(plotted):
+    """The paper's runs are findings-free, and the report says so above its summary; a
+    summary with findings lists each one, escaped, with its run, code and time."""
+    out, _, _ = plotted
+    text = (out / "report.html").read_text(encoding="utf-8")
+    assert text.index('id="health"') < text.index("<h2>Summary</h2>")
+    assert f"Health: no findings in the {len(RUNS)} completed run(s)" in text
+    summary = {"runs": {
+        "good": {"health": {"ok": True, "findings": []}},
+        "bad": {"health": {"ok": False, "findings": [
+            {"code": "limit_cycle", "time": 0.408, "what": "torque <oscillates>", "value": 348.0,
+             "bound": 0.1},
+            {"code": "initial_force", "time": 0.0, "what": "a hand starts far", "value": 740.0,
+             "bound": 100.0}]}},
+        "failed_run": {"controller": "none"}}}
+    section = report.health_section(summary)
+    assert "1 of 2 completed run(s) have findings" in section
+    assert section.count("<tr><td") == 2
+    assert "limit_cycle" in section and "0.408 s" in section and "0 s" in section
+    assert "torque &lt;oscillates&gt;" in section
+    assert report.health_section({"runs": {"x": {}}}) == ""
+
+
 def test_missing_folder_gives_exit_code_2(tmp_path):
     missing = tmp_path / "nope"
     assert plot.main([str(missing)]) == 2

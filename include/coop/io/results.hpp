@@ -4,10 +4,12 @@
 /// when complete (written to a temporary file in the same folder, then renamed).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "coop/io/health.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
 
@@ -57,6 +59,8 @@ struct RunSummary {
   double peak_torque_ratio = 0.0;  ///< its max |τ_demanded| / effort
   SimulationStats stats;
   std::size_t rows = 0;
+  /// The run's health verdict (assess_health()), when it was assessed; summary.json's "health".
+  std::optional<HealthVerdict> health;
 };
 
 RunSummary summarize(const std::string& name, const std::string& controller,

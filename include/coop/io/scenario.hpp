@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coop/control/controller.hpp"
+#include "coop/io/health.hpp"
 #include "coop/planning/reference_check.hpp"
 #include "coop/planning/task_reference.hpp"
 #include "coop/sim/plant.hpp"
@@ -79,6 +80,7 @@ struct Scenario {
   InitialState initial;
   SimulationOptions simulation;
   std::vector<RunSpec> runs;              ///< in file order
+  HealthBounds health;                    ///< the `health:` bounds of every run's verdict
   std::vector<ReferenceBranch> branches;  ///< one per arm, from check_reference()
   /// Set for a planar file in the object-space form (`task.object`): the task and its per-arm
   /// inversion; plant, model and initial above hold the rest of the system, `reference` and
@@ -117,6 +119,10 @@ std::string relocated_text(const Scenario& sc, const std::filesystem::path& fold
 /// redundant arm whose self-motion schemes 1 and 3 leave free (null_space_kp = 0, docs/model.md
 /// §6.1). `coop run` prints them before the run.
 std::vector<std::string> run_warnings(const Scenario& sc, const RunSpec& run);
+
+/// What a valid scenario is likely to get wrong, whatever the run: joints without an effort
+/// limit under simulation.torque_limits. `coop run` prints them first.
+std::vector<std::string> scenario_warnings(const Scenario& sc);
 
 /// Reads, overrides and validates a scenario file.
 /// @param overrides "key.path=value" strings (`--set`), applied in order before validation;

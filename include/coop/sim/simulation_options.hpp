@@ -37,6 +37,9 @@ struct SimulationOptions {
   /// themselves are the plant's (SystemModelTpl::joint_stops); scenario key
   /// simulation.joint_limits: stop (stops and counts), report (counts), off.
   bool count_joint_limits = true;
+  /// Sampled control: the smallest amplitude of a period-two torque oscillation that counts as
+  /// chatter (SampledChatter) [N·m or N].
+  double chatter_amplitude = 0.1;
   /// Largest recording, rows × columns (duration/output_step + 1 rows); the scenario loader
   /// refuses a run above it (scenario key simulation.max_recorded_values).
   double max_recorded_values = 2e7;

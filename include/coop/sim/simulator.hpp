@@ -46,6 +46,21 @@ struct LimitExcursion {
   double peak = 0.0;
 };
 
+/// A period-two oscillation of one joint's demanded torque at the control rate (zero-order
+/// hold), the limit cycle of a sampled loop whose period is above its stable bound: the second
+/// difference d_k = τ_k − 2 τ_{k−1} + τ_{k−2} of the samples alternates in sign at consecutive
+/// samples with |d_k|/4 above SimulationOptions::chatter_amplitude. A smooth torque has
+/// |d_k| ≈ T² |τ̈|; a cycle τ_k = τ̄ + (−1)^k a has |d_k| = 4a. An output step of one period
+/// or more aliases such a cycle; these counters see every sample.
+struct SampledChatter {
+  long longest = 0;  ///< the longest run of consecutive such samples
+  /// when a run first reached kChatterSamples samples [s]
+  double first_time = std::numeric_limits<double>::quiet_NaN();
+  double amplitude = 0.0;  ///< the largest |d_k|/4 within runs of kChatterSamples or more
+};
+/// Consecutive alternating samples that make a limit cycle (SampledChatter): 100 periods.
+inline constexpr long kChatterSamples = 100;
+
 /// Counters of one simulation; all measured, none estimated.
 struct SimulationStats {
   long steps = 0;            ///< accepted integrator steps
@@ -58,6 +73,8 @@ struct SimulationStats {
   std::vector<TorqueSaturation> torque_saturation;
   /// Per joint (stacked order), with count_joint_limits: written by simulate(); empty otherwise.
   std::vector<LimitExcursion> position_limits, velocity_limits;
+  /// Per joint (stacked order), with sampled control: written by simulate(); empty otherwise.
+  std::vector<SampledChatter> chatter;
 };
 
 /// Steps the closed loop of a planar or spatial system, x as plant_derivative() defines it
@@ -105,6 +122,9 @@ class SimulatorTpl {
   /// the position limits or above the velocity limit (sized at construction, zeroed by reset()).
   const std::vector<LimitExcursion>& position_limits() const { return position_limits_; }
   const std::vector<LimitExcursion>& velocity_limits() const { return velocity_limits_; }
+  /// Per joint, with sampled control: the period-two content of the demanded torque samples so
+  /// far (sized at construction, zeroed by reset()).
+  const std::vector<SampledChatter>& chatter() const { return chatter_; }
 
   struct Impl;
 
@@ -114,6 +134,8 @@ class SimulatorTpl {
   /// and the counters of the joint limits and, with continuous control, of the torque limits.
   StepStatus check_step(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
   StepStatus integrate_segment(double t_end) noexcept;
+  /// The chatter counters at a control sample (t, the demanded τ).
+  void count_chatter(double t, const Eigen::VectorXd& tau) noexcept;
   /// Clamps tau to the effort limits (options.torque_limits) and, if `count`, records the
   /// joints that were clamped at time t.
   void saturate(double t, Eigen::Ref<Eigen::VectorXd> tau, bool count) noexcept;
@@ -138,6 +160,10 @@ class SimulatorTpl {
   std::vector<LimitExcursion> position_limits_, velocity_limits_;
   std::vector<JointLimits> limits_;  ///< per joint (stacked), the plant's
   Eigen::VectorXd step_tau_;         ///< continuous control: τ demanded at a step's end
+  std::vector<SampledChatter> chatter_;
+  Eigen::VectorXd tau_1_, tau_2_, d_1_;  ///< τ at the last two samples, the last d_k
+  std::vector<long> chatter_run_;        ///< per joint, the current run of alternating samples
+  long samples_ = 0;                     ///< samples since reset()
 };
 
 using Simulator = SimulatorTpl<Planar>;
