@@ -1,8 +1,10 @@
 # Three UR5e arms (robots/ur5e.urdf), their bases 0.9 m from the centre 120° apart, each facing it,
 # hold a 2 kg equilateral triangular plate (side 0.433 m, 1 cm thick) by its corners and lift it
 # 0.2 m in 2 s, then hold it for 1 s. Each hand holds a corner through a compliant grasp
-# (docs/model.md §3.2); the controllers believe the grasps 2 mm farther out from the centre. Two
-# internal wrenches: h_r1 (arm_b relative to arm_a) and h_r2 (arm_c relative to arm_a).
+# (docs/model.md §3.2); the controllers believe the grasps 2 mm farther out from the centre. The
+# internal wrenches h_r1 and h_r2 are arm_b's and arm_c's stick wrenches minus the mean of the
+# three; every arm's own is h_int_<arm>_…, and squeeze_<arm> its tension along the line to the
+# centre (docs/model.md §8).
 # Keys and units: docs/scenario.md ("Spatial scenarios").
 
 space: spatial

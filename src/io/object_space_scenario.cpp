@@ -179,7 +179,7 @@ void read_object(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) 
   const int n = sp.plant.n_arms();
   const MapView m(r, field,
                   {"type", "stiffness", "length", "model_length", "rest", "mass", "com", "inertia",
-                   "grasps", "grasp_stiffness", "grasp_damping", "model"});
+                   "grasps", "grasp_stiffness", "grasp_damping", "model", "start"});
   const ObjectType type =
       r.choice<ObjectType>(m.require("type"), {{"elastic", ObjectType::kElastic},
                                                {"rigid", ObjectType::kRigid},
@@ -195,7 +195,8 @@ void read_object(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) 
   constexpr auto kDim = static_cast<std::size_t>(S::kDim);
   sp.plant.object.type = type;
   if (type == ObjectType::kElastic) {
-    refuse({"mass", "com", "inertia", "grasps", "grasp_stiffness", "grasp_damping", "model"});
+    refuse(
+        {"mass", "com", "inertia", "grasps", "grasp_stiffness", "grasp_damping", "model", "start"});
     if (n != 2) r.fail(field, fmt::format("the elastic object joins 2 arms, got {}", n));
     ElasticObjectModelTpl<S>& o = sp.plant.object;
     o.stiffness = r.vector(m.require("stiffness"), kDim, Sign::kNonNegative, Form<S>::kMotionWhat);
@@ -213,6 +214,10 @@ void read_object(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) 
     if (auto f = m.get("grasp_damping")) {
       o.grasp_damping = r.vector(*f, kDim, Sign::kNonNegative, Form<S>::kMotionWhat);
     }
+    if (auto f = m.get("start")) {
+      sp.object_start = r.choice<ObjectStart>(
+          *f, {{"static", ObjectStart::kStatic}, {"relaxed", ObjectStart::kRelaxed}});
+    }
     sp.model.object = sp.plant.object;
     sp.model.rigid_object = o;
     // What the controllers believe: the same body unless `model` says otherwise.
@@ -225,7 +230,7 @@ void read_object(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) 
     }
   } else {
     refuse({"stiffness", "length", "model_length", "rest", "mass", "com", "inertia", "grasps",
-            "grasp_stiffness", "grasp_damping", "model"});
+            "grasp_stiffness", "grasp_damping", "model", "start"});
     sp.model.object = sp.plant.object;
   }
 }
@@ -289,6 +294,45 @@ void read_task(const Reader& r, const Field& field, ObjectSpaceSystem<S>& sp) {
 
 /// The task must be reachable by every arm: the inverse kinematics of each arm, warm-started
 /// along the task from its seed, at kReachSamples + 1 instants and at every waypoint.
+/// The layouts no system can have (docs/scenario.md, "What is checked"): two arms on one base
+/// (their base frames within 1 mm), and a rigid object's grasp frame more than four times the
+/// half-diagonal of the box with the object's inertia from its centre of mass: for a uniform
+/// box of sides a, b, c, a² + b² + c² = 6 tr(I_c)/m, so the half-diagonal is √(1.5 tr(I_c)/m)
+/// (√(3 I_c/m) for the rectangle of a planar I_c).
+template <class S>
+void check_layout(const Reader& r, const std::vector<ArmEntry<S>>& entries, const Field& object,
+                  const ObjectSpaceSystem<S>& sp) {
+  const auto& arms = sp.plant.arms;
+  for (std::size_t j = 0; j < arms.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const double d = (arms[j].base.p - arms[i].base.p).norm();
+      if (d < 1e-3) {
+        r.fail(entries[j].field,
+               fmt::format("arm '{}' stands on the base of arm '{}' ({:.3g} m apart): two arms "
+                           "cannot share one base",
+                           arms[j].name, arms[i].name, d));
+      }
+    }
+  }
+  if (sp.plant.object.type != ObjectType::kRigid) return;
+  const RigidObjectModelTpl<S>& body = sp.plant.rigid_object;
+  const double trace = body.inertia.I_c.trace();
+  const double half_diagonal =
+      std::sqrt((S::kAngular == 1 ? 3.0 : 1.5) * trace / body.inertia.mass);
+  for (std::size_t i = 0; i < body.grasps.size(); ++i) {
+    const double d = (body.grasps[i].p - body.inertia.com).norm();
+    if (d > 4.0 * half_diagonal && d > 0.05) {
+      r.fail(
+          object.mark, child_path(object.path, fmt::format("grasps[{}]", i)),
+          fmt::format("the grasp frame of arm '{}' is {:.3g} m from the object's centre of "
+                      "mass, more than four times the half-diagonal {:.3g} m of the box with the "
+                      "object's inertia: the hand would hold the object outside it (check "
+                      "the grasp, or the mass and inertia)",
+                      arms[i].name, d, half_diagonal));
+    }
+  }
+}
+
 template <class S>
 void check_reach(const Reader& r, const Field& task_field, const ObjectSpaceSystem<S>& sp) {
   const SystemModelTpl<S>& model = sp.model;
@@ -376,13 +420,15 @@ void read_object_space_system(const Reader& r, const MapView& top,
     const std::string& a = e.arm.name;
     const std::string base = a.ends_with("_obj") ? a.substr(0, a.size() - 4) : a;
     const bool internal_name =
-        base == "a" || base == "r" ||
+        base == "a" || base == "r" || a == "int" || a.starts_with("int_") ||
         (base.size() >= 2 && base[0] == 'r' &&
          std::all_of(base.begin() + 1, base.end(), [](char ch) { return ch >= '0' && ch <= '9'; }));
     if (internal_name) {
-      r.fail(e.field, fmt::format("arm name '{}' would give columns h_{}_… that read as the "
-                                  "object's wrenches (h_a, h_r, h_rK, …_obj); choose another name",
-                                  a, a));
+      r.fail(e.field,
+             fmt::format("arm name '{}' would give columns h_{}_… that read as the "
+                         "object's wrenches (h_a, h_r, h_rK, h_int_<arm>, …_obj); choose another "
+                         "name",
+                         a, a));
     }
   }
   const bool some_stick = std::any_of(entries.begin(), entries.end(),
@@ -410,6 +456,7 @@ void read_object_space_system(const Reader& r, const MapView& top,
   } catch (const std::invalid_argument& e) {
     r.fail(object, e.what());
   }
+  check_layout(r, entries, object, sp);
   const Field task = top.require("task");
   read_task(r, task, sp);
   try {
@@ -425,6 +472,7 @@ void read_object_space_system(const Reader& r, const MapView& top,
     SimulationSetupTpl<S> setup;
     setup.plant = sp.plant;
     setup.controller = controller_setup_of(sp);
+    setup.object_start = ObjectStart::kRelaxed;  // only q̄(0) is read here
     Eigen::VectorXd x0;
     try {
       x0 = initial_state(setup);

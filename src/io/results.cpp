@@ -36,6 +36,18 @@ RunSummary summarize_object_space(RunSummary s, const Recording& rec) {
     }
     s.internal_wrenches.push_back(std::move(w));
   }
+  for (std::size_t c = 0; c < rec.columns.size(); ++c) {
+    if (rec.columns[c].rfind("squeeze_", 0) != 0) continue;
+    RunSummary::Squeeze q;
+    q.arm = rec.columns[c].substr(8);
+    q.initial = q.min = q.max = rec.at(0, c);
+    q.final = rec.at(s.rows - 1, c);
+    for (std::size_t r = 0; r < s.rows; ++r) {
+      q.min = std::min(q.min, rec.at(r, c));
+      q.max = std::max(q.max, rec.at(r, c));
+    }
+    s.squeeze.push_back(q);
+  }
   const std::size_t ep = rec.column("e_p_o");
   const std::size_t er = rec.column("e_R_o");
   double sum_sq = 0.0;
@@ -251,6 +263,9 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
   const bool object_space = !runs.empty() && runs.front().object_space_form;
   if (object_space) {
     j["units"] = {{"internal_wrenches", "[N, N m], world frame, at the object centre"},
+                  {"squeeze",
+                   "N, tension positive, along the line from the object centre to "
+                   "the grasp point"},
                   {"tracking", "m"},
                   {"orientation_error", "rad"},
                   {"wall_time", "s"}};
@@ -264,9 +279,14 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
                       {"final", w.final},
                       {"peak_abs", w.peak_abs}};
       }
+      nlohmann::ordered_json jq = nlohmann::ordered_json::object();
+      for (const RunSummary::Squeeze& q : s.squeeze) {
+        jq[q.arm] = {{"initial", q.initial}, {"final", q.final}, {"min", q.min}, {"max", q.max}};
+      }
       jr[s.name] = {
           {"controller", s.controller},
           {"internal_wrenches", jw},
+          {"squeeze", jq},
           {"tracking_error_rms", s.tracking_rms},
           {"tracking_error_max", s.tracking_max},
           {"orientation_error_max", s.orientation_error_max},

@@ -596,6 +596,17 @@ void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
       r.fail(e.value, ex.what());
     }
   }
+  if (setup.plant.object_has_state() && setup.object_start == ObjectStart::kStatic) {
+    // the static start is solved once here, so that an object its grasps cannot carry is
+    // refused at load, naming object.start
+    try {
+      initial_state(setup);
+    } catch (const std::invalid_argument& ex) {
+      if (std::string_view(ex.what()).find("no static start") == std::string_view::npos) throw;
+      const Field object = top.require("object");
+      r.fail(object.mark, child_path(object.path, "start"), ex.what());
+    }
+  }
 }
 
 /// The bounds of the health verdict (docs/robustness.md, "The health verdict").
@@ -655,6 +666,7 @@ Scenario read_scenario(const Reader& r, const MapView& top, const std::string& s
     sc.object_task = std::move(sp.task);
     sc.inversion = std::move(sp.inversion);
     sc.initial = std::move(sp.initial);
+    sc.object_start = sp.object_start;
     read_object_space_runs(r, top, sc, sc.simulation_setup());
     return sc;
   }
@@ -830,6 +842,66 @@ void add_effort_warnings(const std::vector<ChainModel<S>>& arms, std::vector<std
   }
 }
 
+// The object-space form's start and layout (docs/scenario.md, "What is checked"): bases closer
+// than a quarter of the smaller arm's reach, joints starting outside their position limits, and
+// a hand force at t = 0 beyond ten times what the model error implies (health_inputs()).
+template <class S>
+void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
+                        std::vector<std::string>& out) {
+  const SystemModelTpl<S>& plant = setup.plant;
+  const auto& arms = plant.arms;
+  for (std::size_t j = 0; j < arms.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const double d = (arms[j].base.p - arms[i].base.p).norm();
+      const double reach = std::min(chain_reach(arms[i]), chain_reach(arms[j]));
+      if (d < 0.25 * reach) {
+        out.push_back(fmt::format(
+            "the bases of arms '{}' and '{}' are {:.3g} m apart, less than a quarter of their "
+            "reach ({:.3g} m): their links may overlap, and coop does not check collisions",
+            arms[i].name, arms[j].name, d, reach));
+      }
+    }
+  }
+  Eigen::VectorXd x0;
+  try {
+    x0 = initial_state(setup);
+  } catch (const std::invalid_argument&) {
+    return;  // the run says why
+  }
+  for (int i = 0; i < plant.n_arms(); ++i) {
+    const ChainModel<S>& arm = arms[static_cast<std::size_t>(i)];
+    for (int k = 0; k < arm.nq(); ++k) {
+      const JointLimits& l = arm.joints[static_cast<std::size_t>(k)].limits;
+      const double q = x0[plant.joint_offset(i) + k];
+      if (q < l.lower || q > l.upper) {
+        out.push_back(fmt::format(
+            "arm '{}' starts with joint {} at {:.4g}, outside its position limits [{:.4g}, "
+            "{:.4g}]: give arms[].seed (or initial) within them",
+            arm.name, k + 1, q, l.lower, l.upper));
+      }
+    }
+  }
+  SystemDataTpl<S> data(plant);
+  plant_kinematics(plant, data, x0);
+  double force = 0.0;
+  std::size_t arm = 0;
+  for (std::size_t i = 0; i < data.hand_wrenches.size(); ++i) {
+    const double f = data.hand_wrenches[i].template head<S::kLinear>().norm();
+    if (f > force) {
+      force = f;
+      arm = i;
+    }
+  }
+  const HealthInputs health = health_inputs(sc);
+  const double implied = std::max(health.model_error_force, 1.0);
+  if (force > health.bounds.initial_force * implied) {
+    out.push_back(fmt::format(
+        "arm '{}' starts with a force of {:.4g} N on the object, {:.3g} times the {:.4g} N the "
+        "object-model error implies: the hands do not start where the object is held",
+        arms[arm].name, force, force / implied, health.model_error_force));
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> scenario_warnings(const Scenario& sc) {
@@ -840,6 +912,11 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
     } else {
       add_effort_warnings(sc.plant.arms, out);
     }
+  }
+  if (sc.is_spatial()) {
+    add_start_warnings(sc, sc.spatial_simulation_setup(), out);
+  } else if (sc.is_object_space()) {
+    add_start_warnings(sc, sc.simulation_setup(), out);
   }
   return out;
 }
@@ -878,6 +955,7 @@ SpatialSimulationSetup Scenario::spatial_simulation_setup() const {
   setup.options = simulation;
   setup.q0 = spatial->initial.q;
   setup.dq0 = spatial->initial.dq;
+  setup.object_start = spatial->object_start;
   return setup;
 }
 
@@ -888,6 +966,7 @@ SimulationSetup Scenario::simulation_setup() const {
   setup.options = simulation;
   setup.q0 = initial.q;
   setup.dq0 = initial.dq;
+  setup.object_start = object_start;
   return setup;
 }
 

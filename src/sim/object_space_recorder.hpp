@@ -89,6 +89,8 @@ std::vector<std::string> object_space_columns(const SystemModelTpl<S>& plant) {
     for (const std::string& h : internal) push_wrench_columns<S>(c, h + frame);
   }
   for (const ChainModel<S>& arm : plant.arms) push_wrench_columns<S>(c, "h_" + arm.name);
+  for (const ChainModel<S>& arm : plant.arms) push_wrench_columns<S>(c, "h_int_" + arm.name);
+  for (const ChainModel<S>& arm : plant.arms) c.push_back("squeeze_" + arm.name);
   c.emplace_back("energy");
   return c;
 }
@@ -167,6 +169,24 @@ class ObjectSpaceRecorder {
         push(data_.hand_wrenches[a]);
       }
     }
+    // docs/model.md §8: each arm's internal wrench, h_int,i = h_is − (1/N) Σ_j h_js (the rows of
+    // U⁻¹; h_r,k = h_int,k+1), then its squeeze: the internal force along the line from the
+    // object centre to the grasp point, f_int,i · u_i, tension positive.
+    mean_.setZero();
+    for (int i = 0; i < n; ++i) mean_ += h_s_.template segment<S::kDim>(S::kDim * i);
+    mean_ /= static_cast<double>(n);
+    for (int i = 0; i < n; ++i)
+      push(typename S::Motion(h_s_.template segment<S::kDim>(S::kDim * i) - mean_));
+    for (int i = 0; i < n; ++i) {
+      const auto a = static_cast<std::size_t>(i);
+      const typename S::Vector p_g =
+          rigid ? data_.X_WO.act(plant.rigid_object.grasps[a].p) : data_.arms[a].X_W_tip.p;
+      const typename S::Vector d = p_g - X_o.p;
+      const typename S::Vector f =
+          h_s_.template segment<S::kLinear>(S::kDim * i) - mean_.template head<S::kLinear>();
+      const double length = d.norm();
+      v.push_back(length > 0.0 ? f.dot(d) / length : 0.0);
+    }
     v.push_back(energy);
   }
 
@@ -195,6 +215,7 @@ class ObjectSpaceRecorder {
   StackedMotionMatrix<S> U_inv_;
   StackedMotion<S> h_s_ = StackedMotion<S>::Zero(S::kDim * static_cast<int>(X_s_.size()));
   StackedMotion<S> h_o_ = h_s_;
+  typename S::Motion mean_ = S::Motion::Zero();
 };
 
 }  // namespace coop::internal

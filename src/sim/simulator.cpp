@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
@@ -492,6 +493,69 @@ std::vector<std::string> recording_columns(const SimulationSetupTpl<S>& setup) {
   return internal::object_space_columns(setup.plant);
 }
 
+namespace {
+
+// docs/model.md §7: the rigid object's pose at which its grasps carry it, F_O(X_O) = 0 with
+// the hands where x puts them, the joints and the object at rest (gravity included). Newton's
+// method on a world perturbation δ = (δp, δθ), p ← p + δp, R ← exp(δθ) R, from the pose in x, with
+// a central-difference Jacobian; |F_O| below 1e-10 of the weight (and of 1 N).
+// @throws std::invalid_argument when the grasps cannot carry the object (a singular Jacobian:
+// no stiffness along some direction) or Newton does not converge.
+template <class S>
+void settle_object(const SystemModelTpl<S>& plant, Eigen::VectorXd& x_out) {
+  using Matrix = Eigen::Matrix<double, S::kDim, S::kDim>;
+  using Motion = typename S::Motion;
+  const int o = plant.object_state_offset();
+  // the springs carry the object: joint rates (the dampers' share) do not enter the balance
+  Eigen::VectorXd x = x_out;
+  x.segment(plant.nq(), plant.nq()).setZero();
+  SystemDataTpl<S> data(plant);
+  const Pose<S> start = pose_from_coordinates<S>(x.segment(o, kPoseCoordinates<S>));
+  auto moved = [](const Pose<S>& X, const Motion& d) {
+    Pose<S> Y = X;
+    Y.p += d.template head<S::kLinear>();
+    Y.R = S::rotation_exp(typename S::Angular(d.template tail<S::kAngular>())) * X.R;
+    return Y;
+  };
+  // F_O in world coordinates at the object origin
+  auto wrench = [&](const Pose<S>& X) {
+    pose_to_coordinates<S>(X, x.segment(o, kPoseCoordinates<S>));
+    plant_kinematics(plant, data, x);
+    Motion F;
+    F.template head<S::kLinear>() = X.R * data.F_O.template head<S::kLinear>();
+    F.template tail<S::kAngular>() =
+        S::rotate(X.R, typename S::Angular(data.F_O.template tail<S::kAngular>()));
+    return F;
+  };
+  const double scale = std::max(1.0, plant.rigid_object.inertia.mass * plant.gravity.norm());
+  Pose<S> X = start;
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const Motion F = wrench(X);
+    if (F.norm() <= 1e-10 * scale) {
+      pose_to_coordinates<S>(X, x_out.segment(o, kPoseCoordinates<S>));
+      return;
+    }
+    Matrix J;
+    constexpr double h = 1e-6;  // [m], [rad]
+    for (int k = 0; k < S::kDim; ++k) {
+      const Motion d = Motion::Unit(k) * h;
+      J.col(k) = (wrench(moved(X, d)) - wrench(moved(X, -d))) / (2.0 * h);
+    }
+    const Eigen::FullPivLU<Matrix> lu(J);
+    if (lu.rank() < S::kDim) {
+      throw std::invalid_argument(
+          "the held object has no static start: its grasps have no stiffness along some "
+          "direction (object.start: relaxed starts it where the hands hold it)");
+    }
+    X = moved(X, Motion(-lu.solve(F)));
+  }
+  throw std::invalid_argument(
+      "the held object has no static start: Newton's method did not balance its weight on the "
+      "grasps in 50 iterations (object.start: relaxed starts it where the hands hold it)");
+}
+
+}  // namespace
+
 template <class S>
 Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup) {
   const SystemModelTpl<S>& plant = setup.plant;
@@ -530,6 +594,7 @@ Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup) {
     }
     pose_to_coordinates<S>(absolute_pose<S>(X),
                            x.segment(plant.object_state_offset(), kPoseCoordinates<S>));
+    if (setup.object_start == ObjectStart::kStatic) settle_object(plant, x);
   }
   return x;
 }

@@ -74,9 +74,10 @@ TEST(Health, EveryShippedScenarioIsFindingsFree) {
 // of its weight (object_not_held from t = 0), it falls below its reference by more than its size
 // (object_falling), and its position error exceeds the tracking bound (tracking_error).
 TEST(Health, AFreeFallingObjectIsNotHeldAndFalls) {
-  const HealthVerdict v = verdict(
-      "dual_arm_box.yaml", "object_space",
-      {"object.grasp_stiffness=[0, 0, 0, 0, 0, 0]", "object.grasp_damping=[0, 0, 0, 0, 0, 0]"});
+  const HealthVerdict v =
+      verdict("dual_arm_box.yaml", "object_space",
+              {"object.grasp_stiffness=[0, 0, 0, 0, 0, 0]",
+               "object.grasp_damping=[0, 0, 0, 0, 0, 0]", "object.start=relaxed"});
   const HealthFinding* held = find(v, "object_not_held");
   ASSERT_NE(held, nullptr) << codes(v);
   EXPECT_EQ(held->time, 0.0);
@@ -101,13 +102,14 @@ TEST(Health, ARotatedGraspTurnsTheObject) {
   EXPECT_EQ(o->bound, 0.35);
 }
 
-// The right arm starts 0.1 rad off on its first joint, a hand far from where the box is held:
-// a hand force at t = 0 far beyond the 10 N of the grasp-frame model error (2 mm on a 5,000 N/m
-// spring). In the paper's form the same for arm 2 (its 100 N of model error, k_x |L − L_model|).
+// The right arm starts 0.2 rad off on its first joint, its hand about 10 cm from where the box is
+// held: a hand force at t = 0 (169 N measured, the box settled between the hands) far beyond
+// the 10 N of the grasp-frame model error (2 mm on a 5,000 N/m spring). In the paper's form the
+// same for arm 2 (its 100 N of model error, k_x |L − L_model|).
 TEST(Health, AStartFarFromTheHeldObjectIsAnInitialForce) {
   const HealthVerdict spatial =
       verdict("dual_arm_box.yaml", "joint_space",
-              {"initial.right.q=[0.11, -0.33, -0.01, -2.65, 0.0, 2.32, 0.0]"});
+              {"initial.right.q=[0.21, -0.33, -0.01, -2.65, 0.0, 2.32, 0.0]"});
   const HealthFinding* f = find(spatial, "initial_force");
   ASSERT_NE(f, nullptr) << codes(spatial);
   EXPECT_EQ(f->time, 0.0);

@@ -151,6 +151,150 @@ TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
   }
 }
 
+// docs/model.md §7: dual_arm_box's box starts where its grasps carry it (object.start: static,
+// the default). Checked from first principles on the recorded row at t = 0: the hands' forces
+// (h_<arm>_f, at the grasp points) balance the weight, Σ f_i + m g = 0, and their moments
+// about the centre of mass balance, Σ (p_G,i − c) × f_i + m_i = 0, with p_G,i the grasp frames
+// on the recorded box pose. The relaxed start carries almost none of the weight. Catches a
+// settle that is skipped, solved for the wrong sign of gravity, or balanced at the wrong point.
+TEST(SpatialScenario, DualArmBoxStartsWhereItsGraspsCarryTheBox) {
+  for (const bool relaxed : {false, true}) {
+    std::vector<std::string> overrides = {"simulation.duration=0.001",
+                                          "simulation.output_step=0.001"};
+    if (relaxed) overrides.push_back("object.start=relaxed");
+    const Scenario sc = load_scenario(kScenarios + "dual_arm_box.yaml", overrides);
+    const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+    const Recording rec = simulate(setup, sc.runs[1].controller);
+    const double m = setup.plant.rigid_object.inertia.mass;
+    const auto at0 = [&](const std::string& c) { return rec.at(0, rec.column(c)); };
+    const Eigen::Quaterniond quat(at0("quat_o_w"), at0("quat_o_x"), at0("quat_o_y"),
+                                  at0("quat_o_z"));
+    const Pose<Spatial> X_o{quat.normalized().toRotationMatrix(),
+                            Eigen::Vector3d(at0("p_o_x"), at0("p_o_y"), at0("p_o_z"))};
+    const Eigen::Vector3d c = X_o.act(setup.plant.rigid_object.inertia.com);
+    Eigen::Vector3d force = m * setup.plant.gravity, moment = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string arm = i == 0 ? "left" : "right";
+      Eigen::Vector3d f, n;
+      for (int k = 0; k < 3; ++k) {
+        f[k] = at0("h_" + arm + "_f" + std::string(1, "xyz"[k]));
+        n[k] = at0("h_" + arm + "_m" + std::string(1, "xyz"[k]));
+      }
+      const Eigen::Vector3d p_g = X_o.act(setup.plant.rigid_object.grasps[i].p);
+      force += f;
+      moment += (p_g - c).cross(f) + n;
+    }
+    const double weight = m * 9.81;
+    RecordProperty(relaxed ? "relaxed_residual_N" : "static_residual_N", test::sci(force.norm()));
+    if (relaxed) {
+      EXPECT_GT(force.norm(), 0.9 * weight);  // the grasps carry (nearly) nothing yet
+    } else {
+      EXPECT_LT(force.norm(), 1e-9 * weight) << force.transpose();
+      EXPECT_LT(moment.norm(), 1e-9 * weight) << moment.transpose();
+    }
+  }
+  // Grasps without stiffness cannot carry the box: refused at load, naming object.start.
+  try {
+    load_scenario(kScenarios + "dual_arm_box.yaml", {"object.grasp_stiffness=[0, 0, 0, 0, 0, 0]"});
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "object.start") << e.what();
+    EXPECT_NE(e.message().find("no static start"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(
+      load_scenario(kScenarios + "dual_arm_box.yaml",
+                    {"object.grasp_stiffness=[0, 0, 0, 0, 0, 0]", "object.start=relaxed"}));
+}
+
+// docs/scenario.md "What is checked": impossible layouts are refused at load (two arms on one
+// base; a grasp frame far outside the object), doubtful ones warned (bases closer than a quarter
+// of the arms' reach; a joint starting outside its limits; a hand starting far from where the
+// object is held). Catches each check missing, and the warnings firing on the shipped file.
+TEST(SpatialScenario, LayoutsThatCannotBeAreRefusedAndDoubtfulOnesWarned) {
+  const std::string box = kScenarios + "dual_arm_box.yaml";
+  try {
+    load_scenario(box, {"arms[1].base={xyz: [0.0, 0.0, 0.0]}"});
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "arms[1]") << e.what();
+    EXPECT_NE(e.message().find("stands on the base of arm 'left'"), std::string::npos) << e.what();
+  }
+  try {
+    load_scenario(kScenarios + "three_arms.yaml",
+                  {"object.grasps[0]={xyz: [2.5, 0.0, 0.005], rpy: [3.141592653589793, 0, 0]}"});
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "object.grasps[0]") << e.what();
+    EXPECT_NE(e.message().find("2.5 m from the object's centre of mass"), std::string::npos)
+        << e.what();
+  }
+  const Scenario shipped = load_scenario(box);
+  EXPECT_TRUE(scenario_warnings(shipped).empty());
+  const auto warned = [](const Scenario& sc, const std::string& part) {
+    for (const std::string& w : scenario_warnings(sc)) {
+      if (w.find(part) != std::string::npos) return true;
+    }
+    return false;
+  };
+  Scenario close = shipped;
+  close.spatial->plant.arms[1].base.p = Eigen::Vector3d(0.2, 0.0, 0.0);
+  EXPECT_TRUE(warned(close, "the bases of arms 'left' and 'right' are 0.2 m apart"));
+  Scenario limited = shipped;
+  limited.spatial->plant.arms[0].joints[3].limits.upper = -2.8;  // q̄_4(0) ≈ −2.65 rad
+  EXPECT_TRUE(warned(limited, "arm 'left' starts with joint 4 at"));
+  const Scenario far = load_scenario(box, {"initial.right.q=[0.21, -0.33, -0.01, -2.65, 0.0, "
+                                           "2.32, 0.0]"});
+  EXPECT_TRUE(warned(far, "starts with a force of"));
+}
+
+// docs/model.md §8: every arm's internal wrench h_int,i = h_is − (1/N) Σ_j h_js and its squeeze,
+// recorded for every form. three_arms: the rows of U⁻¹ (h_int of arm_b and arm_c are h_r1 and
+// h_r2, arm_a's is −(h_r1 + h_r2), and Σ_i h_int,i = 0); at t = 0 each hand pulls its corner
+// outward by 10 N (2 mm of the grasps' model error on 5,000 N/m), the worked example of §8, so
+// every squeeze is 10 N times the cosine between the horizontal pull and the line to the corner
+// 5 mm above the centre plane, 10 · 0.25/√(0.25² + 0.005²) = 9.998 N. dual_arm_box: h_int of
+// the right arm is h_r and of the left −h_r. Catches arm 1's wrench left out or signed as the
+// others, a mean over N − 1 arms, and a squeeze of the wrong sign or measured from the wrong
+// point.
+TEST(SpatialScenario, EveryArmsInternalWrenchAndSqueezeAreRecorded) {
+  const Scenario sc = load_scenario(kScenarios + "three_arms.yaml");
+  const Recording rec = simulate(sc.spatial_simulation_setup(), sc.runs[1].controller);
+  const char* components[] = {"fx", "fy", "fz", "mx", "my", "mz"};
+  double worst = 0.0;
+  for (std::size_t r = 0; r < rec.rows(); r += 100) {
+    for (const char* c : components) {
+      const auto at = [&](const std::string& name) { return rec.at(r, rec.column(name + c)); };
+      const double a = at("h_int_arm_a_"), b = at("h_int_arm_b_"), cc = at("h_int_arm_c_");
+      worst = std::max(worst, std::abs(b - at("h_r1_")));
+      worst = std::max(worst, std::abs(cc - at("h_r2_")));
+      worst = std::max(worst, std::abs(a + at("h_r1_") + at("h_r2_")));
+      worst = std::max(worst, std::abs(a + b + cc));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  const double expected = 10.0 * 0.25 / std::hypot(0.25, 0.005);
+  for (const char* arm : {"arm_a", "arm_b", "arm_c"}) {
+    EXPECT_NEAR(rec.at(0, rec.column(std::string("squeeze_") + arm)), expected, 1e-6) << arm;
+  }
+  const RunSummary s = summarize("joint_space", "", rec, {});
+  ASSERT_EQ(s.squeeze.size(), 3u);
+  EXPECT_EQ(s.squeeze[0].arm, "arm_a");
+  EXPECT_NEAR(s.squeeze[0].initial, expected, 1e-6);
+  const Scenario box = load_scenario(kScenarios + "dual_arm_box.yaml", {"simulation.duration=1"});
+  const Recording two = simulate(box.spatial_simulation_setup(), box.runs[0].controller);
+  double two_worst = 0.0;
+  for (std::size_t r = 0; r < two.rows(); r += 50) {
+    for (const char* c : components) {
+      const double h_r = two.at(r, two.column(std::string("h_r_") + c));
+      two_worst = std::max(two_worst,
+                           std::abs(two.at(r, two.column(std::string("h_int_right_") + c)) - h_r));
+      two_worst = std::max(two_worst,
+                           std::abs(two.at(r, two.column(std::string("h_int_left_") + c)) + h_r));
+    }
+  }
+  EXPECT_LT(two_worst, 1e-12);
+}
+
 // The largest change of the joints [rad] and of the internal wrench's components (world and
 // object frame) [N, N m] between t = 8 s and t = 12 s of a run of dual_arm_box held for 12 s.
 std::pair<double, double> drift_of_the_hold(const Recording& rec) {
@@ -315,7 +459,8 @@ TEST(SpatialScenario, InitialStateOverridesOneArmAndKeepsTheReferenceForTheOther
   EXPECT_EQ(xb.head(nq), xa.head(nq));
   EXPECT_EQ(xb[nq + 7], 0.1);
   EXPECT_EQ(xb.segment(nq, 7), Eigen::VectorXd::Zero(7));
-  EXPECT_EQ(xb.tail(13), xa.tail(13));  // the box where the hands hold it, at rest
+  // the box at rest where its grasps carry it: the springs' balance, whatever the joint rates
+  EXPECT_EQ(xb.tail(13), xa.tail(13));
 }
 
 // arms[i].model.mass_scale on URDF arms: every body of that arm in the controllers' model, and

@@ -49,6 +49,12 @@ struct RunSummary {
   bool object_space_form = false;         ///< recorded in the object-space form
   std::vector<WrenchSummary> internal_wrenches;  ///< object-space form
   double orientation_error_max = 0.0;            ///< object-space form: max of e_R_o [rad]
+  /// Object-space form: each arm's squeeze (squeeze_<arm>, tension positive) [N].
+  struct Squeeze {
+    std::string arm;
+    double initial = 0.0, final = 0.0, min = 0.0, max = 0.0;
+  };
+  std::vector<Squeeze> squeeze;
   /// With torque limits: every joint (named <arm>_<k>) whose demand exceeded its limit.
   std::vector<std::pair<std::string, TorqueSaturation>> torque_limits_hit;
   /// Every joint (named <arm>_<k>) that went beyond its position limits (by `peak` rad or m at

@@ -62,6 +62,7 @@ struct ObjectSpaceSystem {
   ObjectTask<S> task;
   ObjectJointReferenceModel<S> inversion;
   InitialState initial;
+  ObjectStart object_start = ObjectStart::kStatic;  ///< a rigid object's (object.start)
 };
 
 using SpatialScenario = ObjectSpaceSystem<Spatial>;
@@ -87,6 +88,7 @@ struct Scenario {
   /// `branches` are then empty.
   std::optional<ObjectTask<Planar>> object_task;
   ObjectJointReferenceModel<Planar> inversion;
+  ObjectStart object_start = ObjectStart::kStatic;  ///< a planar rigid object's (object.start)
   /// Set for `space: spatial`; the planar fields above (plant, model, reference, initial,
   /// branches, object_task) are then empty.
   std::optional<SpatialScenario> spatial;

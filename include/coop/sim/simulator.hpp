@@ -206,6 +206,12 @@ class SimulationInterrupted : public SimulationError {
   using SimulationError::SimulationError;
 };
 
+/// Where a rigid object starts (docs/model.md §7).
+enum class ObjectStart {
+  kStatic,   ///< at rest where its grasps carry it, gravity included: no drop at t = 0
+  kRelaxed,  ///< at rest where the hands hold it, the mean of X_i X_OG,i⁻¹: springs near relaxed
+};
+
 /// What simulate() needs beyond the plant and the controller.
 template <class S>
 struct SimulationSetupTpl {
@@ -215,6 +221,8 @@ struct SimulationSetupTpl {
   /// x(0) = (q; q̇; the object's state); empty q means q(0) = q̄(0) (docs/model.md §7), empty
   /// dq means q̇(0) = 0. A rigid object starts at rest where the hands hold it (initial_state()).
   Eigen::VectorXd q0, dq0;
+  /// A rigid object's start (scenario key object.start: static, the default, or relaxed).
+  ObjectStart object_start = ObjectStart::kStatic;
 };
 
 using SimulationSetup = SimulationSetupTpl<Planar>;
@@ -256,10 +264,12 @@ struct StartForces {
 /// controllers' object (setup.controller.model.object).
 StartForces start_forces(const SimulationSetup& setup);
 
-/// x(0) for a setup: the given state or q̄(0) and zero velocity; a rigid object at rest at the
-/// pose where the hands hold it, the mean over the arms of X_i X_OG,i⁻¹ (the plant's grasps,
+/// x(0) for a setup: the given state or q̄(0) and zero velocity; a rigid object at rest, where
+/// its grasps carry it (ObjectStart::kStatic: Newton from the next pose) or at the pose where
+/// the hands hold it, the mean over the arms of X_i X_OG,i⁻¹ (kRelaxed: the plant's grasps,
 /// absolute_pose()), so that its grasp springs start nearly relaxed.
-/// @throws std::invalid_argument if the reference cannot be inverted at t = 0.
+/// @throws std::invalid_argument if the reference cannot be inverted at t = 0, or if the
+/// grasps cannot carry the object (kStatic).
 template <class S>
 Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup);
 
