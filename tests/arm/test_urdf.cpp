@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -939,26 +940,50 @@ TEST(UrdfFuzzRegression, AnInertialUrdfdomCannotReadIsAnError) {
             "parse inertial element for Link [tip]");
 }
 
-// Every input of the committed corpus loads or is rejected with a UrdfError.
-TEST(UrdfFuzzCorpus, EveryInputLoadsOrIsAUrdfError) {
+// Every input of the committed corpus gives the outcome tests/fuzz/urdf_expected.tsv records:
+// it loads, or it is refused with a UrdfError whose message starts as recorded (after the file
+// name). Catches a file that should be refused loading, and one refused for another reason than
+// its own (a check that fires too early hides the one the file is for). A corpus file without a
+// line fails, so that a new fuzz finding is classified when it is committed.
+TEST(UrdfFuzzCorpus, EveryInputGivesItsExpectedOutcome) {
+  std::map<std::string, std::string> expected;
+  std::ifstream manifest(kSourceDir + "/tests/fuzz/urdf_expected.tsv");
+  for (std::string line; std::getline(manifest, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    expected[line.substr(0, tab)] = line.substr(tab + 1);
+  }
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(kCorpus)) {
     if (entry.is_regular_file()) files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  EXPECT_GE(files.size(), 20u);
+  EXPECT_GE(files.size(), 40u);
   int loaded = 0;
   for (const fs::path& file : files) {
+    const std::string name = file.filename().string();
+    const auto it = expected.find(name);
+    if (it == expected.end()) {
+      ADD_FAILURE() << name << ": not in tests/fuzz/urdf_expected.tsv";
+      continue;
+    }
     try {
-      const ChainModel<Spatial> arm = parse_urdf(read_file(file.string()), file.filename(), {});
+      const ChainModel<Spatial> arm = parse_urdf(read_file(file.string()), name, {});
+      EXPECT_EQ(it->second, "loads") << name;
+      EXPECT_GE(arm.nq(), 1) << name;
       ++loaded;
-      EXPECT_GE(arm.nq(), 1) << file;
-    } catch (const UrdfError&) {
+    } catch (const UrdfError& e) {
+      const std::string what = e.what();
+      const std::string prefix = name + ": ";
+      ASSERT_EQ(what.rfind(prefix, 0), 0u) << what;
+      EXPECT_EQ(what.substr(prefix.size(), it->second.size()), it->second) << name;
     } catch (const std::exception& e) {
-      ADD_FAILURE() << file << ": not a UrdfError: " << e.what();
+      ADD_FAILURE() << name << ": not a UrdfError: " << e.what();
     }
   }
-  EXPECT_GE(loaded, 3);  // the shipped robots at least
+  EXPECT_GE(loaded, 4);  // the shipped robots and the extension elements at least
+  EXPECT_EQ(expected.size(), files.size());
 }
 
 }  // namespace

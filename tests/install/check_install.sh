@@ -13,8 +13,16 @@ cmake --build "$work/build" > /dev/null
 out=$("$work/build/run_paper" "$work/prefix/share/coop/scenarios/paper.yaml")
 echo "$out"
 grep -q "^joint_space .*h_r(T) = (-57\." <<< "$out"
-# The installed Python package, when the bindings were built: importable from the prefix.
+# The installed Python package, when the bindings were built: importable from the prefix. A
+# build with the bindings must install them; one without says that it skips the check.
 pkg=$(find "$work/prefix" -name '_coop*.so' -print -quit)
+if grep -q '^COOP_BUILD_PYTHON:BOOL=ON' "$build/CMakeCache.txt" && [ -z "$pkg" ]; then
+  echo "check_install: the build has the Python bindings, but the install has no _coop module" >&2
+  exit 1
+fi
+if [ -z "$pkg" ]; then
+  echo "check_install: Python bindings not built (COOP_BUILD_PYTHON off): Python check skipped"
+fi
 if [ -n "$pkg" ]; then
   site=$(dirname "$(dirname "$pkg")")
   PYTHONPATH="$site" /usr/bin/python3 -c "

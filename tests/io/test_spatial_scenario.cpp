@@ -295,6 +295,34 @@ TEST(SpatialScenario, EveryArmsInternalWrenchAndSqueezeAreRecorded) {
   EXPECT_LT(two_worst, 1e-12);
 }
 
+// A spatial scenario whose URDF is missing or refused says so at the arm's urdf key, with the
+// URDF's own message (the file, its element and line). Catches a loader that swallows the URDF
+// error or reports it at another key.
+TEST(SpatialScenario, MissingOrBadUrdfFilesAreNamedAtTheArmsUrdfKey) {
+  const std::string box = kScenarios + "dual_arm_box.yaml";
+  const std::string corpus = std::string(COOP_SOURCE_DIR) + "/tests/fuzz/urdf/";
+  const auto refusal = [&](const std::vector<std::string>& overrides) {
+    try {
+      load_scenario(box, overrides);
+    } catch (const ScenarioError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "expected a ScenarioError";
+    return ScenarioError("", 0, 0, "", "");
+  };
+  const ScenarioError missing = refusal({"arms[0].urdf=missing.urdf"});
+  EXPECT_EQ(missing.key(), "arms[0].urdf");
+  EXPECT_NE(missing.message().find("missing.urdf: cannot open the URDF file: no such file"),
+            std::string::npos)
+      << missing.what();
+  const ScenarioError misspelt =
+      refusal({"arms[1].urdf=" + corpus + "misspelt_joint_origin.urdf", "arms[1].tip=tip"});
+  EXPECT_EQ(misspelt.key(), "arms[1].urdf");
+  EXPECT_NE(misspelt.message().find("misspelt_joint_origin.urdf: joint 'j2': line 21: <orign>"),
+            std::string::npos)
+      << misspelt.what();
+}
+
 // The largest change of the joints [rad] and of the internal wrench's components (world and
 // object frame) [N, N m] between t = 8 s and t = 12 s of a run of dual_arm_box held for 12 s.
 std::pair<double, double> drift_of_the_hold(const Recording& rec) {

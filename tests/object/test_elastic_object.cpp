@@ -2,9 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "coop/object/elastic_object.hpp"
 #include "support/compare.hpp"
@@ -141,8 +142,7 @@ TEST(ElasticObject, ForceAndMomentBalanceAboutWorldOrigin) {
       random_contacts(rng, model.length, x1, x2);
       const ObjectWrenches w = compute_object_wrenches(model, x1, x2);
       EXPECT_MATRIX_NEAR(Vector2(w.h_1.head<2>() + w.h_2.head<2>()), Vector2::Zero(), 1e-10);
-      const double moment = w.h_1.z() + w.h_2.z() +
-                            cross2(x1.head<2>(), w.h_1.head<2>()) +
+      const double moment = w.h_1.z() + w.h_2.z() + cross2(x1.head<2>(), w.h_1.head<2>()) +
                             cross2(x2.head<2>(), w.h_2.head<2>());
       // |p| ≲ 1.2 m, |f| ~ 4e3 N: products ~5e3, round-off ~1e-12.
       EXPECT_NEAR(moment, 0.0, 1e-9) << "trial " << trial;
@@ -236,9 +236,9 @@ TEST(ElasticObject, ShiftWrenchMatchesExplicitMomentTransfer) {
   }
   // Hand-computed: f = (3, 4), m = 1, φ = π/2, s = (0.1, 0): R s = (0, 0.1),
   // (R s) × f = 0·4 − 0.1·3 = −0.3 → m_s = 1.3.
-  EXPECT_MATRIX_NEAR(shift_wrench(Vector3(3.0, 4.0, 1.0), Vector3(5.0, -2.0, kPi / 2),
-                                  Vector2(0.1, 0.0)),
-                     Vector3(3.0, 4.0, 1.3), 1e-15);
+  EXPECT_MATRIX_NEAR(
+      shift_wrench(Vector3(3.0, 4.0, 1.0), Vector3(5.0, -2.0, kPi / 2), Vector2(0.1, 0.0)),
+      Vector3(3.0, 4.0, 1.3), 1e-15);
 }
 
 TEST(ElasticObject, PaperInitialInternalWrenchIsHundredNewtonsCompression) {
@@ -342,6 +342,34 @@ TEST(ElasticObject, SpatialWrenchesAreGradientOfEnergy) {
     EXPECT_MATRIX_NEAR(w.h_1, g_1, 2e-6) << "trial " << trial;
     EXPECT_MATRIX_NEAR(w.h_2, g_2, 2e-6) << "trial " << trial;
     EXPECT_GT(w.h_2.tail<3>().cwiseAbs().maxCoeff(), 1.0);  // the moments were exercised
+  }
+}
+
+// Each of the six stiffnesses on its own axis, against the energy written by hand: contact 2
+// moved from its rest pose X̃ by δ along axis k (V = ½ k_k δ², |f_2| = k_k δ along e_k), or
+// turned about axis k by α with the stick turned by α/2 so that e_p = 0 (V = ½ k_ωk α², m_2 =
+// k_ωk α e_k). spatial_object() has six different values, so swapping two of them (the audit's
+// k_ωx ↔ k_ωy mutation passed the gradient tests, which a consistent swap keeps) fails here.
+TEST(ElasticObject, SpatialStiffnessActsAxisByAxis) {
+  const SpatialElasticObjectModel model = spatial_object();
+  const Pose<Spatial> rest = model.rest_pose();
+  const double delta = 1e-3, alpha = 0.05;
+  for (int k = 0; k < 3; ++k) {
+    const Spatial::Vector e = Spatial::Vector::Unit(k);
+    const Pose<Spatial> moved_2{rest.R, rest.p + delta * e};
+    const ObjectWrenchesTpl<Spatial> t =
+        elastic_wrenches(model, Pose<Spatial>::identity(), moved_2);
+    EXPECT_NEAR(t.energy, 0.5 * model.stiffness[k] * delta * delta, 1e-12) << "axis " << k;
+    EXPECT_NEAR(std::abs(t.h_2.head<3>().dot(e)), model.stiffness[k] * delta, 1e-9) << k;
+    EXPECT_NEAR(t.h_2.head<3>().norm(), model.stiffness[k] * delta, 1e-9) << k;
+    const Pose<Spatial> turned_2{Spatial::rotation_exp(Spatial::Angular(alpha * e)) * rest.R,
+                                 Spatial::rotation_exp(Spatial::Angular(0.5 * alpha * e)) * rest.p};
+    const ObjectWrenchesTpl<Spatial> r =
+        elastic_wrenches(model, Pose<Spatial>::identity(), turned_2);
+    const double k_w = model.stiffness[3 + k];
+    EXPECT_NEAR(r.energy, 0.5 * k_w * alpha * alpha, 1e-12) << "axis " << k;
+    EXPECT_MATRIX_NEAR(r.h_2.tail<3>(), Spatial::Vector(k_w * alpha * e), 1e-9);
+    EXPECT_LT(r.h_2.head<3>().norm(), 1e-9);
   }
 }
 

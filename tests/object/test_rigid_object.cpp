@@ -102,6 +102,35 @@ TEST(RigidObject, QuaternionRateIsTheDerivativeOfThePose) {
   }
 }
 
+// A grasp spring's six stiffnesses, each on its own axis of the grasp frame, against the energy
+// by hand: the grasp frame X_G at the hand X_i moved by δ along the hand's axis k (V = ½ k_k δ²)
+// or turned about it by α (V = ½ k_ωk α², the moment k_ωk α about that axis), with the hand
+// turned by a rotation Q that is not about any axis, so that a stiffness applied in the world
+// frame fails too. Six different stiffnesses: swapping two of them fails.
+TEST(RigidObject, GraspStiffnessActsAxisByAxisInTheHandFrame) {
+  SpatialRigidObjectModel b = tumbling_body();
+  b.grasp_stiffness << 1e3, 2e3, 4e3, 10.0, 25.0, 60.0;
+  b.finalize(2);
+  const Eigen::Matrix3d Q = Spatial::rotation_exp(Spatial::Angular(0.4, -0.9, 0.3));
+  const Pose<Spatial> X_i{Q, Spatial::Vector(0.3, -0.2, 0.5)};
+  const Spatial::Motion zero = Spatial::Motion::Zero();
+  const double delta = 1e-3, alpha = 0.05;
+  for (int k = 0; k < 3; ++k) {
+    const Spatial::Vector e = Q * Spatial::Vector::Unit(k);  // the hand's axis k, world
+    double energy = -1.0;
+    const Pose<Spatial> shifted{Q, X_i.p + delta * e};
+    const Spatial::Motion f = grasp_wrench(b, X_i, zero, shifted, zero, energy);
+    EXPECT_NEAR(energy, 0.5 * b.grasp_stiffness[k] * delta * delta, 1e-12) << "axis " << k;
+    EXPECT_NEAR(f.head<3>().norm(), b.grasp_stiffness[k] * delta, 1e-9) << "axis " << k;
+    const Pose<Spatial> turned{Spatial::rotation_exp(Spatial::Angular(alpha * e)) * Q, X_i.p};
+    const Spatial::Motion m = grasp_wrench(b, X_i, zero, turned, zero, energy);
+    const double k_w = b.grasp_stiffness[3 + k];
+    EXPECT_NEAR(energy, 0.5 * k_w * alpha * alpha, 1e-12) << "axis " << k;
+    EXPECT_NEAR(std::abs(m.tail<3>().dot(e)), k_w * alpha, 1e-9) << "axis " << k;
+    EXPECT_NEAR(m.tail<3>().norm(), k_w * alpha, 1e-9) << "axis " << k;
+  }
+}
+
 TEST(RigidObject, GraspDamperDissipatesItsQuadraticForm) {
   // With K = 0 the wrench is −D_W ΔV, D diagonal in the grasp frame: its power on the relative
   // twist is −Σ_k d_k (R_Gᵀ ΔV)_k², which a damper expressed in the world frame would miss.

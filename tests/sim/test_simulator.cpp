@@ -165,6 +165,35 @@ TEST(Simulator, ZeroOrderHoldHoldsTorqueAndConvergesToContinuousControl) {
   EXPECT_LT(d1 / d2, 2.5);
 }
 
+// The zero-order hold converges to continuous control at first order in T for every scheme,
+// not only scheme 2: schemes 1 and 3 through their stick kinematics and U, on the paper's
+// case (halving T from 2e-5 to 1e-5 s halves the largest deviation of h_r_fx over 0.05 s).
+// Catches a sampled path that holds something other than τ (a stale Jacobian, the previous
+// sample's reference) for the object-space schemes.
+TEST(Simulator, ZeroOrderHoldConvergesAtFirstOrderForEveryScheme) {
+  for (const ControllerType type : {ControllerType::kObjectSpace, ControllerType::kJointSpace,
+                                    ControllerType::kObjectSpaceTaskSpec}) {
+    SimulationSetup s = test::paper_setup();
+    s.options.duration = 0.05;
+    const ControllerParams p = test::paper_params(type);
+    const std::vector<double> cont = simulate(s, p).column_values("h_r_fx");
+    auto deviation = [&](double period) {
+      SimulationSetup c = s;
+      c.options.control_period = period;
+      const std::vector<double> zoh = simulate(c, p).column_values("h_r_fx");
+      double d = 0.0;
+      for (std::size_t r = 0; r < cont.size(); ++r) d = std::max(d, std::abs(cont[r] - zoh[r]));
+      return d;
+    };
+    const double d1 = deviation(2e-5);
+    const double d2 = deviation(1e-5);
+    EXPECT_GT(d1, 1e-6) << to_string(type);  // the hold is seen
+    EXPECT_GT(d1 / d2, 1.6) << to_string(type);
+    EXPECT_LT(d1 / d2, 2.5) << to_string(type);
+    RecordProperty(std::string(to_string(type)) + "_ratio", test::sci(d1 / d2));
+  }
+}
+
 TEST(Simulator, DivergenceStopsWithTimeSignalAndPartialRecording) {
   SimulationSetup s = test::paper_setup();
   s.options.integrator = IntegratorType::kRk4;
