@@ -1,8 +1,9 @@
 // coop analyze from Python: coop._coop._analyze returns analysis.json's text; coop.analyze
 // (analysis.py) parses it and writes the folder.
 
-#include <fmt/format.h>
 #include <pybind11/stl.h>
+
+#include <fmt/format.h>
 
 #include "coop/analysis/scenario_analysis.hpp"
 #include "expose.hpp"

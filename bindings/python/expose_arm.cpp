@@ -78,12 +78,13 @@ void expose_arm(py::module_& m) {
       .def(py::init(&to_chain), py::arg("arm"), "The chain of an ArmModel.")
       .def_readonly("name", &PlanarArm::name)
       .def_property_readonly("nq", &PlanarArm::nq, "number of joints")
-      .def_property_readonly("joint_names",
-                             [](const PlanarArm& a) {
-                               std::vector<std::string> names;
-                               for (const ChainJoint<Planar>& j : a.joints) names.push_back(j.name);
-                               return names;
-                             })
+      .def_property_readonly(
+          "joint_names",
+          [](const PlanarArm& a) {
+            std::vector<std::string> names;
+            for (const ChainJoint<Planar>& j : a.joints) names.push_back(j.name);
+            return names;
+          })
       .def_property_readonly(
           "base",
           [](const PlanarArm& a) {
@@ -103,11 +104,10 @@ void expose_arm(py::module_& m) {
             return d;
           },
           "viscous friction of each joint [N m s/rad]")
-      .def_property_readonly(
-          "total_mass", [](const PlanarArm& a) { return total_mass(a); }, "Σ m_k [kg]")
-      .def_property_readonly(
-          "reach", [](const PlanarArm& a) { return chain_reach(a); },
-          "largest distance from joint 1 to the tip [m]")
+      .def_property_readonly("total_mass", [](const PlanarArm& a) { return total_mass(a); },
+                             "Σ m_k [kg]")
+      .def_property_readonly("reach", [](const PlanarArm& a) { return chain_reach(a); },
+                             "largest distance from joint 1 to the tip [m]")
       .def("validate", &PlanarArm::validate, "Raises ValueError if the model is not physical.");
   py::implicitly_convertible<ArmModel, PlanarArm>();
 

@@ -62,8 +62,8 @@ class SpatialArm {
  private:
   void check(const Eigen::VectorXd& v, const char* what) const {
     if (v.size() != model_.nq()) {
-      throw std::invalid_argument(std::string(what) +
-                                  " must have size nq = " + std::to_string(model_.nq()) + ", got " +
+      throw std::invalid_argument(std::string(what) + " must have size nq = " +
+                                  std::to_string(model_.nq()) + ", got " +
                                   std::to_string(v.size()));
     }
   }
@@ -90,18 +90,19 @@ void expose_chain(py::module_& m) {
                          "A spatial arm (a URDF chain): kinematics and dynamics in SI units, "
                          "world frame, twists and wrenches linear part first.")
       .def_property_readonly("nq", &SpatialArm::nq, "number of joints")
-      .def_property_readonly("joint_names",
-                             [](const SpatialArm& a) {
-                               std::vector<std::string> names;
-                               for (const ChainJoint<Spatial>& j : a.model().joints)
-                                 names.push_back(j.name);
-                               return names;
-                             })
+      .def_property_readonly(
+          "joint_names",
+          [](const SpatialArm& a) {
+            std::vector<std::string> names;
+            for (const ChainJoint<Spatial>& j : a.model().joints) names.push_back(j.name);
+            return names;
+          })
       .def_property_readonly("total_mass",
                              [](const SpatialArm& a) { return total_mass(a.model()); })
       .def_property_readonly("gravity", &SpatialArm::gravity)
       .def("mass_matrix", &SpatialArm::mass_matrix, py::arg("q"), "M(q), nq × nq")
-      .def("bias", &SpatialArm::bias, py::arg("q"), py::arg("dq"), "c(q, q̇) + g(q), no friction")
+      .def("bias", &SpatialArm::bias, py::arg("q"), py::arg("dq"),
+           "c(q, q̇) + g(q), no friction")
       .def("gravity_torques", &SpatialArm::gravity_torques, py::arg("q"), "g(q)")
       .def("forward_dynamics", &SpatialArm::forward_dynamics, py::arg("q"), py::arg("dq"),
            py::arg("tau"), "q̈ = M⁻¹(τ − c − g), no friction")

@@ -3,9 +3,9 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/grasp.hpp"
 #include "coop/cooperative/object_variables.hpp"
-#include "coop/cooperative/system_model.hpp"
 #include "coop/cooperative/task_space.hpp"
 #include "expose.hpp"
 
@@ -24,18 +24,14 @@ void check_size(const SystemModel& model, const Eigen::VectorXd& q) {
 }  // namespace
 
 void expose_cooperative(py::module_& m) {
-  m.def(
-      "grasp_matrix", [](int n) { return dyn(grasp_matrix(n)); }, py::arg("n_arms"),
-      "W = (I … I), shape (3, 3N), Eq. (1).");
-  m.def(
-      "grasp_pseudoinverse", [](int n) { return dyn(grasp_pseudoinverse(n)); }, py::arg("n_arms"),
-      "W† = (1/N)(I; …; I), shape (3N, 3).");
-  m.def(
-      "internal_basis", [](int n) { return dyn(internal_basis(n)); }, py::arg("n_arms"),
-      "V, shape (3N, 3(N−1)); V = (−I; I) for N = 2 (docs/model.md §4).");
-  m.def(
-      "decomposition_matrix", [](int n) { return dyn(decomposition_matrix(n)); }, py::arg("n_arms"),
-      "U = (W† V), shape (3N, 3N), Eq. (3).");
+  m.def("grasp_matrix", [](int n) { return dyn(grasp_matrix(n)); }, py::arg("n_arms"),
+        "W = (I … I), shape (3, 3N), Eq. (1).");
+  m.def("grasp_pseudoinverse", [](int n) { return dyn(grasp_pseudoinverse(n)); },
+        py::arg("n_arms"), "W† = (1/N)(I; …; I), shape (3N, 3).");
+  m.def("internal_basis", [](int n) { return dyn(internal_basis(n)); }, py::arg("n_arms"),
+        "V, shape (3N, 3(N−1)); V = (−I; I) for N = 2 (docs/model.md §4).");
+  m.def("decomposition_matrix", [](int n) { return dyn(decomposition_matrix(n)); },
+        py::arg("n_arms"), "U = (W† V), shape (3N, 3N), Eq. (3).");
 
   py::class_<SystemModel>(m, "SystemModel",
                           "N arms holding one object through virtual sticks: the plant (the "
@@ -103,8 +99,7 @@ void expose_cooperative(py::module_& m) {
         const Pose<Planar> X_a = absolute_pose<Planar>(d.X_s);
         x_o.head<3>() << X_a.p, Planar::rotation_log(X_a.R);
         for (int k = 1; k < model.n_arms(); ++k) {
-          const Pose<Planar> X_r =
-              relative_pose<Planar>(d.X_s[0], d.X_s[static_cast<std::size_t>(k)]);
+          const Pose<Planar> X_r = relative_pose<Planar>(d.X_s[0], d.X_s[static_cast<std::size_t>(k)]);
           x_o.segment<3>(3 * k) << X_r.p, Planar::rotation_log(X_r.R);
         }
         return x_o;

@@ -28,9 +28,8 @@ void expose_planning(py::module_& m) {
           },
           py::arg("t"), "(p, ṗ, p̈) at time t [s], each shape (2,).");
 
-  py::enum_<Elbow>(m, "Elbow")
-      .value("positive", Elbow::kPositive)
-      .value("negative", Elbow::kNegative);
+  py::enum_<Elbow>(m, "Elbow").value("positive", Elbow::kPositive).value("negative",
+                                                                          Elbow::kNegative);
   py::enum_<InversionMethod>(m, "InversionMethod")
       .value("closed_form", InversionMethod::kClosedForm)
       .value("clik", InversionMethod::kClik);
@@ -69,8 +68,7 @@ void expose_planning(py::module_& m) {
       [](const ChainModel<Planar>& arm, const Vector3& x_tip, Elbow elbow) {
         JointVector q(arm.nq());
         const Status s = inverse_kinematics_3r(arm, x_tip, elbow, q);
-        if (!ok(s))
-          throw std::invalid_argument("inverse_kinematics_3r: " + std::string(to_string(s)));
+        if (!ok(s)) throw std::invalid_argument("inverse_kinematics_3r: " + std::string(to_string(s)));
         return Eigen::VectorXd(q);
       },
       py::arg("arm"), py::arg("x_tip"), py::arg("elbow"),

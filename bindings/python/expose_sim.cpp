@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string_view>
+#include <tuple>
 
 #include "coop/io/results.hpp"
 #include "coop/sim/simulator.hpp"
@@ -38,38 +39,34 @@ py::dict to_python(const SimulationStats& s) {
   d["jacobians"] = s.jacobians;
   d["decompositions"] = s.decompositions;
   d["wall_time"] = s.wall_time_s;
-  // per joint, stacked order (summary.json names the joints)
-  const auto excursions = [](const std::vector<LimitExcursion>& zs) {
+  // per joint, stacked order (summary.json names the joints): three fields of each counter
+  const auto per_joint = [](const auto& counters, const char* a, const char* b, const char* c,
+                            auto fields) {
     py::list out;
-    for (const LimitExcursion& z : zs) {
+    for (const auto& z : counters) {
+      const auto [x, y, w] = fields(z);
       py::dict e;
-      e["instants"] = z.instants;
-      e["first_time"] = z.first_time;
-      e["peak"] = z.peak;
+      e[a] = x;
+      e[b] = y;
+      e[c] = w;
       out.append(e);
     }
     return out;
   };
-  d["position_limits"] = excursions(s.position_limits);
-  d["velocity_limits"] = excursions(s.velocity_limits);
-  py::list saturation;
-  for (const TorqueSaturation& z : s.torque_saturation) {
-    py::dict e;
-    e["instants"] = z.instants;
-    e["first_time"] = z.first_time;
-    e["peak_ratio"] = z.peak_ratio;
-    saturation.append(e);
-  }
-  d["torque_saturation"] = saturation;
-  py::list chatter;
-  for (const SampledChatter& z : s.chatter) {
-    py::dict e;
-    e["longest"] = z.longest;
-    e["first_time"] = z.first_time;
-    e["amplitude"] = z.amplitude;
-    chatter.append(e);
-  }
-  d["chatter"] = chatter;
+  const auto excursion = [](const LimitExcursion& z) {
+    return std::tuple{z.instants, z.first_time, z.peak};
+  };
+  d["position_limits"] = per_joint(s.position_limits, "instants", "first_time", "peak", excursion);
+  d["velocity_limits"] = per_joint(s.velocity_limits, "instants", "first_time", "peak", excursion);
+  d["torque_saturation"] =
+      per_joint(s.torque_saturation, "instants", "first_time", "peak_ratio",
+                [](const TorqueSaturation& z) {
+                  return std::tuple{z.instants, z.first_time, z.peak_ratio};
+                });
+  d["chatter"] = per_joint(s.chatter, "longest", "first_time", "amplitude",
+                           [](const SampledChatter& z) {
+                             return std::tuple{z.longest, z.first_time, z.amplitude};
+                           });
   return d;
 }
 

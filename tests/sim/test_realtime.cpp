@@ -47,6 +47,7 @@ inline void eigen_assert_failed(const char* expr, const char* file, int line) {
 #include <Eigen/Core>
 #include <memory>
 #include <new>
+#include <utility>
 #include <vector>
 
 #include "coop/arm/chain_algorithms.hpp"
@@ -339,16 +340,24 @@ SpatialSystemData expect_plant_does_not_allocate(const SpatialSystemModel& m, Ei
   return data;
 }
 
-// The spatial plant: two Pandas holding the 6-D elastic object (elastic_wrenches<Spatial>, ABA).
-TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
+// Two Pandas holding a 6-D elastic object, joint stops as given, and a state near their nominal
+// posture.
+std::pair<SpatialSystemModel, Eigen::VectorXd> pandas_with_elastic_object(bool joint_stops) {
   test::TwoPandas p = test::two_pandas();
   SpatialSystemModel m = p.model;
   m.object.type = ObjectType::kElastic;
   m.object.stiffness = Spatial::Motion::Constant(1e3);
   m.object.length = 0.3;
+  m.joint_stops.enabled = joint_stops;
   m.finalize();
   Eigen::VectorXd x(2 * m.nq());
   x << p.q_nominal, Eigen::VectorXd::Constant(m.nq(), 0.2);
+  return {m, x};
+}
+
+// The spatial plant: two Pandas holding the 6-D elastic object (elastic_wrenches<Spatial>, ABA).
+TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
+  const auto [m, x] = pandas_with_elastic_object(false);
   const SpatialSystemData data = expect_plant_does_not_allocate(m, x);
   EXPECT_GT(data.wrenches.energy, 0.0);
 }
@@ -356,15 +365,7 @@ TEST(RealTime, SpatialPlantDerivativeDoesNotAllocate) {
 // The joint stops (docs/model.md §2.1) in the plant: the Pandas with two joints beyond their
 // limits, one at each end, so that the stop torque and its energy are computed at every call.
 TEST(RealTime, PlantDerivativeWithJointStopsDoesNotAllocate) {
-  test::TwoPandas p = test::two_pandas();
-  SpatialSystemModel m = p.model;
-  m.object.type = ObjectType::kElastic;
-  m.object.stiffness = Spatial::Motion::Constant(1e3);
-  m.object.length = 0.3;
-  m.joint_stops.enabled = true;
-  m.finalize();
-  Eigen::VectorXd x(2 * m.nq());
-  x << p.q_nominal, Eigen::VectorXd::Constant(m.nq(), 0.2);
+  auto [m, x] = pandas_with_elastic_object(true);
   x[0] = m.arms[0].joints[0].limits.upper + 0.01;
   x[8] = m.arms[1].joints[1].limits.lower - 0.02;
   ASSERT_TRUE(std::isfinite(x[0]) && std::isfinite(x[8]));

@@ -134,7 +134,7 @@ TEST(Simulator, AdaptiveErrorFollowsTheTolerance) {
               6.0 * static_cast<double>(tight_stats.steps + tight_stats.rejected_steps), 10.0);
 }
 
-TEST(Simulator, ZeroOrderHoldHoldsTorqueAndConvergesToContinuousControl) {
+TEST(Simulator, ZeroOrderHoldHoldsTorqueBetweenSamples) {
   SimulationSetup s = test::paper_setup();
   s.options.duration = 0.05;
   s.options.output_step = 5e-6;
@@ -147,22 +147,7 @@ TEST(Simulator, ZeroOrderHoldHoldsTorqueAndConvergesToContinuousControl) {
     for (std::size_t j = 1; j < 4; ++j) ASSERT_EQ(held.at(r + j, tau), held.at(r, tau)) << r;
   }
   EXPECT_NE(held.at(4, tau), held.at(0, tau));
-  // h_r deviates from continuous control by O(T): halving T halves the deviation.
-  s.options.output_step = 1e-3;
-  auto deviation = [&](double period) {
-    SimulationSetup c = s;
-    c.options.control_period = 0.0;
-    const std::vector<double> cont = simulate(c, p).column_values("h_r_fx");
-    c.options.control_period = period;
-    const std::vector<double> zoh = simulate(c, p).column_values("h_r_fx");
-    double d = 0.0;
-    for (std::size_t r = 0; r < cont.size(); ++r) d = std::max(d, std::abs(cont[r] - zoh[r]));
-    return d;
-  };
-  const double d1 = deviation(2e-5);
-  const double d2 = deviation(1e-5);
-  EXPECT_GT(d1 / d2, 1.6);
-  EXPECT_LT(d1 / d2, 2.5);
+  // Its convergence to continuous control: ZeroOrderHoldConvergesAtFirstOrderForEveryScheme.
 }
 
 // The zero-order hold converges to continuous control at first order in T for every scheme,
