@@ -173,8 +173,9 @@ def _scenario_text(results_dir, summary):
 
 def object_space_table(summary, runs):
     """HTML table of the per-run summary fields of an object-space summary.json: per internal
-    wrench its force and moment norms at T and the peak of each component's magnitude, the
-    object's position and orientation errors, the peak torque demand and the counters.
+    wrench its force and moment norms at T and the peak of each component's magnitude, each arm's
+    squeeze at T (docs/model.md §8), the object's position and orientation errors, the peak
+    torque demand and the counters.
 
     Args:
         summary: parsed summary.json.
@@ -187,6 +188,7 @@ def object_space_table(summary, runs):
         sub = html.escape(name[2:])
         head.append(f"<th>|f<sub>{sub}</sub>(T)|<br>[N]</th><th>|m<sub>{sub}</sub>(T)|<br>"
                     f"[N\u00b7m]</th><th>peak |f<sub>{sub}</sub>|<br>[N]</th>")
+    head.append("<th>squeeze(T) per arm<br>[N, tension +]</th>")
     head.append("<th>position error<br>RMS [mm]</th><th>position error<br>max [mm]</th>"
                 "<th>orientation error<br>max [mrad]</th><th>peak demanded<br>|\u03c4| / "
                 "\u03c4<sub>max</sub></th>"
@@ -209,6 +211,9 @@ def object_space_table(summary, runs):
             peak = float(np.max(object_figures.force_norm(runs[name], wrench, force)))
             cells.append(f"<td>{_num(norm(force, final))}</td><td>{_num(norm(moment, final))}"
                          f"</td><td>{_num(peak)}</td>")
+        squeeze = info.get("squeeze") or {}
+        cells.append("<td>" + "<br>".join(
+            f"{html.escape(arm)} {_num(q.get('final'))}" for arm, q in squeeze.items()) + "</td>")
         peak_tau = (info.get("peak_torque_over_limit") or {}).get("ratio")
         steps_text = _int(info.get("steps"))
         if info.get("rejected_steps") is not None:

@@ -100,6 +100,11 @@ def test_every_figure_and_the_report_are_written(three_arms):
         assert float(row[end].replace("\u2212", "-")) == pytest.approx(expected, rel=1e-3)
         largest = np.max(np.sqrt(sum(csv[f"h_r2_f{a}"] ** 2 for a in "xyz")))
         assert float(row[peak]) == pytest.approx(largest, rel=1e-3)
+        # each arm's squeeze at T (docs/model.md §8), "arm_a 1.234arm_b …" once the <br> go
+        cell = row[header.index("squeeze(T) per arm[N, tension +]")]
+        for arm in ("arm_a", "arm_b", "arm_c"):
+            value = float(cell.split(arm + " ")[1].split("arm_")[0].replace("\u2212", "-"))
+            assert value == pytest.approx(csv[f"squeeze_{arm}"][-1], rel=1e-3)
 
 
 def test_internal_figure_holds_each_component_of_each_internal_wrench(three_arms):
