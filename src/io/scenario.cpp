@@ -602,7 +602,9 @@ void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
     try {
       initial_state(setup);
     } catch (const std::invalid_argument& ex) {
-      if (std::string_view(ex.what()).find("no static start") == std::string_view::npos) throw;
+      if (std::string_view(ex.what()).find("no static start") == std::string_view::npos) {
+        r.fail(top.require("task"), ex.what());  // the reference at t = 0
+      }
       const Field object = top.require("object");
       r.fail(object.mark, child_path(object.path, "start"), ex.what());
     }
