@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "coop/arm/chain_algorithms.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "support/compare.hpp"
@@ -401,6 +402,39 @@ TEST(SpatialScenario, DualArmBoxSchemeTwoSettlesOnTheStaticSolution) {
     }
     return Spatial::Motion(0.5 * (h[1] - h[0]));
   };
+  // The static solution itself, from first principles rather than plant_derivative()'s
+  // residual: at rest each arm's torque balances gravity and its hand's wrench, τ_i − g_i(q) =
+  // J_tip,iᵀ h_i (the environment's wrench on the tip is −h_i; no friction at rest), and the
+  // hands carry the box, Σ_i f_i + m g = 0 (its centre of mass at the origin). Measured 2.4e-13
+  // and 7.6e-13 of the torques, 4.9e-12 N of the 29.4 N weight; the solve stops at 1e-9 in its
+  // accelerations, so 1e-10 bounds both. Catches a fault the static solve shares with the plant
+  // (a sign of h, a frame of J), which it would balance.
+  {
+    const int n = setup.plant.nq();
+    Eigen::VectorXd tau(n);
+    ASSERT_EQ(controller->update(15.0, x_static.head(n), Eigen::VectorXd::Zero(n), tau),
+              Status::kOk);
+    SpatialSystemData d(setup.plant);
+    plant_kinematics(setup.plant, d, x_static);
+    Eigen::Vector3d force = setup.plant.rigid_object.inertia.mass * setup.plant.gravity;
+    for (int i = 0; i < 2; ++i) {
+      const auto a = static_cast<std::size_t>(i);
+      const ChainModel<Spatial>& arm = setup.plant.arms[a];
+      ChainData<Spatial> cd(arm);
+      forward_kinematics(arm, cd, x_static.segment(7 * i, 7));
+      const Eigen::MatrixXd J = compute_tip_jacobian(arm, cd);
+      const Eigen::VectorXd g = compute_gravity(arm, cd, setup.plant.gravity);
+      const Eigen::VectorXd lhs = tau.segment(7 * i, 7) - g;
+      const Eigen::VectorXd rhs = J.transpose() * d.hand_wrenches[a];
+      EXPECT_LT((lhs - rhs).norm(), 1e-10 * (1.0 + lhs.norm())) << "arm " << i;
+      RecordProperty("arm" + std::to_string(i) + "_torque_balance_residual",
+                     test::sci((lhs - rhs).norm() / (1.0 + lhs.norm())));
+      EXPECT_GT(rhs.norm(), 1.0);  // the hands do carry the box
+      force += d.hand_wrenches[a].head<3>();
+    }
+    EXPECT_LT(force.norm(), 1e-10 * setup.plant.rigid_object.inertia.mass * 9.81);
+    RecordProperty("box_force_balance_residual_N", test::sci(force.norm()));
+  }
   const Spatial::Motion settled = h_r(sim.state());
   const Spatial::Motion expected = h_r(x_static);
   const double relative = (settled - expected).norm() / expected.norm();
