@@ -33,6 +33,9 @@ MetricSchema metric_schema(const std::vector<std::string>& recording_columns) {
     }
     ++s.wrench_count;
   }
+  for (const std::string& c : recording_columns) {
+    if (c.rfind("squeeze_", 0) == 0) s.squeeze.push_back(c);
+  }
   s.paper_form = std::find(recording_columns.begin(), recording_columns.end(), "p_a_ref_x") !=
                  recording_columns.end();
   return s;
@@ -41,20 +44,30 @@ MetricSchema metric_schema(const std::vector<std::string>& recording_columns) {
 SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& stats,
                            const MetricSchema& schema) {
   SweepMetrics m;
-  const std::size_t n_c = schema.components.size();
-  std::vector<std::size_t> col(n_c);
-  for (std::size_t c = 0; c < n_c; ++c) {
-    const auto it =
-        std::find(recording.columns.begin(), recording.columns.end(), schema.components[c]);
+  const auto column_of = [&](const std::string& name) {
+    const auto it = std::find(recording.columns.begin(), recording.columns.end(), name);
     if (it == recording.columns.end()) {
       throw std::invalid_argument(fmt::format(
           "this point records no column {} (the sweep's scenario does): its system differs in "
           "its internal wrenches",
-          schema.components[c]));
+          name));
     }
-    col[c] = static_cast<std::size_t>(it - recording.columns.begin());
-  }
+    return static_cast<std::size_t>(it - recording.columns.begin());
+  };
+  const std::size_t n_c = schema.components.size();
+  std::vector<std::size_t> col(n_c);
+  for (std::size_t c = 0; c < n_c; ++c) col[c] = column_of(schema.components[c]);
+  for (const std::string& q : schema.squeeze) column_of(q);
   const RunSummary s = summarize("", "", recording, stats);
+  // The squeeze's figures are the run summary's (one definition of min, max and final).
+  for (const std::string& name : schema.squeeze) {
+    const auto it =
+        std::find_if(s.squeeze.begin(), s.squeeze.end(),
+                     [&](const RunSummary::Squeeze& q) { return "squeeze_" + q.arm == name; });
+    m.squeeze_final.push_back(it == s.squeeze.end() ? kNaN : it->final);
+    m.squeeze_min.push_back(it == s.squeeze.end() ? kNaN : it->min);
+    m.squeeze_max.push_back(it == s.squeeze.end() ? kNaN : it->max);
+  }
   m.tracking_rms = s.tracking_rms;
   m.tracking_max = s.tracking_max;
   m.steps = stats.steps;
@@ -110,6 +123,8 @@ SweepMetrics unmeasured_metrics(const MetricSchema& schema, const SimulationStat
   SweepMetrics m;
   m.final.assign(schema.components.size(), kNaN);
   m.peak = m.rms_last = m.final;
+  m.squeeze_final.assign(schema.squeeze.size(), kNaN);
+  m.squeeze_min = m.squeeze_max = m.squeeze_final;
   m.tracking_rms = m.tracking_max = m.settling_time = kNaN;
   m.steps = stats.steps;
   m.rhs_evaluations = stats.rhs_evaluations;
@@ -121,6 +136,9 @@ std::vector<std::string> metric_columns(const MetricSchema& schema) {
   for (const char* suffix : {"_T", "_peak", "_rms_last"}) {
     for (const std::string& c : schema.components) columns.push_back(c + suffix);
   }
+  for (const char* suffix : {"_T", "_min", "_max"}) {
+    for (const std::string& q : schema.squeeze) columns.push_back(q + suffix);
+  }
   for (const char* c :
        {"tracking_rms", "tracking_max", "settling_time", "steps", "rhs_evaluations"}) {
     columns.emplace_back(c);
@@ -130,7 +148,8 @@ std::vector<std::string> metric_columns(const MetricSchema& schema) {
 
 std::vector<std::string> metric_fields(const SweepMetrics& m) {
   std::vector<std::string> out;
-  for (const std::vector<double>* v : {&m.final, &m.peak, &m.rms_last}) {
+  for (const std::vector<double>* v :
+       {&m.final, &m.peak, &m.rms_last, &m.squeeze_final, &m.squeeze_min, &m.squeeze_max}) {
     for (const double x : *v) out.push_back(text(x));
   }
   out.push_back(text(m.tracking_rms));

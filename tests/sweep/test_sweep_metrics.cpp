@@ -72,7 +72,9 @@ TEST(SweepMetrics, ABiasThatNeverSettlesHasNoSettlingTime) {
 
 // Three arms in space: h_r1 decays from 100 N along x with τ = 0.1 s, h_r2 from 30 N along z
 // with τ = 0.3 s, each with a constant 1 N·m moment; the object-frame copies (h_r1_obj_…) are
-// not internal-wrench columns of the sweep; the tracking error is e_p_o = 2 mm.
+// not internal-wrench columns of the sweep; the tracking error is e_p_o = 2 mm. Arm a's squeeze
+// is 10 sin(2πt) − 3 (least −13 at t = 0.75, greatest 7 at t = 0.25, −3 at T = 3), arm b's 4 − t
+// (least 1 at T, greatest 4 at 0), arm c's a constant 2.5 N.
 TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestForce) {
   Recording rec;
   const std::vector<std::string> parts = {"fx", "fy", "fz", "mx", "my", "mz"};
@@ -82,6 +84,7 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
   }
   rec.columns.push_back("e_p_o");
   rec.columns.push_back("e_R_o");
+  for (const char* arm : {"a", "b", "c"}) rec.columns.push_back(std::string("squeeze_") + arm);
   for (int k = 0; k <= 3000; ++k) {
     const double t = k * 1e-3;
     const double f1 = 100.0 * std::exp(-t / 0.1);
@@ -94,8 +97,12 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
     }
     rec.values.push_back(2e-3);
     rec.values.push_back(0.0);
+    rec.values.push_back(10.0 * std::sin(2.0 * M_PI * t) - 3.0);
+    rec.values.push_back(4.0 - t);
+    rec.values.push_back(2.5);
   }
   const MetricSchema schema = metric_schema(rec.columns);
+  EXPECT_EQ(schema.squeeze, (std::vector<std::string>{"squeeze_a", "squeeze_b", "squeeze_c"}));
   EXPECT_FALSE(schema.paper_form);
   EXPECT_EQ(schema.wrench_count, 2);
   ASSERT_EQ(schema.components.size(), 12u);
@@ -103,12 +110,35 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
   const std::vector<std::string> columns = metric_columns(schema);
   EXPECT_EQ(columns.front(), "h_r1_fx_T");
   EXPECT_EQ(columns[12 + 11], "h_r2_mz_peak");
-  EXPECT_EQ(columns.size(), 3u * 12u + 5u);
+  EXPECT_EQ(columns.size(), 3u * 12u + 3u * 3u + 5u);
+  // After the wrenches' figures, each arm's squeeze at T, then the least, then the greatest.
+  EXPECT_EQ(columns[36], "squeeze_a_T");
+  EXPECT_EQ(columns[36 + 3 + 1], "squeeze_b_min");
+  EXPECT_EQ(columns[36 + 6 + 2], "squeeze_c_max");
+  EXPECT_EQ(columns[36 + 9], "tracking_rms");
   const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, schema);
   EXPECT_DOUBLE_EQ(m.peak[0], 100.0);
   EXPECT_DOUBLE_EQ(m.peak[8], 30.0);  // h_r2_fz
   EXPECT_DOUBLE_EQ(m.final[5], 1.0);  // h_r1_mz
   EXPECT_DOUBLE_EQ(m.rms_last[11], 1.0);
+  // sin(2π · 3) and sin(2π · 0.75) + 1 are within 1e-15 of 0 in double.
+  ASSERT_EQ(m.squeeze_final.size(), 3u);
+  EXPECT_NEAR(m.squeeze_final[0], -3.0, 1e-13);
+  EXPECT_NEAR(m.squeeze_min[0], -13.0, 1e-13);
+  EXPECT_NEAR(m.squeeze_max[0], 7.0, 1e-13);
+  EXPECT_DOUBLE_EQ(m.squeeze_final[1], 1.0);
+  EXPECT_DOUBLE_EQ(m.squeeze_min[1], 1.0);
+  EXPECT_DOUBLE_EQ(m.squeeze_max[1], 4.0);
+  EXPECT_DOUBLE_EQ(m.squeeze_min[2], 2.5);
+  const std::vector<std::string> fields = metric_fields(m);
+  ASSERT_EQ(fields.size(), columns.size());
+  EXPECT_EQ(fields[36 + 3 + 1], "1");    // squeeze_b_min
+  EXPECT_EQ(fields[36 + 6 + 1], "4");    // squeeze_b_max
+  EXPECT_EQ(fields[36 + 6 + 2], "2.5");  // squeeze_c_max
+  // An unmeasured run has no squeeze.
+  const SweepMetrics none = unmeasured_metrics(schema, SimulationStats{});
+  EXPECT_EQ(metric_fields(none).size(), columns.size());
+  EXPECT_TRUE(std::isnan(none.squeeze_max[2]));
   EXPECT_NEAR(m.tracking_rms, 2e-3, 1e-15);
   EXPECT_NEAR(m.tracking_max, 2e-3, 1e-15);
   // The largest force is h_r1's until 100 e^{−t/0.1} = 30 e^{−t/0.3}, then h_r2's; it falls to

@@ -159,8 +159,9 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
             "index,object.length,run,status,failed_at,reason,h_r_fx_T,h_r_fy_T,h_r_fz_T,h_r_mx_T,"
             "h_r_my_T,h_r_mz_T,h_r_fx_peak,h_r_fy_peak,h_r_fz_peak,h_r_mx_peak,h_r_my_peak,"
             "h_r_mz_peak,h_r_fx_rms_last,h_r_fy_rms_last,h_r_fz_rms_last,h_r_mx_rms_last,"
-            "h_r_my_rms_last,h_r_mz_rms_last,tracking_rms,tracking_max,settling_time,steps,"
-            "rhs_evaluations");
+            "h_r_my_rms_last,h_r_mz_rms_last,squeeze_arm1_T,squeeze_arm2_T,squeeze_arm1_min,"
+            "squeeze_arm2_min,squeeze_arm1_max,squeeze_arm2_max,tracking_rms,tracking_max,"
+            "settling_time,steps,rhs_evaluations");
   // Point 1 (the paper's 1 mm error) measures what the same run, loaded with the same override
   // and simulated on its own, records; and its internal force is the planar case study's to
   // 1e-6 N (docs/model.md: the spatial path reduces to the paper's).
@@ -173,6 +174,14 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
   ASSERT_EQ(sc.runs[1].name, "joint_space");
   EXPECT_EQ(p[0].metrics.final[0], rec.column_values("h_r_fx").back());
   EXPECT_EQ(p[0].metrics.final[5], rec.column_values("h_r_mz").back());
+  // Each arm's squeeze, read from the run's own column (arm2's, so that arm order is checked).
+  const std::vector<double> sq2 = rec.column_values("squeeze_arm2");
+  ASSERT_EQ(p[0].metrics.squeeze_final.size(), 2u);
+  EXPECT_EQ(p[0].metrics.squeeze_final[1], sq2.back());
+  EXPECT_EQ(p[0].metrics.squeeze_min[1], *std::min_element(sq2.begin(), sq2.end()));
+  EXPECT_EQ(p[0].metrics.squeeze_max[1], *std::max_element(sq2.begin(), sq2.end()));
+  EXPECT_NE(p[0].metrics.squeeze_min[1], p[0].metrics.squeeze_max[1]);
+  EXPECT_NE(p[0].metrics.squeeze_final[0], p[0].metrics.squeeze_final[1]);
   EXPECT_EQ(p[0].metrics.tracking_max, summarize("", "", rec, SimulationStats{}).tracking_max);
   const Scenario paper = load_scenario(test::kPaperScenario);
   const Recording planar = simulate(paper.simulation_setup(), paper.runs[1].controller);

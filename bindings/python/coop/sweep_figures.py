@@ -18,15 +18,18 @@ from .sweep import read_sweep_table
 
 def metric_names(table):
     """The metric columns of a sweep table, in sweep.csv's order: everything after ``reason``
-    (h_r… components at T, peak and RMS, then tracking, settling, steps and evaluations)."""
+    (h_r… components at T, peak and RMS, each arm's squeeze at T, least and greatest, then
+    tracking, settling, steps and evaluations)."""
     names = list(table.dtype.names)
     return names[names.index("reason") + 1:]
 
 
 def _unit(metric):
     """The unit of a metric column: internal-wrench components by their name (<wrench>_fx … N,
-    <wrench>_m… N m), tracking in m, settling time in s."""
+    <wrench>_m… N m), squeezes in N, tracking in m, settling time in s."""
     parts = metric.split("_")
+    if metric.startswith("squeeze_"):
+        return " [N]"
     if metric.startswith("h_r") and len(parts) >= 3:
         return " [N]" if parts[2].startswith("f") else " [N m]"
     for prefix, unit in (("tracking", "m"), ("settling", "s")):

@@ -50,9 +50,10 @@ def test_spatial_sweep_plots_its_own_internal_wrench_components(tmp_path):
                         "grid": {"object.length": [0.2, 0.201]}}, out=out, as_frame=False)
     names = metric_names(table)
     assert names[:6] == ["h_r_fx_T", "h_r_fy_T", "h_r_fz_T", "h_r_mx_T", "h_r_my_T", "h_r_mz_T"]
-    assert len(names) == 3 * 6 + 5
-    assert (_unit("h_r_fz_peak"), _unit("h_r_mz_T"), _unit("tracking_max")) == \
-        (" [N]", " [N m]", " [m]")
+    assert len(names) == 3 * 6 + 3 * 2 + 5
+    assert names[18:20] == ["squeeze_arm1_T", "squeeze_arm2_T"]
+    assert (_unit("h_r_fz_peak"), _unit("h_r_mz_T"), _unit("tracking_max"),
+            _unit("squeeze_arm2_min")) == (" [N]", " [N m]", " [m]", " [N]")
     proc = coop_cli("plot", out)
     assert "report:" in proc.stdout
     assert (out / "figures" / "sweep_lines.png").stat().st_size > 10000

@@ -21,6 +21,9 @@ struct MetricSchema {
   std::vector<int> wrench;
   std::vector<bool> force;
   int wrench_count = 0;
+  /// The object-space form: each arm's squeeze column (squeeze_<arm>, docs/model.md §8), in
+  /// recording order; empty for the paper's form.
+  std::vector<std::string> squeeze;
   /// The paper's two-arm form: tracking is |p̄_a − p_a|; else the object's e_p_o.
   bool paper_form = true;
 
@@ -35,8 +38,11 @@ struct SweepMetrics {
   std::vector<double> final;     ///< per schema component: its value at T
   std::vector<double> peak;      ///< max_t |h|
   std::vector<double> rms_last;  ///< RMS over the samples with t ≥ T − 1 s
-  double tracking_rms = 0.0;     ///< RMS of the position tracking error [m]
-  double tracking_max = 0.0;     ///< its max [m]
+  /// Per squeeze column of the schema, tension positive [N]: its value at T, and its least
+  /// (most compressive) and greatest value over the samples.
+  std::vector<double> squeeze_final, squeeze_min, squeeze_max;
+  double tracking_rms = 0.0;  ///< RMS of the position tracking error [m]
+  double tracking_max = 0.0;  ///< its max [m]
   /// First sample time after which the largest internal force magnitude, max over the
   /// internal wrenches of |f|, stays within 1 % of its peak over the run [s]; NaN if the last
   /// sample is still above (0 if the peak is 0).
@@ -54,8 +60,8 @@ SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& st
 SweepMetrics unmeasured_metrics(const MetricSchema& schema, const SimulationStats& stats);
 
 /// sweep.csv's metric columns, in the order of metric_fields(): <c>_T for each component, then
-/// <c>_peak, <c>_rms_last, then tracking_rms, tracking_max, settling_time, steps,
-/// rhs_evaluations.
+/// <c>_peak, <c>_rms_last, then squeeze_<arm>_T, squeeze_<arm>_min, squeeze_<arm>_max for each
+/// squeeze column, then tracking_rms, tracking_max, settling_time, steps, rhs_evaluations.
 std::vector<std::string> metric_columns(const MetricSchema& schema);
 
 /// The metrics as sweep.csv prints them (shortest round-trip form; NaN as `nan`).
