@@ -587,6 +587,17 @@ class ProgressLine {
   bool shown_ = false;
 };
 
+// "coop sweep: rows: 10 ok (2 with health findings), 1 diverged, 0 invalid" on stderr when a
+// row did not come out healthy, else on stdout.
+void print_sweep_counts(const std::filesystem::path& dir) {
+  const coop::SweepCounts c = coop::read_sweep_counts(dir);
+  const bool clean = c.ok_with_findings == 0 && c.diverged == 0 && c.invalid == 0;
+  fmt::print(clean ? stdout : stderr,
+             "coop sweep: rows: {} ok ({} with health findings: sweep.csv's health column), {} "
+             "diverged, {} invalid\n",
+             c.ok, c.ok_with_findings, c.diverged, c.invalid);
+}
+
 int sweep_command(const SweepArgs& a) {
   const MpiScope mpi;
   const bool mpi_run = coop::mpi_launched();
@@ -656,6 +667,7 @@ int sweep_command(const SweepArgs& a) {
       "{}\n",
       recorded, spec.runs.size(), outcome.resumed, outcome.ran, outcome.wall_time_s,
       (std::filesystem::path(out) / "sweep.csv").string());
+  print_sweep_counts(out);
   return kExitOk;
 }
 
@@ -668,6 +680,7 @@ int sweep_merge_command(const std::string& dir) {
   }
   fmt::print("coop sweep merge: {} points x {} runs; wrote {}\n", spec.point_count(),
              spec.runs.size(), (std::filesystem::path(dir) / "sweep.csv").string());
+  print_sweep_counts(dir);
   return kExitOk;
 }
 

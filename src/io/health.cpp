@@ -252,10 +252,10 @@ HealthVerdict assess_health(const Recording& rec, const SimulationStats& stats,
         f0, f_bound);
   }
 
-  // the joints' names: q_<arm>_<k>
+  // the joints' names: dq_<arm>_<k> (a metrics-only recording has no q_ columns)
   std::vector<std::string> joints;
   for (const std::string& c : rec.columns) {
-    if (c.rfind("q_", 0) == 0) joints.push_back(c.substr(2));
+    if (c.rfind("dq_", 0) == 0) joints.push_back(c.substr(3));
   }
   const auto joint_name = [&joints](std::size_t k) {
     return k < joints.size() ? joints[k] : fmt::format("joint {}", k + 1);
@@ -377,6 +377,16 @@ HealthVerdict assess_health(const Recording& rec, const SimulationStats& stats,
     }
   }
   return v;
+}
+
+std::string finding_codes(const HealthVerdict& verdict) {
+  if (verdict.ok()) return "ok";
+  std::string codes;
+  for (const HealthFinding& f : verdict.findings) {
+    if ((" " + codes + " ").find(" " + f.code + " ") != std::string::npos) continue;
+    codes += (codes.empty() ? "" : " ") + f.code;
+  }
+  return codes;
 }
 
 }  // namespace coop

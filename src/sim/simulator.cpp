@@ -600,16 +600,22 @@ Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup) {
 }
 
 std::vector<std::string> recording_columns(const SystemModel& plant, RecordingContent content) {
-  if (content == RecordingContent::kMetrics) {
-    return {"t", "p_a_x", "p_a_y", "p_a_ref_x", "p_a_ref_y", "h_r_fx", "h_r_fy", "h_r_m"};
-  }
+  const bool metrics = content == RecordingContent::kMetrics;
   std::vector<std::string> columns{"t"};
   for (const char* prefix : {"q", "dq", "tau"}) {
+    if (metrics && prefix[0] != 'd') continue;  // the metrics read q̇ only
     for (const ChainModel<Planar>& arm : plant.arms) {
       for (int k = 1; k <= arm.nq(); ++k) {
         columns.push_back(fmt::format("{}_{}_{}", prefix, arm.name, k));
       }
     }
+  }
+  if (metrics) {
+    for (const char* c : {"p_a_x", "p_a_y", "p_a_ref_x", "p_a_ref_y", "h_r_fx", "h_r_fy", "h_r_m",
+                          "h_a_fx", "h_a_fy", "h_a_m"}) {
+      columns.emplace_back(c);
+    }
+    return columns;
   }
   for (const char* c : {"p_a_x", "p_a_y", "phi_a", "p_r", "phi_r1", "phi_r2", "p_a_ref_x",
                         "p_a_ref_y", "h_r_fx", "h_r_fy", "h_r_m", "h_a_fx", "h_a_fy", "h_a_m",
@@ -660,7 +666,7 @@ class Recorder {
   void record(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau,
               const SystemData& at_x) {
     if (setup_.options.recording == RecordingContent::kMetrics) {
-      record_metrics(t, at_x);
+      record_metrics(t, x, at_x);
       return;
     }
     const SystemModel& plant = setup_.plant;
@@ -700,15 +706,18 @@ class Recorder {
  private:
   // The metrics subset: the same arithmetic as the full row, without q, τ, energy, the other
   // task variables and the singular-value diagnostic.
-  void record_metrics(double t, const SystemData& at_x) {
+  void record_metrics(double t, const Eigen::VectorXd& x, const SystemData& at_x) {
     const TaskVector task = task_variables(at_x.x_tip[0], at_x.x_tip[tip_2()]);
+    const Eigen::Index nq = setup_.plant.nq();
     rec_.values.push_back(t);
+    rec_.values.insert(rec_.values.end(), x.data() + nq, x.data() + 2 * nq);  // q̇
     rec_.values.push_back(task[0]);
     rec_.values.push_back(task[1]);
     push_reference(t);
     Vector3 h_a;
     const Vector3 h_r = internal_wrench(at_x, h_a);
     rec_.values.insert(rec_.values.end(), h_r.data(), h_r.data() + 3);
+    rec_.values.insert(rec_.values.end(), h_a.data(), h_a.data() + 3);
   }
 
   std::size_t tip_2() const { return setup_.plant.n_arms() > 1 ? 1 : 0; }

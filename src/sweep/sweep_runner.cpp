@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "coop/io/health.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
@@ -33,7 +34,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr const char* kRecordsHeader = "# coop sweep records 1 ";
+constexpr const char* kRecordsHeader = "# coop sweep records 2 ";
 
 std::string hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
 
@@ -91,16 +92,23 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
   Scenario sc;
   SimulationSetup setup;
   SpatialSimulationSetup spatial_setup;
+  HealthInputs health;
   try {
     sc = document.read(point.overrides, !keep_dir.empty());
+    health = health_inputs(sc);
     if (sc.is_spatial()) {
       spatial_setup = sc.spatial_simulation_setup();
     } else {
       setup = sc.simulation_setup();
     }
-    // Without --keep-runs only the metrics are kept: record nothing else (docs/sweep.md). The
-    // object-space form has no metrics-only recording yet: it records everything.
-    const bool metrics_only = keep_dir.empty() && !sc.is_object_space();
+    // Without --keep-runs only the metrics and the health verdict are kept: record nothing else
+    // (docs/sweep.md). The object-space form has no metrics-only recording yet: it records
+    // everything. Nor do joints with effort limits that simulation.torque_limits does not
+    // apply: the verdict's torque_demand then reads the recorded τ.
+    const bool unapplied_limits =
+        !health.torque_limits && std::any_of(health.effort.begin(), health.effort.end(),
+                                             [](double e) { return std::isfinite(e); });
+    const bool metrics_only = keep_dir.empty() && !sc.is_object_space() && !unapplied_limits;
     for (SimulationOptions* o : {&setup.options, &spatial_setup.options}) {
       o->recording = metrics_only ? RecordingContent::kMetrics : RecordingContent::kFull;
       o->time_integration = !keep_dir.empty();  // summary.json reports it
@@ -137,10 +145,13 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
                                   ? simulate(spatial_setup, it->controller, &stats, stop)
                                   : simulate(setup, it->controller, &stats, stop);
         r.metrics = sweep_metrics(rec, stats, spec.metrics);
+        const HealthVerdict verdict = assess_health(rec, stats, health);
+        r.health = finding_codes(verdict);
         if (!pdir.empty()) {
           write_file_atomically(pdir / (name + ".csv"), to_csv(rec));
           summaries.push_back(
               summarize(name, std::string(coop::to_string(it->controller.type)), rec, stats));
+          summaries.back().health = verdict;
         }
       } catch (const SimulationInterrupted&) {
         throw;
@@ -211,17 +222,17 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 namespace {
 
-/// status,failed_at,reason,<metrics>
+/// status,health,failed_at,reason,<metrics>
 std::string result_text(const PointResult& r) {
-  std::string s =
-      fmt::format("{},{},{}", to_string(r.status), number_text(r.failed_at), csv_field(r.reason));
+  std::string s = fmt::format("{},{},{},{}", to_string(r.status), csv_field(r.health),
+                              number_text(r.failed_at), csv_field(r.reason));
   for (const std::string& f : metric_fields(r.metrics)) s += "," + f;
   return s;
 }
 
 /// Number of fields of a record line.
 std::size_t record_field_count(const SweepSpec& spec) {
-  return 2 + 3 + metric_columns(spec.metrics).size() + 2;
+  return 2 + 4 + metric_columns(spec.metrics).size() + 2;
 }
 
 }  // namespace
@@ -273,6 +284,7 @@ std::map<std::pair<std::size_t, std::string>, Record> read_records(const fs::pat
       if (fields.size() + 1 != record_field_count(spec)) continue;
       Record r;
       r.status = fields[2];
+      r.health = fields[3];
       for (std::size_t i = 2; i + 1 < fields.size(); ++i) {
         r.result += (i > 2 ? "," : "") + csv_field(fields[i]);
       }
@@ -413,11 +425,12 @@ std::size_t assemble(const SweepSpec& spec, const fs::path& dir, std::size_t* fi
   if (missing > 0) return missing;
   std::string csv = "index";
   for (const std::string& p : spec.parameter_names()) csv += "," + internal::csv_field(p);
-  csv += ",run,status,failed_at,reason";
+  csv += ",run,status,health,failed_at,reason";
   for (const std::string& m : metric_columns(spec.metrics)) csv += "," + m;
   csv += "\n";
   std::string timing = "index,run,wall_time_s\n";
-  std::map<std::string, std::size_t> counts = {{"ok", 0}, {"diverged", 0}, {"invalid", 0}};
+  nlohmann::ordered_map<std::string, std::size_t> counts = {
+      {"ok", 0}, {"ok_with_findings", 0}, {"diverged", 0}, {"invalid", 0}};
   double wall = 0.0;
   for (std::size_t i = 0; i < spec.point_count(); ++i) {
     const SweepPoint p = sweep_point(spec, i);
@@ -428,6 +441,7 @@ std::size_t assemble(const SweepSpec& spec, const fs::path& dir, std::size_t* fi
       csv += prefix + "," + internal::csv_field(run) + "," + r.result + "\n";
       timing += fmt::format("{},{},{}\n", i, internal::csv_field(run), r.wall_time);
       ++counts[r.status];
+      if (r.status == "ok" && r.health != "ok") ++counts["ok_with_findings"];
       wall += std::strtod(r.wall_time.c_str(), nullptr);
     }
   }
@@ -554,6 +568,22 @@ SweepSpec merge_sweep(const fs::path& dir) {
         dir.string(), missing, spec.point_count(), first));
   }
   return spec;
+}
+
+SweepCounts read_sweep_counts(const fs::path& dir) {
+  const fs::path path = dir / "sweep.json";
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_file(path)).at("counts");
+    SweepCounts c;
+    c.ok = j.at("ok").get<std::size_t>();
+    c.ok_with_findings = j.value("ok_with_findings", std::size_t{0});
+    c.diverged = j.at("diverged").get<std::size_t>();
+    c.invalid = j.at("invalid").get<std::size_t>();
+    return c;
+  } catch (const std::exception& e) {
+    throw SweepFolderError(
+        fmt::format("{}: cannot read the sweep's counts: {}", path.string(), e.what()));
+  }
 }
 
 }  // namespace coop

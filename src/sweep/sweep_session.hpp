@@ -2,8 +2,8 @@
 /// @file
 /// The record/resume machinery shared by the thread-pool and the MPI engines (internal).
 ///
-/// DIR/records/<writer>.csv: a header line `# coop sweep records 1 <hash>` (SweepSpec::hash()),
-/// then one line per (point, run): index,run,status,failed_at,reason,<metrics>,wall_time,
+/// DIR/records/<writer>.csv: a header line `# coop sweep records 2 <hash>` (SweepSpec::hash()),
+/// then one line per (point, run): index,run,status,health,failed_at,reason,<metrics>,wall_time,
 /// checksum; checksum is the FNV-1a 64 of the line before its last comma, in hex. Lines are
 /// appended a point at a time with one write(), so a killed process loses no finished point;
 /// the file is fdatasync()ed at most once per RecordWriter::kSyncPeriod and when closed, so a
@@ -36,6 +36,7 @@ std::string record_lines(const std::vector<PointResult>& results);
 struct Record {
   std::string result;  ///< status … metrics, as sweep.csv prints them
   std::string status;
+  std::string health;
   std::string wall_time;
 };
 

@@ -225,7 +225,7 @@ TEST(Simulator, MetricsRecordingIsTheFullRecordingsSubset) {
         ASSERT_EQ(metrics.at(r, c), full.at(r, f)) << metrics.columns[c] << " row " << r;
       }
     }
-    EXPECT_LT(metrics.values.size() * 4, full.values.size());
+    EXPECT_LT(metrics.values.size() * 3, full.values.size() * 2);
   }
   SimulationSetup diverging = s;
   diverging.options.integrator = IntegratorType::kRk4;

@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <fstream>
+#include <set>
 
+#include "coop/io/health.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sweep/sweep_runner.hpp"
@@ -45,6 +49,48 @@ TEST(SweepRunner, ResultsDoNotDependOnTheNumberOfThreads) {
   run_sweep(spec, d / "b", three);
   EXPECT_EQ(test::read_text(d / "a" / "sweep.csv"), test::read_text(d / "b" / "sweep.csv"));
   EXPECT_THROW(run_sweep(spec, d / "a", one), SweepFolderError);  // records exist, no resume
+}
+
+// sweep.csv's health column is the verdict `coop run` gives the same run: bounds tightened by
+// the grid provoke tracking_error (read from the metrics-only recording's p_a, p̄_a) and
+// initial_force (from its h_r at t = 0; the paper's h_a(0) is zero), and the verdict over the
+// metrics-only recording equals the one over the full recording (assess_health on simulate()).
+// Catches a sweep that drops the verdict, or judges with default bounds instead of the
+// scenario's (tried: health_inputs() left out, this test fails).
+TEST(SweepRunner, HealthColumnIsTheVerdictOfTheSameRun) {
+  const fs::path d = test::fresh_dir("runner_health");
+  const SweepSpec spec = load_sweep(
+      test::write_sweep(d, "h.yaml",
+                        "runs: [joint_space, object_space]\n"
+                        "set: [simulation.duration=0.3]\n"
+                        "grid:\n  health.tracking_error: [1e-9, 1]\n"
+                        "  health.initial_force: [1e-6, 10]\n")
+          .string());
+  run_sweep(spec, d / "out", SweepOptions{});
+  const std::string csv = test::read_text(d / "out" / "sweep.csv");
+  EXPECT_NE(csv.find(",run,status,health,failed_at,"), std::string::npos);
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < spec.point_count(); ++i) {
+    const std::vector<PointResult> p = evaluate_point(spec, i);
+    const SweepPoint point = sweep_point(spec, i);
+    const Scenario sc = load_scenario(test::kPaperScenario, point.overrides);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      ASSERT_EQ(p[k].status, PointStatus::kOk) << p[k].reason;
+      const auto run = std::find_if(sc.runs.begin(), sc.runs.end(),
+                                    [&](const RunSpec& r) { return r.name == p[k].run; });
+      SimulationStats stats;
+      const Recording full = simulate(sc.simulation_setup(), run->controller, &stats);
+      EXPECT_EQ(p[k].health, finding_codes(assess_health(full, stats, health_inputs(sc))))
+          << "point " << i << " " << p[k].run;
+      EXPECT_NE(csv.find(fmt::format("\n{},", i)), std::string::npos);
+      seen.insert(p[k].health);
+    }
+  }
+  // Every combination appears: both findings, each alone, none.
+  EXPECT_EQ(seen, (std::set<std::string>{"tracking_error initial_force", "tracking_error",
+                                         "initial_force", "ok"}));
+  EXPECT_EQ(read_sweep_counts(d / "out").ok_with_findings, 6u);
+  EXPECT_EQ(read_sweep_counts(d / "out").ok, 8u);
 }
 
 TEST(SweepRunner, ResumeDiscardsATornOrCorruptRecordAndRunsOnlyTheMissingPoints) {
@@ -156,7 +202,8 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
   const std::string csv = test::read_text(d / "a" / "sweep.csv");
   EXPECT_EQ(csv, test::read_text(d / "b" / "sweep.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "index,object.length,run,status,failed_at,reason,h_r_fx_T,h_r_fy_T,h_r_fz_T,h_r_mx_T,"
+            "index,object.length,run,status,health,failed_at,reason,h_r_fx_T,h_r_fy_T,h_r_fz_T,"
+            "h_r_mx_T,"
             "h_r_my_T,h_r_mz_T,h_r_fx_peak,h_r_fy_peak,h_r_fz_peak,h_r_mx_peak,h_r_my_peak,"
             "h_r_mz_peak,h_r_fx_rms_last,h_r_fy_rms_last,h_r_fz_rms_last,h_r_mx_rms_last,"
             "h_r_my_rms_last,h_r_mz_rms_last,squeeze_arm1_T,squeeze_arm2_T,squeeze_arm1_min,"

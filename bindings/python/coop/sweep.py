@@ -17,7 +17,7 @@ import numpy as np
 from . import _coop
 
 _INTEGER_COLUMNS = ("index", "steps", "rhs_evaluations")
-_TEXT_COLUMNS = ("run", "status", "reason")
+_TEXT_COLUMNS = ("run", "status", "health", "reason")
 
 
 def _column_type(name, values):

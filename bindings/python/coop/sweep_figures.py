@@ -171,7 +171,8 @@ def build_sweep_report(results_dir, images):
         "<h1>Parameter sweep</h1>",
         f"<p class=\"meta\">Sweep <code>{html.escape(str(meta.get('sweep')))}</code> of "
         f"<code>{html.escape(str(meta.get('scenario')))}</code>: {meta.get('points')} points "
-        f"\u00d7 {len(meta.get('runs', []))} runs; ok {counts.get('ok', 0)}, diverged "
+        f"\u00d7 {len(meta.get('runs', []))} runs; ok {counts.get('ok', 0)} (with health "
+        f"findings {counts.get('ok_with_findings', 0)}), diverged "
         f"{counts.get('diverged', 0)}, invalid {counts.get('invalid', 0)}; coop "
         f"{html.escape(str(meta.get('coop_version')))}; written "
         f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}.</p>",
@@ -180,10 +181,35 @@ def build_sweep_report(results_dir, images):
     for stem, (png, caption) in images.items():
         parts.append(f"<figure><img src=\"{data_uri(png)}\" alt=\"{html.escape(stem)}\">"
                      f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    parts.extend(_findings_section(read_sweep_table(results_dir / "sweep.csv")))
     parts.append("<h2>Sweep file</h2>")
     parts.append("<pre>" + html.escape(meta.get("sweep_text", "")) + "</pre>")
     parts.append("</body></html>\n")
     return "\n".join(parts)
+
+
+def _findings_section(table, limit=50):
+    """The rows that completed with health findings (docs/robustness.md), as an HTML table."""
+    names = table.dtype.names
+    if "health" not in names:
+        return []
+    rows = [r for r in table if r["status"] == "ok" and r["health"] != "ok"]
+    if not rows:
+        return []
+    parameters = names[names.index("index") + 1:names.index("run")]
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in ("index", *parameters, "run", "health"))
+    out = ["<h2>Health findings</h2>",
+           f"<p>{len(rows)} completed run(s) have health findings; their figures above are not "
+           "results a controller achieved (<code>coop sweep --keep-runs</code> keeps each "
+           "point's summary.json with the findings' values).</p>",
+           f"<table><tr>{head}</tr>"]
+    for r in rows[:limit]:
+        cells = (r["index"], *(r[p] for p in parameters), r["run"], r["health"])
+        out.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>")
+    out.append("</table>")
+    if len(rows) > limit:
+        out.append(f"<p>{len(rows) - limit} more in sweep.csv's health column.</p>")
+    return out
 
 
 def main(results_dir, say=print):

@@ -57,3 +57,15 @@ def test_spatial_sweep_plots_its_own_internal_wrench_components(tmp_path):
     proc = coop_cli("plot", out)
     assert "report:" in proc.stdout
     assert (out / "figures" / "sweep_lines.png").stat().st_size > 10000
+
+
+def test_runs_with_health_findings_are_counted_and_listed(tmp_path):
+    """A grid that tightens the tracking bound below the paper's error on one point: that
+    point's two runs are listed under "Health findings" with their codes, the other's are not."""
+    out, report = _plot(tmp_path, "health", {"grid": {"health.tracking_error": [1e-9, 1.0]}})
+    table = coop.read_sweep_table(out / "sweep.csv")
+    assert list(table["health"]) == ["tracking_error", "tracking_error", "ok", "ok"]
+    assert "ok 4 (with health findings 2)" in report
+    section = report[report.index("<h2>Health findings</h2>"):report.index("<h2>Sweep file")]
+    assert section.count("<tr>") == 1 + 2  # the header and the two runs of point 0
+    assert "<td>1e-09</td>" in section and "<td>1.0</td>" not in section

@@ -79,4 +79,8 @@ HealthInputs health_inputs(const Scenario& sc);
 HealthVerdict assess_health(const Recording& recording, const SimulationStats& stats,
                             const HealthInputs& inputs);
 
+/// "ok" for a verdict without findings, else its distinct finding codes in order, separated by
+/// spaces (sweep.csv's health column).
+std::string finding_codes(const HealthVerdict& verdict);
+
 }  // namespace coop

@@ -235,8 +235,9 @@ template <class S>
 bool records_task_variables(const SimulationSetupTpl<S>& setup);
 
 /// The columns simulate() records for this plant in the paper's two-arm form (docs/output.md),
-/// in order; with kMetrics the subset t, p_a_x, p_a_y, p_a_ref_x, p_a_ref_y, h_r_fx, h_r_fy,
-/// h_r_m, whose values are those of the full recording.
+/// in order; with kMetrics the subset that the sweep metrics and the health verdict read: t,
+/// dq_<arm>_<k>, p_a_x, p_a_y, p_a_ref_x, p_a_ref_y, h_r_fx, h_r_fy, h_r_m, h_a_fx, h_a_fy,
+/// h_a_m, whose values are those of the full recording.
 std::vector<std::string> recording_columns(const SystemModel& plant,
                                            RecordingContent content = RecordingContent::kFull);
 

@@ -27,6 +27,9 @@ struct PointResult {
   std::size_t index = 0;
   std::string run;
   PointStatus status = PointStatus::kOk;
+  /// ok runs: "ok", or the codes of the run's health findings (docs/robustness.md), separated
+  /// by spaces; empty for diverged and invalid runs
+  std::string health;
   double failed_at = 0.0;  ///< diverged: the time the simulation stopped [s]; else NaN
   std::string reason;      ///< diverged or invalid: the message (time, signal; or file:line)
   SweepMetrics metrics;    ///< NaN where not measured (diverged, invalid)
@@ -85,6 +88,18 @@ SweepOutcome run_sweep(const SweepSpec& spec, const std::filesystem::path& dir,
 /// writes sweep.csv, timing.csv and sweep.json.
 /// @throws SweepFolderError naming the missing points if the sweep is incomplete.
 SweepSpec merge_sweep(const std::filesystem::path& dir);
+
+/// The rows of an assembled sweep by outcome (sweep.json's "counts").
+struct SweepCounts {
+  std::size_t ok = 0;                ///< completed runs
+  std::size_t ok_with_findings = 0;  ///< of those, runs with a health finding
+  std::size_t diverged = 0;
+  std::size_t invalid = 0;
+};
+
+/// The counts of the sweep assembled in `dir`.
+/// @throws SweepFolderError if dir/sweep.json is missing or unreadable.
+SweepCounts read_sweep_counts(const std::filesystem::path& dir);
 
 /// Built with MPI (COOP_WITH_MPI) and started by an MPI launcher (mpirun, srun).
 bool mpi_launched();
