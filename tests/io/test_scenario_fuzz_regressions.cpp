@@ -1,6 +1,7 @@
 // Scenario loader: regressions found while fuzzing (fuzz/, scripts/fuzz) and the hostile-input
 // limits (file size, arms, links, nesting, output rows). Every input of the committed fuzz corpora
-// (tests/fuzz/) is also replayed here: it must load or be rejected with a ScenarioError.
+// (tests/fuzz/) is also replayed here: it loads, or is rejected with the ScenarioError its
+// manifest (tests/fuzz/scenario_expected.tsv, overrides_expected.tsv) records.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -300,33 +302,81 @@ std::vector<fs::path> corpus(const std::string& name) {
   return files;
 }
 
-TEST(ScenarioFuzzCorpus, EveryScenarioLoadsOrIsAScenarioError) {
-  const std::vector<fs::path> files = corpus("scenario");
-  EXPECT_GE(files.size(), 15u);
-  for (const fs::path& file : files) {
-    try {
-      (void)parse_scenario(read_file(file.string()), file.filename().string());
-    } catch (const ScenarioError&) {
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << file << ": not a ScenarioError: " << e.what();
+/// tests/fuzz/<corpus>_expected.tsv: file name, tab, `loads` or the start of the
+/// ScenarioError's what() (the file name of a scenario input removed).
+std::map<std::string, std::string> expected_outcomes(const std::string& corpus_name) {
+  std::map<std::string, std::string> out;
+  std::ifstream in(kCorpusDir + "/" + corpus_name + "_expected.tsv");
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    if (tab == std::string::npos) {
+      ADD_FAILURE() << corpus_name << "_expected.tsv: no tab in '" << line << "'";
+      continue;
     }
+    out[line.substr(0, tab)] = line.substr(tab + 1);
   }
+  return out;
 }
 
-TEST(ScenarioFuzzCorpus, EveryOverrideListLoadsOrIsAScenarioError) {
-  const std::vector<fs::path> files = corpus("overrides");
-  EXPECT_GE(files.size(), 15u);
+/// Replays a corpus: every file gives the outcome its manifest records. A file refused for
+/// another reason than its own (a check that fires too early hides the one the file is for) or
+/// loaded though it was refused fails; so does a file without a line, so that a new fuzz finding
+/// is classified when it is committed. On a mismatch the failure prints the file's line.
+template <class Load>
+void replay(const std::string& corpus_name, std::size_t at_least, std::size_t loads_at_least,
+            Load load) {
+  const std::map<std::string, std::string> expected = expected_outcomes(corpus_name);
+  const std::vector<fs::path> files = corpus(corpus_name);
+  EXPECT_GE(files.size(), at_least);
+  std::size_t loaded = 0;
   for (const fs::path& file : files) {
+    const std::string name = file.filename().string();
+    std::string outcome;
+    try {
+      load(file);
+      outcome = "loads";
+      ++loaded;
+    } catch (const ScenarioError& e) {
+      outcome = e.what();
+      if (outcome.rfind(name, 0) == 0) outcome = outcome.substr(name.size());
+      // an override list's errors in paper.yaml itself, without this checkout's path
+      if (outcome.rfind(kPaperPath, 0) == 0) {
+        outcome = "scenarios/paper.yaml" + outcome.substr(kPaperPath.size());
+      }
+      outcome = outcome.substr(0, std::min<std::size_t>(outcome.find('\n'), 72));
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name << ": not a ScenarioError: " << e.what();
+      continue;
+    }
+    const auto it = expected.find(name);
+    if (it == expected.end()) {
+      ADD_FAILURE() << name << ": not in " << corpus_name << "_expected.tsv; its line:\n"
+                    << name << "\t" << outcome;
+      continue;
+    }
+    EXPECT_EQ(outcome.substr(0, it->second.size()), it->second)
+        << name << "; its line now:\n"
+        << name << "\t" << outcome;
+    EXPECT_EQ(it->second == "loads", outcome == "loads") << name;
+  }
+  EXPECT_GE(loaded, loads_at_least);
+  EXPECT_EQ(expected.size(), files.size());
+}
+
+TEST(ScenarioFuzzCorpus, EveryScenarioGivesItsExpectedOutcome) {
+  replay("scenario", 15, 2, [](const fs::path& file) {
+    (void)parse_scenario(read_file(file.string()), file.filename().string());
+  });
+}
+
+TEST(ScenarioFuzzCorpus, EveryOverrideListGivesItsExpectedOutcome) {
+  replay("overrides", 15, 1, [](const fs::path& file) {
     std::vector<std::string> overrides;
     std::istringstream lines(read_file(file.string()));
     for (std::string line; std::getline(lines, line);) overrides.push_back(line);
-    try {
-      (void)parse_scenario(paper(), kPaperPath, overrides);
-    } catch (const ScenarioError&) {
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << file << ": not a ScenarioError: " << e.what();
-    }
-  }
+    (void)parse_scenario(paper(), kPaperPath, overrides);
+  });
 }
 
 }  // namespace
