@@ -156,13 +156,17 @@ TEST(Sweep, CsvIsByteIdenticalAcrossJobsShardsAndMpi) {
 
 TEST(Sweep, ResumeAfterSigkillLosesNoPointAndEqualsAnUninterruptedRun) {
   const fs::path d = fresh_dir("sigkill");
+  // The explicit adaptive integrator makes a point cost ~0.1 s of CPU (Radau: ~3 ms), so the
+  // six points left after the kill's trigger take ~0.6 s: a margin for the poll (10 ms) and the
+  // kill that does not shrink as the implicit integrator gets faster.
   const std::string s = write_sweep(d, "k.yaml",
                                     "runs: [joint_space, object_space]\n"
-                                    "grid:\n  object.length: {from: 0.198, to: 0.202, num: 21}\n")
+                                    "set: [simulation.integrator=adaptive, simulation.duration=1]\n"
+                                    "grid:\n  object.length: {from: 0.198, to: 0.202, num: 8}\n")
                             .string();
   const fs::path out = d / "out";
   const pid_t pid = spawn({"sweep", s, "--jobs", "1", "--out", out.string()}, d / "log");
-  wait_for_records(out / "records" / "main.csv", 1 + 2 * 3);
+  wait_for_records(out / "records" / "main.csv", 1 + 2 * 2);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -170,26 +174,28 @@ TEST(Sweep, ResumeAfterSigkillLosesNoPointAndEqualsAnUninterruptedRun) {
   EXPECT_FALSE(fs::exists(out / "sweep.csv"));
   const std::string before = read_text(out / "records" / "main.csv");
   // A record torn by the kill: no newline, and a bad checksum.
-  std::ofstream(out / "records" / "main.csv", std::ios::app) << "20,joint_space,ok,nan,,1.5";
+  std::ofstream(out / "records" / "main.csv", std::ios::app) << "7,joint_space,ok,ok,nan,,1.5";
   const Result again = run("sweep " + s + " --out " + out.string());
   EXPECT_EQ(again.code, 2) << again.out;  // records exist: --resume is required
   const Result resumed = run("sweep " + s + " --resume --jobs 2 --out " + out.string());
   ASSERT_EQ(resumed.code, 0) << resumed.out;
   const std::size_t done_before = (count_lines(before) - 1) / 2;
   EXPECT_NE(resumed.out.find(fmt_resumed(done_before)), std::string::npos) << resumed.out;
-  ASSERT_EQ(run("sweep " + s + " --jobs 1 --out " + (d / "ref").string()).code, 0);
+  ASSERT_EQ(run("sweep " + s + " --jobs 2 --out " + (d / "ref").string()).code, 0);
   EXPECT_EQ(read_text(out / "sweep.csv"), read_text(d / "ref" / "sweep.csv"));
   // Resuming a complete sweep runs nothing and writes the same file.
   const Result twice = run("sweep " + s + " --resume --out " + out.string());
-  EXPECT_NE(twice.out.find("(21 resumed, 0 run)"), std::string::npos) << twice.out;
+  EXPECT_NE(twice.out.find("(8 resumed, 0 run)"), std::string::npos) << twice.out;
   EXPECT_EQ(read_text(out / "sweep.csv"), read_text(d / "ref" / "sweep.csv"));
 }
 
 TEST(Sweep, SigintStopsWithExit130AndKeepsFinishedPoints) {
   const fs::path d = fresh_dir("sigint");
-  const std::string s =
-      write_sweep(d, "i.yaml", "grid:\n  object.length: {from: 0.198, to: 0.202, num: 41}\n")
-          .string();
+  // As above: ~0.15 s of CPU per point, ten points left after the trigger.
+  const std::string s = write_sweep(d, "i.yaml",
+                                    "set: [simulation.integrator=adaptive, simulation.duration=1]\n"
+                                    "grid:\n  object.length: {from: 0.198, to: 0.202, num: 12}\n")
+                            .string();
   const fs::path out = d / "out";
   const pid_t pid = spawn({"sweep", s, "--jobs", "2", "--out", out.string()}, d / "log");
   wait_for_records(out / "records" / "main.csv", 1 + 3 * 2);
@@ -202,6 +208,7 @@ TEST(Sweep, SigintStopsWithExit130AndKeepsFinishedPoints) {
   const std::string records = read_text(out / "records" / "main.csv");
   EXPECT_EQ((count_lines(records) - 1) % 3, 0u);  // whole points only
   EXPECT_GE(count_lines(records), 7u);
+  EXPECT_LT(count_lines(records), 1u + 12u * 3u) << "the sweep finished before it was stopped";
   EXPECT_FALSE(fs::exists(out / "sweep.csv"));
 }
 
