@@ -342,8 +342,11 @@ TEST(ChainModel, ValidateNamesTheOffendingJointOrBody) {
 // forward_dynamics_aba() (O(n), no mass matrix) and forward_dynamics() (CRBA, Cholesky) are two
 // formulations of one q̈: on the 7-joint chain, a 12-joint chain (run-time size path above 8
 // joints) and the planar arms, with a tip wrench, at random states. Measured worst relative
-// difference |Δq̈|∞ / |q̈|∞: 3.8e-13 (spatial, the 12-joint chain), 2.9e-14 (planar); bound 1e-10
-// (issue 9).
+// difference |Δq̈|∞ / |q̈|∞: 3.8e-13 (spatial, the 12-joint chain), 2.9e-14 (planar): round-off
+// of two O(n) recursions through inertias conditioned up to ~1e3; bounds 10× those, 4e-12 and
+// 3e-13 (a wrong sign in one articulated inertia, or a dropped bias term, is O(1)). ABA is also
+// compared with KDL's and MuJoCo's forward dynamics (tests/external/test_chain_external.cpp:
+// measured ≤ 4.0e-13 and ≤ 7.0e-14).
 TEST(SpatialChain, ArticulatedBodyAlgorithmEqualsCrbaAndCholesky) {
   std::mt19937 rng(18);
   ChainModel<Spatial> twelve = random_spatial_chain(rng);
@@ -371,7 +374,7 @@ TEST(SpatialChain, ArticulatedBodyAlgorithmEqualsCrbaAndCholesky) {
       const JointVector b = forward_dynamics_aba(chain, aba_data, dq, tau, gravity, F);
       const double err = max_abs(a - b) / max_abs(a);
       worst = std::max(worst, err);
-      EXPECT_LT(err, 1e-10) << "n = " << n << ", trial " << trial;
+      EXPECT_LT(err, 4e-12) << "n = " << n << ", trial " << trial;
       // Not a copy: the CRBA path's M, and ABA's body twists equal rnea's.
       rnea(chain, crba_data, dq, dq, gravity);
       EXPECT_LT(max_abs(aba_data.V[static_cast<std::size_t>(n)] -
@@ -398,7 +401,7 @@ TEST(SpatialChain, ArticulatedBodyAlgorithmEqualsCrbaAndCholesky) {
       const JointVector b = forward_dynamics_aba(chain, d2, dq, tau, gravity, F);
       const double err = max_abs(a - b) / max_abs(a);
       worst_planar = std::max(worst_planar, err);
-      EXPECT_LT(err, 1e-10);
+      EXPECT_LT(err, 3e-13);
     }
   }
   std::printf("  ABA vs CRBA + Cholesky, planar: worst relative difference %.3e\n", worst_planar);
