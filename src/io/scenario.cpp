@@ -875,7 +875,7 @@ void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
     for (int k = 0; k < arm.nq(); ++k) {
       const JointLimits& l = arm.joints[static_cast<std::size_t>(k)].limits;
       const double q = x0[plant.joint_offset(i) + k];
-      if (q < l.lower || q > l.upper) {
+      if (beyond_limits(l, q) > 0.0) {
         out.push_back(fmt::format(
             "arm '{}' starts with joint {} at {:.4g}, outside its position limits [{:.4g}, "
             "{:.4g}]: give arms[].seed (or initial) within them",

@@ -20,18 +20,6 @@ JointVector joint_friction(const ChainModel<S>& arm, const Eigen::Ref<const Eige
   return tau_f;
 }
 
-namespace {
-
-/// Penetration δ ≥ 0 beyond joint k's limits and the sign σ of the stop's push (−1 at the upper
-/// limit, +1 at the lower); δ = 0 inside.
-std::pair<double, double> stop_penetration(const JointLimits& l, double q) {
-  if (q > l.upper) return {q - l.upper, -1.0};
-  if (q < l.lower) return {l.lower - q, 1.0};
-  return {0.0, 0.0};
-}
-
-}  // namespace
-
 template <class S>
 JointVector joint_stop_torque(const ChainModel<S>& arm, const JointStops& stops,
                               const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -39,10 +27,12 @@ JointVector joint_stop_torque(const ChainModel<S>& arm, const JointStops& stops,
   JointVector tau = JointVector::Zero(arm.nq());
   if (!stops.enabled) return tau;
   for (int k = 0; k < arm.nq(); ++k) {
-    const auto [delta, sigma] =
-        stop_penetration(arm.joints[static_cast<std::size_t>(k)].limits, q[k]);
+    const JointLimits& l = arm.joints[static_cast<std::size_t>(k)].limits;
+    const double delta = beyond_limits(l, q[k]);
     if (delta <= 0.0) continue;
-    // δ̇ = −σ q̇; Hunt–Crossley k δ (1 + c δ̇), never pulling
+    // σ, the sign of the stop's push: −1 at the upper limit, +1 at the lower; δ̇ = −σ q̇;
+    // Hunt–Crossley k δ (1 + c δ̇), never pulling
+    const double sigma = q[k] > l.upper ? -1.0 : 1.0;
     tau[k] = sigma * std::max(0.0, stops.stiffness * delta * (1.0 - sigma * stops.damping * dq[k]));
   }
   return tau;
@@ -54,8 +44,7 @@ double joint_stop_energy(const ChainModel<S>& arm, const JointStops& stops,
   if (!stops.enabled) return 0.0;
   double E = 0.0;
   for (int k = 0; k < arm.nq(); ++k) {
-    const double delta =
-        stop_penetration(arm.joints[static_cast<std::size_t>(k)].limits, q[k]).first;
+    const double delta = beyond_limits(arm.joints[static_cast<std::size_t>(k)].limits, q[k]);
     E += 0.5 * stops.stiffness * delta * delta;
   }
   return E;

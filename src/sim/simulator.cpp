@@ -250,17 +250,23 @@ void SimulatorTpl<S>::count_chatter(double t, const Eigen::VectorXd& tau) noexce
 }
 
 template <class S>
-StepStatus SimulatorTpl<S>::check_state() noexcept {
+int SimulatorTpl<S>::divergent_entry(const Eigen::Ref<const Eigen::VectorXd>& x) const noexcept {
   const Eigen::Index nq = tau_.size();
-  for (Eigen::Index i = 0; i < x_.size(); ++i) {
-    const double v = x_[i];
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double v = x[i];
     // docs/model.md §3.2: entries after the joint rates are the object's state
     const bool joint_rate = i >= nq && i < 2 * nq;
     if (!std::isfinite(v) || (joint_rate && std::abs(v) > options_.max_joint_speed)) {
-      failed_index_ = static_cast<int>(i);
-      return StepStatus::kDiverged;
+      return static_cast<int>(i);
     }
   }
+  return -1;
+}
+
+template <class S>
+StepStatus SimulatorTpl<S>::check_state() noexcept {
+  failed_index_ = divergent_entry(x_);
+  if (failed_index_ >= 0) return StepStatus::kDiverged;
   if (!ok(impl_->controller_status)) {
     controller_status_ = impl_->controller_status;
     return StepStatus::kControllerFailed;
@@ -291,21 +297,17 @@ template <class S>
 StepStatus SimulatorTpl<S>::check_step(double t,
                                        const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   const Eigen::Index nq = tau_.size();
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double v = x[i];
-    const bool joint_rate = i >= nq && i < 2 * nq;
-    if (!std::isfinite(v) || (joint_rate && std::abs(v) > options_.max_joint_speed)) {
-      t_ = t;
-      x_ = x;
-      failed_index_ = static_cast<int>(i);
-      return StepStatus::kDiverged;
-    }
+  const int failed = divergent_entry(x);
+  if (failed >= 0) {
+    t_ = t;
+    x_ = x;
+    failed_index_ = failed;
+    return StepStatus::kDiverged;
   }
   if (options_.count_joint_limits) {
     for (Eigen::Index k = 0; k < nq; ++k) {
       const JointLimits& l = limits_[static_cast<std::size_t>(k)];
-      const double q = x[k];
-      const double beyond = q > l.upper ? q - l.upper : (q < l.lower ? l.lower - q : 0.0);
+      const double beyond = beyond_limits(l, x[k]);
       if (beyond > 0.0) count_excursion(position_limits_[static_cast<std::size_t>(k)], t, beyond);
       const double rate = std::abs(x[nq + k]);
       if (rate > l.velocity) {

@@ -28,11 +28,16 @@ enum class JointType {
 
 /// Position, velocity and effort limits; ±infinity when absent.
 struct JointLimits {
-  double lower = -std::numeric_limits<double>::infinity();     ///< [rad] or [m]
-  double upper = std::numeric_limits<double>::infinity();      ///< [rad] or [m]
-  double velocity = std::numeric_limits<double>::infinity();   ///< [rad/s] or [m/s]
-  double effort = std::numeric_limits<double>::infinity();     ///< [N·m] or [N]
+  double lower = -std::numeric_limits<double>::infinity();    ///< [rad] or [m]
+  double upper = std::numeric_limits<double>::infinity();     ///< [rad] or [m]
+  double velocity = std::numeric_limits<double>::infinity();  ///< [rad/s] or [m/s]
+  double effort = std::numeric_limits<double>::infinity();    ///< [N·m] or [N]
 };
+
+/// δ ≥ 0, how far q is beyond the position limits (0 within them) [rad or m].
+inline double beyond_limits(const JointLimits& l, double q) {
+  return q > l.upper ? q - l.upper : (q < l.lower ? l.lower - q : 0.0);
+}
 
 template <class S>
 struct ChainJoint {
@@ -50,10 +55,10 @@ struct ChainJoint {
 template <class S>
 struct ChainModel {
   std::string name;
-  Pose<S> base;                          ///< X_WB, the base frame in the world
-  std::vector<ChainJoint<S>> joints;     ///< base to tip, 1 ≤ size ≤ kMaxJoints
-  std::vector<Inertia<S>> bodies;        ///< body k's inertia in its own frame (joint k's)
-  Pose<S> tip;                           ///< the tip frame in the last body's frame
+  Pose<S> base;                       ///< X_WB, the base frame in the world
+  std::vector<ChainJoint<S>> joints;  ///< base to tip, 1 ≤ size ≤ kMaxJoints
+  std::vector<Inertia<S>> bodies;     ///< body k's inertia in its own frame (joint k's)
+  Pose<S> tip;                        ///< the tip frame in the last body's frame
 
   int nq() const { return static_cast<int>(joints.size()); }
 
@@ -69,8 +74,7 @@ struct ChainModel {
 /// writes it.
 template <class S>
 struct ChainData {
-  using MotionColumns =
-      Eigen::Matrix<double, S::kDim, Eigen::Dynamic, 0, S::kDim, kMaxJoints>;
+  using MotionColumns = Eigen::Matrix<double, S::kDim, Eigen::Dynamic, 0, S::kDim, kMaxJoints>;
 
   explicit ChainData(const ChainModel<S>& model);
 
@@ -97,11 +101,11 @@ struct ChainData {
 
   // --- crba() ---
   std::vector<Inertia<S>> I_composite;  ///< Σ_{j ≥ k} I_j, world coordinates
-  JointMatrix M;                         ///< joint-space inertia
+  JointMatrix M;                        ///< joint-space inertia
 
   // --- forward_dynamics() ---
-  JointMatrix L;     ///< Cholesky factor of M, M = L Lᵀ (lower triangle)
-  JointVector ddq;   ///< q̈
+  JointMatrix L;    ///< Cholesky factor of M, M = L Lᵀ (lower triangle)
+  JointVector ddq;  ///< q̈
 };
 
 /// Gravity as a vector of the space (world frame).

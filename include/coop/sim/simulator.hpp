@@ -130,6 +130,9 @@ class SimulatorTpl {
 
  private:
   StepStatus check_state() noexcept;
+  /// The first entry of x that is not finite, or a joint rate with |q̇| > max_joint_speed; −1
+  /// if none (the divergence test of check_state() and check_step()).
+  int divergent_entry(const Eigen::Ref<const Eigen::VectorXd>& x) const noexcept;
   /// At the end of every accepted step (t, x): divergence (x not finite, |q̇| > max_joint_speed)
   /// and the counters of the joint limits and, with continuous control, of the torque limits.
   StepStatus check_step(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
