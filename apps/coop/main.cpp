@@ -194,8 +194,8 @@ void remove_stale_outputs(const std::filesystem::path& dir,
   }
 }
 
-// Warnings about the start and the reference that the loader's checks found.
-void print_start_warnings(const coop::Scenario& sc, const coop::SimulationSetup& setup) {
+// The CLIK reference's elbow branches, as the loader found them.
+void print_branch_warnings(const coop::Scenario& sc) {
   for (const coop::ReferenceBranch& b : sc.branches) {
     if (sc.reference.task.inversion != coop::InversionMethod::kClik) break;
     if (!b.seeded && b.at_start != b.requested) {
@@ -213,19 +213,6 @@ void print_start_warnings(const coop::Scenario& sc, const coop::SimulationSetup&
                                                                       : coop::Elbow::kPositive),
                  b.changes_at);
     }
-  }
-  const coop::StartForces f = coop::start_forces(setup);
-  // "Far from the rest shape": more than kStartForceFactor times what the modelling error
-  // implies (at least 1 N of it).
-  constexpr double kStartForceFactor = 10.0;
-  const double bound = kStartForceFactor * std::max(f.model_error_force, 1.0);
-  if (f.arm >= 0 && f.contact_force > bound) {
-    fmt::print(stderr,
-               "coop: warning: arm '{}' starts with a contact force of {:.4g} N, {:.3g} times the "
-               "{:.4g} N that the object modelling error implies: the initial state is far from "
-               "the object's rest shape\n",
-               sc.plant.arms[static_cast<std::size_t>(f.arm)].name, f.contact_force,
-               f.contact_force / std::max(f.model_error_force, 1.0), f.model_error_force);
   }
 }
 
@@ -258,7 +245,7 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
   const coop::SpatialSimulationSetup spatial_setup =
       sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
-  if (!sc.is_object_space()) print_start_warnings(sc, setup);
+  if (!sc.is_object_space()) print_branch_warnings(sc);
   for (const std::string& w : coop::scenario_warnings(sc)) {
     fmt::print(stderr, "coop: warning: {}\n", w);
   }

@@ -81,7 +81,7 @@ void object_inputs(const SystemModelTpl<S>& plant, const SystemModelTpl<S>& mode
   if (g.norm() > 0.0) in.gravity_direction = g.normalized();
   if (plant.object.type == ObjectType::kElastic) {
     in.object_size = plant.object.length;
-    // k_x |L − L_model|, as start_forces() defines it
+    // k_x |L − L_model|: the object's force when the hands hold it at the modelled length
     in.model_error_force =
         plant.object.stiffness[0] * std::abs(plant.object.length - model.object.length);
   } else if (plant.object.type == ObjectType::kRigid) {

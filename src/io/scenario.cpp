@@ -844,7 +844,7 @@ void add_effort_warnings(const std::vector<ChainModel<S>>& arms, std::vector<std
   }
 }
 
-// The object-space form's start and layout (docs/scenario.md, "What is checked"): bases closer
+// The start and layout of every form (docs/scenario.md, "What is checked"): bases closer
 // than a quarter of the smaller arm's reach, joints starting outside their position limits, and
 // a hand force at t = 0 beyond ten times what the model error implies (health_inputs()).
 template <class S>
@@ -885,13 +885,30 @@ void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
   }
   SystemDataTpl<S> data(plant);
   plant_kinematics(plant, data, x0);
-  double force = 0.0;
-  std::size_t arm = 0;
+  std::vector<double> forces;
+  std::vector<typename S::Vector> hands;
   for (std::size_t i = 0; i < data.hand_wrenches.size(); ++i) {
-    const double f = data.hand_wrenches[i].template head<S::kLinear>().norm();
-    if (f > force) {
-      force = f;
-      arm = i;
+    forces.push_back(data.hand_wrenches[i].template head<S::kLinear>().norm());
+    hands.push_back(data.arms[i].X_W_tip.p);
+  }
+  const double force = forces.empty() ? 0.0 : *std::max_element(forces.begin(), forces.end());
+  // The arm named: the one with the largest force; among equal ones (the two ends of an elastic
+  // object carry the same force), the hand farthest from where the joint references put it.
+  std::size_t arm = 0;
+  if (!forces.empty()) {
+    std::vector<double> offset(forces.size(), 0.0);
+    SimulationSetupTpl<S> reference = setup;
+    reference.q0.resize(0);
+    try {
+      plant_kinematics(plant, data, initial_state(reference));
+      for (std::size_t i = 0; i < forces.size(); ++i) {
+        offset[i] = (hands[i] - data.arms[i].X_W_tip.p).norm();
+      }
+    } catch (const std::invalid_argument&) {
+    }
+    for (std::size_t i = 1; i < forces.size(); ++i) {
+      const bool tie = std::abs(forces[i] - forces[arm]) <= 1e-9 * force;
+      if ((!tie && forces[i] > forces[arm]) || (tie && offset[i] > offset[arm])) arm = i;
     }
   }
   const HealthInputs health = health_inputs(sc);
@@ -917,7 +934,7 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
   }
   if (sc.is_spatial()) {
     add_start_warnings(sc, sc.spatial_simulation_setup(), out);
-  } else if (sc.is_object_space()) {
+  } else {
     add_start_warnings(sc, sc.simulation_setup(), out);
   }
   return out;

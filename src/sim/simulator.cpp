@@ -627,33 +627,6 @@ std::vector<std::string> recording_columns(const SystemModel& plant, RecordingCo
   return columns;
 }
 
-StartForces start_forces(const SimulationSetup& setup) {
-  const double model_length = setup.controller.model.object.length;
-  StartForces out;
-  SystemData data(setup.plant);
-  plant_kinematics(setup.plant, data, initial_state(setup));
-  const Vector3 h[2] = {data.wrenches.h_1, data.wrenches.h_2};
-  const Vector3 x_tip[2] = {data.x_tip[0], data.x_tip[setup.plant.n_arms() > 1 ? 1 : 0]};
-  // The hands at q̄(0), to name the arm that starts farthest from its reference.
-  SimulationSetup reference = setup;
-  reference.q0.resize(0);
-  plant_kinematics(setup.plant, data, initial_state(reference));
-  double farthest = -1.0;
-  for (int i = 0; i < std::min(2, setup.plant.n_arms()); ++i) {
-    out.contact_force = std::max(out.contact_force, h[i].head<2>().norm());
-    const double offset = (x_tip[i].head<2>() - data.x_tip[i].head<2>()).norm();
-    if (offset > farthest) {
-      farthest = offset;
-      out.arm = i;
-    }
-  }
-  if (setup.plant.object.type == ObjectType::kElastic) {
-    out.model_error_force =
-        setup.plant.object.stiffness.x() * std::abs(setup.plant.object.length - model_length);
-  }
-  return out;
-}
-
 namespace {
 
 // Signals of one output row.

@@ -469,10 +469,13 @@ TEST(Cli, StartFarFromTheRestShapeIsWarned) {
                        " --set simulation.duration=0.001 --set 'initial.arm2.q=[0.977295218, "
                        "1.570796327, 0.643501109]'");
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: arm 'arm2' starts with a contact force of"), std::string::npos)
+  // The two ends of the elastic object carry the same force: the arm named is the one moved
+  // (naming the first of equal forces would name arm1).
+  EXPECT_NE(r.out.find("warning: arm 'arm2' starts with a force of 3007 N on the object, 30.1 "
+                       "times the 100 N the object-model error implies"),
+            std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("the 100 N that the object modelling error implies"), std::string::npos)
-      << r.out;
+  EXPECT_EQ(r.out.find("arm 'arm1' starts"), std::string::npos) << r.out;
   // The paper's own start (100 N, exactly the modelling error) and a 2π-shifted joint, the same
   // physical pose, are not warned.
   for (const std::string& set :

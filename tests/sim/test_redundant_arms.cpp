@@ -52,7 +52,13 @@ TEST(RedundantArms, ElbowSeedsChooseTheBranchAndChangeTheResult) {
   EXPECT_GT((q_down.head(4) - q_up.head(4)).cwiseAbs().maxCoeff(), 0.5);
   EXPECT_LT((q_down.segment(4, 4) - q_up.segment(4, 4)).cwiseAbs().maxCoeff(), 1e-12);
   // Both are solutions: the object starts at the modelling error either way.
-  EXPECT_NEAR(start_forces(setup_of(up)).contact_force, 100.0, 1e-6);
+  for (const Scenario* sc : {&down, &up}) {
+    const SimulationSetup setup = setup_of(*sc);
+    SystemData data(setup.plant);
+    plant_kinematics(setup.plant, data, initial_state(setup));
+    EXPECT_NEAR(data.wrenches.h_1.head<2>().norm(), 100.0, 1e-6);
+    EXPECT_NEAR(data.wrenches.h_2.head<2>().norm(), 100.0, 1e-6);
+  }
 }
 
 }  // namespace

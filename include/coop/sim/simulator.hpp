@@ -256,18 +256,6 @@ std::vector<std::string> recording_columns(const SystemModel& plant,
 template <class S>
 std::vector<std::string> recording_columns(const SimulationSetupTpl<S>& setup);
 
-/// Largest contact force |f_i| (over the contacts) at x(0), and the force the modelling error
-/// alone implies: the actual object's stiffness times the difference between the actual and
-/// the modelled rest geometry, k_x |L − L_model|.
-struct StartForces {
-  double contact_force = 0.0;  ///< max_i |f_i(0)| [N]
-  int arm = -1;  ///< the arm whose hand starts farthest from its place at q̄(0) (first on a tie)
-  double model_error_force = 0.0;  ///< k_x |L − L_model| [N]
-};
-/// Forces at the initial state x(0) = initial_state(setup); L_model is the length of the
-/// controllers' object (setup.controller.model.object).
-StartForces start_forces(const SimulationSetup& setup);
-
 /// x(0) for a setup: the given state or q̄(0) and zero velocity; a rigid object at rest, where
 /// its grasps carry it (ObjectStart::kStatic: Newton from the next pose) or at the pose where
 /// the hands hold it, the mean over the arms of X_i X_OG,i⁻¹ (kRelaxed: the plant's grasps,
