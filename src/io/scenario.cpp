@@ -897,14 +897,17 @@ void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
   std::size_t arm = 0;
   if (!forces.empty()) {
     std::vector<double> offset(forces.size(), 0.0);
-    SimulationSetupTpl<S> reference = setup;
-    reference.q0.resize(0);
-    try {
-      plant_kinematics(plant, data, initial_state(reference));
-      for (std::size_t i = 0; i < forces.size(); ++i) {
-        offset[i] = (hands[i] - data.arms[i].X_W_tip.p).norm();
+    if (setup.q0.size() > 0) {  // else x(0) is the references' start: no hand is off
+      SimulationSetupTpl<S> reference = setup;
+      reference.q0.resize(0);
+      try {
+        plant_kinematics(plant, data, initial_state(reference));
+        for (std::size_t i = 0; i < forces.size(); ++i) {
+          offset[i] = (hands[i] - data.arms[i].X_W_tip.p).norm();
+        }
+      } catch (const std::invalid_argument&) {
+        // no reference start to compare with: the largest force alone names the arm
       }
-    } catch (const std::invalid_argument&) {
     }
     for (std::size_t i = 1; i < forces.size(); ++i) {
       const bool tie = std::abs(forces[i] - forces[arm]) <= 1e-9 * force;
