@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <type_traits>
 
@@ -329,6 +330,13 @@ StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
   auto system = [&im](const OdeState& xs, OdeState& dxs, double t) { im.rhs(xs, dxs, t); };
   const double length = t_end - t_;
   if (length <= 0.0) return StepStatus::kOk;
+  // An interval no step can take, below min_step or within a few ulps of t_end (an output
+  // instant k Δt_out, or a loop's t += Δt, just past the sample j T taken): the state holds.
+  if (length <= std::max(options_.min_step, 4.0 * std::numeric_limits<double>::epsilon() *
+                                                std::abs(t_end))) {
+    t_ = t_end;
+    return StepStatus::kOk;
+  }
   if (options_.integrator == IntegratorType::kRadau) {
     // Steps run ahead of t_end (up to the horizon, or to the next control sample, where the
     // right-hand side jumps); x(t_end) comes from the collocation polynomial.

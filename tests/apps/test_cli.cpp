@@ -517,3 +517,20 @@ TEST(Cli, ResultsScenarioOfUrdfArmsRunsAgainFromTheResultsFolder) {
 }
 
 }  // namespace
+
+namespace {
+
+// Output instants k Δt_out a few ulps past the 1 kHz samples (110 · 1e-4 > 11 · 1e-3 by
+// 1.7e-18 s) no longer stop Radau ("step below min_step"): the run completes, for output steps
+// that do not divide the control period's instants exactly.
+TEST(Cli, OutputStepsThatMissTheSamplesByRoundOffRun) {
+  const std::string box = std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml";
+  for (const char* step : {"1e-4", "2e-4", "5e-5"}) {
+    const fs::path out = fresh_dir(std::string("output_step_") + step);
+    const Result r = run("run " + box + " --run joint_space --out " + out.string() +
+                         " --set simulation.duration=0.03 --set simulation.output_step=" + step);
+    EXPECT_EQ(r.code, 0) << step << ": " << r.out;
+  }
+}
+
+}  // namespace

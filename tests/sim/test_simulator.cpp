@@ -633,3 +633,39 @@ TEST(Simulator, SampledControlAfterResetAtNonzeroTimeSamplesAtStartPlusMultiples
 
 }  // namespace
 }  // namespace coop
+
+namespace coop {
+namespace {
+
+// The planar simulator under the same fixed-rate loop: the paper's system at a 2e-5 s zero-order
+// hold (below its stable period, ≈ 3e-5 s), advance_to(t) with t += 1e-4 by repeated addition.
+// Every call succeeds and ends at the time asked, for every integrator (the spatial counterpart
+// in test_simulator_spatial.cpp).
+TEST(Simulator, AFixedRateLoopWithEndsJustPastTheSamplesRunsToTheEnd) {
+  const SimulationSetup setup = test::paper_setup();
+  auto c =
+      make_configured_controller(setup.controller, test::paper_params(ControllerType::kJointSpace));
+  for (const IntegratorType integrator :
+       {IntegratorType::kRadau, IntegratorType::kAdaptive, IntegratorType::kRk4}) {
+    SimulationOptions opt = setup.options;
+    opt.duration = 0.05;
+    opt.control_period = 2e-5;
+    opt.integrator = integrator;
+    opt.step = 1e-5;
+    Simulator sim(setup.plant, *c, opt);
+    sim.reset(0.0, initial_state(setup));
+    double t = 0.0;
+    int past = 0;
+    for (int k = 0; k < 200; ++k) {
+      t += 1e-4;
+      past += t > std::round(t / 2e-5) * 2e-5 ? 1 : 0;
+      ASSERT_EQ(sim.advance_to(t), StepStatus::kOk)
+          << "t = " << t << ", integrator " << static_cast<int>(integrator);
+      EXPECT_EQ(sim.time(), t);
+    }
+    EXPECT_GE(past, 5);
+  }
+}
+
+}  // namespace
+}  // namespace coop

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "coop/cooperative/object_variables.hpp"
+#include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/compare.hpp"
 #include "support/spatial_fixture.hpp"
@@ -214,6 +215,45 @@ TEST(SpatialSimulator, TheSettledHoldIsTheStaticSolution) {
   }
   RecordProperty("hand_wrench_relative_difference", test::sci(worst));
   RecordProperty("joint_difference", test::sci((x_sim.head(14) - x_static.head(14)).norm()));
+}
+
+}  // namespace
+}  // namespace coop
+
+namespace coop {
+namespace {
+
+// A fixed-rate loop around the simulator (issue 32): a 1 kHz zero-order hold driven by
+// advance_to(t) with t built by repeated addition, t += 0.01 from 0.2, whose ends fall a few ulps
+// past the samples (0.2 + 0.01 = 0.21000000000000002 > 21 · 1e-3). Every call succeeds and ends at
+// the time asked, for every integrator. Catches an end a few ulps past a sample handed to the
+// integrator as a step of 1e-17 s (Radau: "step below min_step", then kStepTooSmall forever).
+TEST(SpatialSimulator, AFixedRateLoopWithEndsJustPastTheSamplesRunsToTheEnd) {
+  const Scenario sc = load_scenario(std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml");
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  ASSERT_EQ(sc.runs[1].name, "joint_space");
+  auto controller = make_configured_controller(setup.controller, sc.runs[1].controller);
+  for (const IntegratorType integrator :
+       {IntegratorType::kRadau, IntegratorType::kAdaptive, IntegratorType::kRk4}) {
+    SimulationOptions opt = setup.options;
+    opt.duration = 0.5;
+    opt.control_period = 1e-3;
+    opt.integrator = integrator;
+    opt.step = 1e-4;
+    SpatialSimulator sim(setup.plant, *controller, opt);
+    sim.reset(0.0, initial_state(setup));
+    ASSERT_EQ(sim.advance_to(0.2), StepStatus::kOk) << static_cast<int>(integrator);
+    double t = 0.2;
+    int past = 0;  // ends strictly past the sample they round to
+    for (int k = 0; k < 30; ++k) {
+      t += 0.01;
+      past += t > std::round(t * 1e3) * 1e-3 ? 1 : 0;
+      ASSERT_EQ(sim.advance_to(t), StepStatus::kOk)
+          << "t = " << t << ", integrator " << static_cast<int>(integrator);
+      EXPECT_EQ(sim.time(), t);
+    }
+    EXPECT_GE(past, 5);  // the loop does hit the case
+  }
 }
 
 }  // namespace
