@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(coop VERSION 0.1.0 LANGUAGES CXX
+project(coop VERSION 0.3.0 LANGUAGES CXX
         DESCRIPTION "Control and simulation of cooperative multi-arm robot systems")
 
 set(CMAKE_CXX_STANDARD 20)
