@@ -10,6 +10,7 @@
 #include "coop/sim/simulator.hpp"
 #include "planar_arm/dynamics.hpp"
 #include "support/compare.hpp"
+#include "support/fixed_rate_loop.hpp"
 #include "support/paper_fixture.hpp"
 
 namespace coop {
@@ -654,16 +655,8 @@ TEST(Simulator, AFixedRateLoopWithEndsJustPastTheSamplesRunsToTheEnd) {
     opt.step = 1e-5;
     Simulator sim(setup.plant, *c, opt);
     sim.reset(0.0, initial_state(setup));
-    double t = 0.0;
-    int past = 0;
-    for (int k = 0; k < 200; ++k) {
-      t += 1e-4;
-      past += t > std::round(t / 2e-5) * 2e-5 ? 1 : 0;
-      ASSERT_EQ(sim.advance_to(t), StepStatus::kOk)
-          << "t = " << t << ", integrator " << static_cast<int>(integrator);
-      EXPECT_EQ(sim.time(), t);
-    }
-    EXPECT_GE(past, 5);
+    EXPECT_GE(test::run_fixed_rate_loop(sim, 0.0, 1e-4, 200, 2e-5), 5)
+        << "integrator " << static_cast<int>(integrator);
   }
 }
 

@@ -14,6 +14,7 @@
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
 #include "support/compare.hpp"
+#include "support/fixed_rate_loop.hpp"
 #include "support/spatial_fixture.hpp"
 #include "support/static_equilibrium.hpp"
 
@@ -243,16 +244,9 @@ TEST(SpatialSimulator, AFixedRateLoopWithEndsJustPastTheSamplesRunsToTheEnd) {
     SpatialSimulator sim(setup.plant, *controller, opt);
     sim.reset(0.0, initial_state(setup));
     ASSERT_EQ(sim.advance_to(0.2), StepStatus::kOk) << static_cast<int>(integrator);
-    double t = 0.2;
-    int past = 0;  // ends strictly past the sample they round to
-    for (int k = 0; k < 30; ++k) {
-      t += 0.01;
-      past += t > std::round(t * 1e3) * 1e-3 ? 1 : 0;
-      ASSERT_EQ(sim.advance_to(t), StepStatus::kOk)
-          << "t = " << t << ", integrator " << static_cast<int>(integrator);
-      EXPECT_EQ(sim.time(), t);
-    }
-    EXPECT_GE(past, 5);  // the loop does hit the case
+    // the loop does hit the case: ends strictly past the sample they round to
+    EXPECT_GE(test::run_fixed_rate_loop(sim, 0.2, 0.01, 30, 1e-3), 5)
+        << "integrator " << static_cast<int>(integrator);
   }
 }
 
