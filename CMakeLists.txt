@@ -67,6 +67,7 @@ add_library(coop
   src/io/object_space_scenario.cpp
   src/io/health.cpp
   src/io/results.cpp
+  src/io/results_folder.cpp
   src/sweep/sweep_spec.cpp
   src/sweep/sweep_metrics.cpp
   src/sweep/sweep_runner.cpp
@@ -142,6 +143,10 @@ if(COOP_BUILD_EXAMPLES)
   target_link_libraries(realtime_loop PRIVATE coop coop_warnings)
   target_compile_definitions(realtime_loop PRIVATE
     COOP_EXAMPLE_PAPER="${PROJECT_SOURCE_DIR}/scenarios/paper.yaml")
+  add_executable(own_controller examples/own_controller.cpp)
+  target_link_libraries(own_controller PRIVATE coop coop_warnings)
+  target_compile_definitions(own_controller PRIVATE
+    COOP_EXAMPLE_DUAL_ARM_BOX="${PROJECT_SOURCE_DIR}/scenarios/dual_arm_box.yaml")
 endif()
 
 if(COOP_BUILD_PYTHON)

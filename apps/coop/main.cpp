@@ -24,6 +24,7 @@
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
 #include "coop/io/results.hpp"
+#include "coop/io/results_folder.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
 #include "coop/sweep/sweep_runner.hpp"
@@ -254,10 +255,8 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       fmt::print(stderr, "coop: warning: {}\n", w);
     }
   }
-  const coop::HealthInputs health = coop::health_inputs(sc);
+  coop::ResultsFolder folder(dir, &sc);
   int unhealthy = 0;  // runs with a health finding
-  std::vector<coop::RunSummary> summaries;
-  std::vector<std::pair<std::string, std::string>> failures;
   int code = kExitOk;
   std::string interrupted;
   for (const coop::RunSpec* run : runs) {
@@ -270,13 +269,11 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       const coop::Recording rec =
           sc.is_spatial() ? coop::simulate(spatial_setup, run->controller, &stats, &g_stop)
                           : coop::simulate(setup, run->controller, &stats, &g_stop);
-      coop::write_file_atomically(dir / (run->name + ".csv"), coop::to_csv(rec));
-      summaries.push_back(coop::summarize(
-          run->name, std::string(coop::to_string(run->controller.type)), rec, stats));
-      summaries.back().health = coop::assess_health(rec, stats, health);
-      print_summary_line(summaries.back());
-      print_findings(summaries.back());
-      if (!summaries.back().health->ok()) ++unhealthy;
+      const coop::RunSummary& summary =
+          folder.add(run->name, std::string(coop::to_string(run->controller.type)), rec, stats);
+      print_summary_line(summary);
+      print_findings(summary);
+      if (!summary.health->ok()) ++unhealthy;
     } catch (const coop::SimulationInterrupted& e) {
       // The run in progress leaves no file.
       fmt::print(stderr, "coop: run '{}' {}; stopping\n", run->name, e.what());
@@ -284,25 +281,21 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       break;
     } catch (const coop::SimulationError& e) {
       // Keep what was recorded under a name that says it is partial.
-      coop::write_file_atomically(dir / (run->name + ".partial.csv"), coop::to_csv(e.partial()));
+      const std::filesystem::path partial = folder.add_failure(run->name, e.what(), e.partial());
       const std::string msg = fmt::format("{}: run '{}': {}", sc.source, run->name, e.what());
       fmt::print(stderr, "coop: {} (recorded up to the last good sample in {})\n", msg,
-                 (dir / (run->name + ".partial.csv")).string());
-      failures.emplace_back(run->name, e.what());
+                 partial.string());
       code = kExitSimulation;
     }
   }
-  coop::write_file_atomically(dir / "scenario.yaml", coop::relocated_text(sc, dir));
-  coop::write_file_atomically(
-      dir / "summary.json",
-      coop::to_summary_json(sc.source, summaries, failures, interrupted, sc.branches));
+  folder.finish(interrupted);
   if (!interrupted.empty() || g_stop.load()) return kExitInterrupted;
-  fmt::print("wrote {} run(s) and summary.json to {}\n", summaries.size(), dir.string());
+  fmt::print("wrote {} run(s) and summary.json to {}\n", folder.summaries().size(), dir.string());
   if (unhealthy > 0) {
     fmt::print(stderr,
                "coop: {} of {} run(s) completed with health findings (summary.json \"health\", "
                "docs/robustness.md){}\n",
-               unhealthy, summaries.size(), strict ? "; --strict: exit 4" : "");
+               unhealthy, folder.summaries().size(), strict ? "; --strict: exit 4" : "");
     if (strict && code == kExitOk) return kExitUnhealthy;
   }
   return code;
@@ -387,11 +380,10 @@ int analyze_command(const std::string& file, const std::vector<std::string>& run
                     const std::string& at, double period, const std::string& out_dir,
                     const std::vector<std::string>& overrides) {
   const coop::Scenario sc = coop::load_scenario(file, overrides);
-  if (sc.is_object_space()) {
-    throw BadInput(fmt::format(
-        "{}: coop analyze takes the paper's planar two-arm form for now; this one is in the "
-        "object-space form ({})",
-        sc.source, sc.is_spatial() ? "space: spatial" : "task.object"));
+  try {
+    coop::check_analysis_form(sc);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(e.what());
   }
   std::vector<coop::RunSpec> runs;
   for (const coop::RunSpec* r : select_runs(sc, run_names)) runs.push_back(*r);

@@ -14,7 +14,7 @@ set(COOP_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 pybind11_add_module(_coop NO_EXTRAS
   module.cpp expose_arm.cpp expose_chain.cpp expose_object.cpp expose_cooperative.cpp expose_planning.cpp
   expose_control.cpp expose_sim.cpp expose_io.cpp
-  expose_sweep.cpp expose_analysis.cpp)
+  expose_sweep.cpp expose_analysis.cpp expose_spatial.cpp)
 target_link_libraries(_coop PRIVATE coop fmt::fmt coop_warnings)
 target_compile_definitions(_coop PRIVATE COOP_VERSION="${PROJECT_VERSION}")
 set_target_properties(_coop PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${COOP_PYTHON_DIR}/coop)

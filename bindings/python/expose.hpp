@@ -15,5 +15,6 @@ void expose_sim(pybind11::module_& m);
 void expose_io(pybind11::module_& m);
 void expose_sweep(pybind11::module_& m);
 void expose_analysis(pybind11::module_& m);
+void expose_spatial(pybind11::module_& m);
 
 }  // namespace coop::python

@@ -10,72 +10,13 @@
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/arm/urdf.hpp"
 #include "expose.hpp"
+#include "spatial_arm.hpp"
 
 namespace py = pybind11;
 
 namespace coop::python {
 
 namespace {
-
-// A URDF chain with its workspace and gravity: the Python object behind coop.Arm.
-class SpatialArm {
- public:
-  SpatialArm(ChainModel<Spatial> model, const Eigen::Vector3d& gravity)
-      : model_(std::move(model)), data_(model_), gravity_(gravity) {}
-
-  int nq() const { return model_.nq(); }
-  const ChainModel<Spatial>& model() const { return model_; }
-  const Eigen::Vector3d& gravity() const { return gravity_; }
-
-  Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q) {
-    kinematics(q);
-    return crba(model_, data_);
-  }
-  Eigen::VectorXd bias(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
-    kinematics(q);
-    check(dq, "dq");
-    return compute_bias(model_, data_, dq, gravity_);
-  }
-  Eigen::VectorXd gravity_torques(const Eigen::VectorXd& q) {
-    kinematics(q);
-    return compute_gravity(model_, data_, gravity_);
-  }
-  Eigen::VectorXd forward_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
-                                   const Eigen::VectorXd& tau) {
-    kinematics(q);
-    check(dq, "dq");
-    check(tau, "tau");
-    return coop::forward_dynamics(model_, data_, dq, tau, gravity_);
-  }
-  Eigen::Matrix4d tip_pose(const Eigen::VectorXd& q) {
-    kinematics(q);
-    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    T.topLeftCorner<3, 3>() = data_.X_W_tip.R;
-    T.topRightCorner<3, 1>() = data_.X_W_tip.p;
-    return T;
-  }
-  Eigen::MatrixXd jacobian(const Eigen::VectorXd& q) {
-    kinematics(q);
-    return compute_tip_jacobian(model_, data_);
-  }
-
- private:
-  void check(const Eigen::VectorXd& v, const char* what) const {
-    if (v.size() != model_.nq()) {
-      throw std::invalid_argument(std::string(what) + " must have size nq = " +
-                                  std::to_string(model_.nq()) + ", got " +
-                                  std::to_string(v.size()));
-    }
-  }
-  void kinematics(const Eigen::VectorXd& q) {
-    check(q, "q");
-    forward_kinematics(model_, data_, q);
-  }
-
-  ChainModel<Spatial> model_;
-  ChainData<Spatial> data_;
-  Eigen::Vector3d gravity_;
-};
 
 Pose<Spatial> pose_from_matrix(const Eigen::Matrix4d& T) {
   return {T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>()};
@@ -91,18 +32,33 @@ void expose_chain(py::module_& m) {
                          "world frame, twists and wrenches linear part first.")
       .def_property_readonly("nq", &SpatialArm::nq, "number of joints")
       .def_property_readonly(
-          "joint_names",
+          "name", [](const SpatialArm& a) { return a.model().name; },
+          "the arm's name (a scenario's arms[i].name; empty for load_arm())")
+      .def_property_readonly(
+          "limits",
           [](const SpatialArm& a) {
-            std::vector<std::string> names;
-            for (const ChainJoint<Spatial>& j : a.model().joints) names.push_back(j.name);
-            return names;
-          })
+            // One row per joint: lower, upper [rad or m], velocity [rad/s or m/s], effort
+            // [N·m or N]; ±inf where the URDF gives none.
+            Eigen::MatrixXd L(a.nq(), 4);
+            for (int k = 0; k < a.nq(); ++k) {
+              const JointLimits& l = a.model().joints[static_cast<std::size_t>(k)].limits;
+              L.row(k) << l.lower, l.upper, l.velocity, l.effort;
+            }
+            return L;
+          },
+          "nq × 4: each joint's lower, upper, velocity and effort limit (±inf where none)")
+      .def_property_readonly("joint_names",
+                             [](const SpatialArm& a) {
+                               std::vector<std::string> names;
+                               for (const ChainJoint<Spatial>& j : a.model().joints)
+                                 names.push_back(j.name);
+                               return names;
+                             })
       .def_property_readonly("total_mass",
                              [](const SpatialArm& a) { return total_mass(a.model()); })
       .def_property_readonly("gravity", &SpatialArm::gravity)
       .def("mass_matrix", &SpatialArm::mass_matrix, py::arg("q"), "M(q), nq × nq")
-      .def("bias", &SpatialArm::bias, py::arg("q"), py::arg("dq"),
-           "c(q, q̇) + g(q), no friction")
+      .def("bias", &SpatialArm::bias, py::arg("q"), py::arg("dq"), "c(q, q̇) + g(q), no friction")
       .def("gravity_torques", &SpatialArm::gravity_torques, py::arg("q"), "g(q)")
       .def("forward_dynamics", &SpatialArm::forward_dynamics, py::arg("q"), py::arg("dq"),
            py::arg("tau"), "q̈ = M⁻¹(τ − c − g), no friction")

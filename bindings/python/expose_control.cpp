@@ -12,9 +12,10 @@ namespace coop::python {
 
 namespace {
 
-// A configured controller with the status of its last update().
+// A configured controller, planar or spatial, with the status of its last update().
 struct PyController {
-  std::unique_ptr<Controller> controller;
+  std::unique_ptr<Controller> planar;
+  std::unique_ptr<SpatialController> spatial;
   int nq = 0;
   Status last = Status::kOk;
 };
@@ -52,14 +53,23 @@ void expose_control(py::module_& m) {
       .def_readwrite("reference", &ControllerSetup::reference);
 
   py::class_<PyController>(m, "Controller",
-                           "A configured cooperative controller (configure() happens here).")
+                           "A configured cooperative controller (configure() happens here), "
+                           "planar or spatial.")
       .def(py::init([](const ControllerSetup& setup, const ControllerParams& params) {
              PyController c;
-             c.controller = make_configured_controller(setup, params);
+             c.planar = make_configured_controller(setup, params);
              c.nq = setup.model.nq();
              return c;
            }),
            py::arg("setup"), py::arg("params"))
+      .def(py::init([](const SpatialControllerSetup& setup, const ControllerParams& params) {
+             PyController c;
+             c.spatial = make_configured_controller(setup, params);
+             c.nq = setup.model.nq();
+             return c;
+           }),
+           py::arg("setup"), py::arg("params"),
+           "setup: Scenario.controller_setup() (ControllerSetup or SpatialControllerSetup)")
       .def(
           "update",
           [](PyController& c, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
@@ -67,7 +77,7 @@ void expose_control(py::module_& m) {
               throw std::invalid_argument("q and dq must have size nq = " + std::to_string(c.nq));
             }
             Eigen::VectorXd tau(c.nq);
-            c.last = c.controller->update(t, q, dq, tau);
+            c.last = c.planar ? c.planar->update(t, q, dq, tau) : c.spatial->update(t, q, dq, tau);
             return tau;
           },
           py::arg("t"), py::arg("q"), py::arg("dq"),
@@ -75,7 +85,9 @@ void expose_control(py::module_& m) {
           "The status is in last_status ('ok', or why the inversion failed: τ is then g(q)).")
       .def_property_readonly("last_status",
                              [](const PyController& c) { return std::string(to_string(c.last)); })
-      .def_property_readonly("type", [](const PyController& c) { return c.controller->type(); });
+      .def_property_readonly("type", [](const PyController& c) {
+        return c.planar ? c.planar->type() : c.spatial->type();
+      });
 }
 
 }  // namespace coop::python

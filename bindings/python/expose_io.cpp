@@ -2,22 +2,125 @@
 
 #include <fmt/format.h>
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <filesystem>
 #include <limits>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/control/controller.hpp"
 #include "coop/io/results.hpp"
+#include "coop/io/results_folder.hpp"
 #include "coop/io/scenario.hpp"
 #include "coop/sim/simulator.hpp"
 #include "expose.hpp"
 #include "recording.hpp"
+#include "system.hpp"
 
 namespace py = pybind11;
 
 namespace coop::python {
+
+namespace {
+
+// One run's result dict of coop.run(): signals, stats, summary (with the health verdict) and,
+// for a run that stopped early with keep_failures, what it recorded and why it stopped.
+template <class Simulate>
+py::dict run_entry(const std::string& name, const std::string& controller,
+                   const HealthInputs& health, bool keep_failures, Simulate&& simulate_run) {
+  py::dict d;
+  d["name"] = name;
+  d["controller"] = controller;
+  SimulationStats stats;
+  Recording rec;
+  try {
+    rec = simulate_run(stats);
+  } catch (const SimulationError& e) {
+    if (!keep_failures) {
+      python::simulation_error(e, name, controller);
+      throw py::error_already_set();
+    }
+    d["signals"] = to_python(e.partial());
+    d["stats"] = to_python(e.stats());
+    d["summary"] = summary_entry(name, controller, e.partial(), e.stats());
+    d["failed"] = std::string(e.what());
+    d["failed_at"] = e.time();
+    return d;
+  }
+  d["signals"] = to_python(rec);
+  d["stats"] = to_python(stats);
+  d["summary"] = summary_entry(name, controller, rec, stats, &health);
+  d["failed"] = py::none();
+  d["failed_at"] = py::none();
+  return d;
+}
+
+// A control law of one's own from Python, fn(t, q, dq, wrenches) -> tau, behind the controller
+// interface: wrenches is n_arms × kDim, each hand's wrench on the object at its tip,
+// world-aligned, force first (ControllerTpl::sense()). Not real-time: every update() calls
+// Python. An exception in fn, or a tau of the wrong shape, stops the run (through `stop`) and is
+// raised again by rethrow().
+template <class S>
+class CallableController final : public ControllerTpl<S> {
+ public:
+  CallableController(py::object law, std::string name)
+      : law_(std::move(law)), name_(std::move(name)) {}
+
+  void configure(const ControllerSetupTpl<S>& setup, const ControllerParams& /*params*/) override {
+    wrenches_ = Eigen::MatrixXd::Zero(setup.model.n_arms(), S::kDim);
+  }
+  bool senses_wrenches() const noexcept override { return true; }
+  void sense(const std::vector<typename S::Motion>& hand_wrenches) noexcept override {
+    for (std::size_t i = 0; i < hand_wrenches.size(); ++i) {
+      wrenches_.row(static_cast<Eigen::Index>(i)) = hand_wrenches[i].transpose();
+    }
+  }
+  Status update(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& dq,
+                Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
+    tau.setZero();
+    if (error_) return Status::kOk;
+    try {
+      const py::gil_scoped_acquire gil;
+      const py::object out =
+          law_(t, Eigen::VectorXd(q), Eigen::VectorXd(dq), Eigen::MatrixXd(wrenches_));
+      const auto v = py::array_t<double, py::array::forcecast>::ensure(out);
+      if (!v || v.ndim() != 1 || v.shape(0) != tau.size()) {
+        PyErr_Clear();
+        throw py::value_error(fmt::format(
+            "run '{}': the control law returned {} at t = {:.9g} s; expected an array of shape "
+            "({},), one torque per joint [N·m or N]",
+            name_, py::repr(out).cast<std::string>(), t, tau.size()));
+      }
+      for (Eigen::Index k = 0; k < tau.size(); ++k) tau[k] = v.at(k);
+    } catch (...) {
+      error_ = std::current_exception();
+      stop.store(true);
+      tau.setZero();
+    }
+    return Status::kOk;
+  }
+  ControllerType type() const override { return ControllerType::kNone; }
+
+  /// Raises the law's exception, if it failed: it stands for the simulation's outcome.
+  void raise_if_failed() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  std::atomic<bool> stop{false};
+
+ private:
+  py::object law_;
+  std::string name_;
+  Eigen::MatrixXd wrenches_;
+  std::exception_ptr error_;
+};
+
+}  // namespace
 
 void expose_io(py::module_& m) {
   static py::exception<ScenarioError> scenario_error(m, "ScenarioError", PyExc_ValueError);
@@ -47,24 +150,45 @@ void expose_io(py::module_& m) {
       .def_readonly("source", &Scenario::source)
       .def_readonly("text", &Scenario::text, "the effective scenario as YAML")
       .def_property_readonly("is_spatial", &Scenario::is_spatial,
-                             "space: spatial; the planar fields (plant, model, arms, object, "
-                             "reference) are then empty and coop.run() simulates the spatial "
-                             "system")
+                             "space: spatial: plant, model, arms and object are then the spatial "
+                             "system's (SpatialSystemModel, coop.Arm)")
       .def_property_readonly("is_object_space", &Scenario::is_object_space,
                              "the object-space form (space: spatial, or a planar task.object): "
                              "recorded with the object-space columns of docs/output.md")
       .def_property_readonly("n_arms", &Scenario::n_arms, "number of arms, either form")
-      .def_readonly("plant", &Scenario::plant, "the system as it is (SystemModel)")
-      .def_readonly("model", &Scenario::model,
-                    "the system as the controllers believe it is (SystemModel)")
       .def_property_readonly(
-          "arms", [](const Scenario& s) { return s.plant.arms; },
-          "the arms (PlanarArm), in file order")
+          "plant",
+          [](const Scenario& s) {
+            return s.spatial ? py::cast(s.spatial->plant) : py::cast(s.plant);
+          },
+          "the system as it is: SystemModel (planar) or SpatialSystemModel")
       .def_property_readonly(
-          "object", [](const Scenario& s) { return s.plant.object; }, "the actual object")
+          "model",
+          [](const Scenario& s) {
+            return s.spatial ? py::cast(s.spatial->model) : py::cast(s.model);
+          },
+          "the system as the controllers believe it is (SystemModel or SpatialSystemModel)")
       .def_property_readonly(
-          "model_length", [](const Scenario& s) { return s.model.object.length; },
-          "L the controllers assume [m]")
+          "arms",
+          [](const Scenario& s) {
+            return s.spatial ? py::object(arms_of(s.spatial->plant)) : py::cast(s.plant.arms);
+          },
+          "the arms in file order: PlanarArm (planar) or coop.Arm (spatial)")
+      .def_property_readonly(
+          "object",
+          [](const Scenario& s) {
+            return s.spatial ? object_of(s.spatial->plant) : object_of(s.plant);
+          },
+          "the actual object: an elastic or rigid object model (planar or spatial), or None")
+      .def_property_readonly(
+          "model_length",
+          [](const Scenario& s) {
+            if (!s.spatial) return s.model.object.length;
+            return s.spatial->model.object.type == ObjectType::kElastic
+                       ? s.spatial->model.object.length
+                       : std::numeric_limits<double>::quiet_NaN();
+          },
+          "L the controllers assume [m] (NaN for a spatial rigid object)")
       .def_property_readonly(
           "effort_limits",
           [](const Scenario& s) {
@@ -160,9 +284,22 @@ void expose_io(py::module_& m) {
                                for (const RunSpec& r : s.runs) n.push_back(r.name);
                                return n;
                              })
-      .def("controller_setup", &Scenario::controller_setup)
-      .def("simulation_setup", &Scenario::simulation_setup,
-           "The SimulationSetup of this scenario's plant, controllers' model and options.");
+      .def(
+          "controller_setup",
+          [](const Scenario& s) {
+            return s.spatial ? py::cast(s.spatial_controller_setup())
+                             : py::cast(s.controller_setup());
+          },
+          "The controllers' model and task: ControllerSetup or SpatialControllerSetup.")
+      .def(
+          "simulation_setup",
+          [](const Scenario& s) {
+            return s.spatial ? py::cast(s.spatial_simulation_setup())
+                             : py::cast(s.simulation_setup());
+          },
+          "The plant, controllers' setup, options and initial state of this scenario: "
+          "SimulationSetup or SpatialSimulationSetup, for coop.simulate() and "
+          "coop.initial_state().");
 
   m.def("load_scenario", &load_scenario, py::arg("path"),
         py::arg("overrides") = std::vector<std::string>(),
@@ -192,35 +329,13 @@ void expose_io(py::module_& m) {
           if (!names.empty() && std::find(names.begin(), names.end(), r.name) == names.end()) {
             continue;
           }
-          const std::string controller(to_string(r.controller.type));
-          py::dict d;
-          d["name"] = r.name;
-          d["controller"] = controller;
-          SimulationStats stats;
-          Recording rec;
-          try {
-            py::gil_scoped_release release;
-            rec = s.is_spatial() ? simulate(spatial_setup, r.controller, &stats)
-                                 : simulate(setup, r.controller, &stats);
-          } catch (const SimulationError& e) {
-            if (!keep_failures) {
-              python::simulation_error(e, r.name, controller);
-              throw py::error_already_set();
-            }
-            d["signals"] = to_python(e.partial());
-            d["stats"] = to_python(e.stats());
-            d["summary"] = summary_entry(r.name, controller, e.partial(), e.stats());
-            d["failed"] = std::string(e.what());
-            d["failed_at"] = e.time();
-            out[py::str(r.name)] = d;
-            continue;
-          }
-          d["signals"] = to_python(rec);
-          d["stats"] = to_python(stats);
-          d["summary"] = summary_entry(r.name, controller, rec, stats, &health);
-          d["failed"] = py::none();
-          d["failed_at"] = py::none();
-          out[py::str(r.name)] = d;
+          out[py::str(r.name)] =
+              run_entry(r.name, std::string(to_string(r.controller.type)), health, keep_failures,
+                        [&](SimulationStats& stats) {
+                          py::gil_scoped_release release;
+                          return s.is_spatial() ? simulate(spatial_setup, r.controller, &stats)
+                                                : simulate(setup, r.controller, &stats);
+                        });
         }
         return out;
       },
@@ -228,51 +343,54 @@ void expose_io(py::module_& m) {
       "The simulations behind coop.run().");
 
   m.def(
+      "_run_controller",
+      [](const Scenario& s, const py::object& law, const std::string& name,
+         const std::string& controller, bool keep_failures) {
+        if (!PyCallable_Check(law.ptr())) {
+          throw py::type_error("law: expected a callable fn(t, q, dq, wrenches) -> tau");
+        }
+        const HealthInputs health = health_inputs(s);
+        const auto run = [&]<class S>(const SimulationSetupTpl<S>& setup) {
+          CallableController<S> own(law, name);
+          own.configure(setup.controller, ControllerParams{});
+          return run_entry(name, controller, health, keep_failures, [&](SimulationStats& stats) {
+            try {
+              Recording rec = simulate(setup, own, &stats, &own.stop);
+              own.raise_if_failed();
+              return rec;
+            } catch (const SimulationError&) {
+              own.raise_if_failed();
+              throw;
+            }
+          });
+        };
+        return s.is_spatial() ? run(s.spatial_simulation_setup()) : run(s.simulation_setup());
+      },
+      py::arg("scenario"), py::arg("law"), py::arg("name"), py::arg("controller"),
+      py::arg("keep_failures"), "The simulation behind coop.run_controller().");
+
+  m.def(
       "_write_results",
       [](const std::string& folder, const Scenario* scenario, const py::list& entries) {
-        std::error_code ec;
-        std::filesystem::create_directories(folder, ec);
-        if (ec || !std::filesystem::is_directory(folder)) {
-          throw std::invalid_argument(fmt::format("{}: cannot create the results folder: {}",
-                                                  folder, ec ? ec.message() : "not a directory"));
-        }
-        const std::filesystem::path dir(folder);
-        std::vector<RunSummary> summaries;
-        std::vector<std::pair<std::string, std::string>> failures;
-        std::vector<std::string> written;
+        ResultsFolder out(folder, scenario);
         for (const py::handle& item : entries) {
           const py::dict entry = py::reinterpret_borrow<py::dict>(item);
           const std::string name = entry["name"].cast<std::string>();
-          const std::string controller = entry["controller"].cast<std::string>();
           const py::object min_sv = entry["min_task_singular_value"];
           const Recording rec = recording_from_python(
               entry["signals"].cast<py::dict>(),
               min_sv.is_none() ? std::numeric_limits<double>::infinity() : min_sv.cast<double>());
-          const SimulationStats stats = stats_from_python(entry["stats"]);
           const py::object failed = entry["failed"];
-          const std::filesystem::path csv =
-              dir / (name + (failed.is_none() ? ".csv" : ".partial.csv"));
-          write_file_atomically(csv, to_csv(rec));
-          written.push_back(csv.string());
           if (failed.is_none()) {
-            summaries.push_back(summarize(name, controller, rec, stats));
-            if (scenario != nullptr) {
-              summaries.back().health = assess_health(rec, stats, health_inputs(*scenario));
-            }
+            out.add(name, entry["controller"].cast<std::string>(), rec,
+                    stats_from_python(entry["stats"]));
           } else {
-            failures.emplace_back(name, failed.cast<std::string>());
+            out.add_failure(name, failed.cast<std::string>(), rec);
           }
         }
-        if (scenario != nullptr) {
-          write_file_atomically(dir / "scenario.yaml", relocated_text(*scenario, dir));
-          written.push_back((dir / "scenario.yaml").string());
-        }
-        write_file_atomically(
-            dir / "summary.json",
-            scenario != nullptr
-                ? to_summary_json(scenario->source, summaries, failures, "", scenario->branches)
-                : to_summary_json("", summaries, failures));
-        written.push_back((dir / "summary.json").string());
+        out.finish();
+        std::vector<std::string> written;
+        for (const std::filesystem::path& p : out.written()) written.push_back(p.string());
         return written;
       },
       py::arg("folder"), py::arg("scenario"), py::arg("entries"),

@@ -13,7 +13,8 @@ namespace coop::python {
 void expose_object(py::module_& m) {
   py::enum_<ObjectType>(m, "ObjectType")
       .value("none", ObjectType::kNone)
-      .value("elastic", ObjectType::kElastic);
+      .value("elastic", ObjectType::kElastic)
+      .value("rigid", ObjectType::kRigid);
 
   py::class_<ElasticObjectModel>(m, "ElasticObjectModel",
                                  "Massless elastic object between two contacts (docs/model.md §3).")

@@ -58,15 +58,14 @@ py::dict to_python(const SimulationStats& s) {
   };
   d["position_limits"] = per_joint(s.position_limits, "instants", "first_time", "peak", excursion);
   d["velocity_limits"] = per_joint(s.velocity_limits, "instants", "first_time", "peak", excursion);
-  d["torque_saturation"] =
-      per_joint(s.torque_saturation, "instants", "first_time", "peak_ratio",
-                [](const TorqueSaturation& z) {
-                  return std::tuple{z.instants, z.first_time, z.peak_ratio};
-                });
-  d["chatter"] = per_joint(s.chatter, "longest", "first_time", "amplitude",
-                           [](const SampledChatter& z) {
-                             return std::tuple{z.longest, z.first_time, z.amplitude};
-                           });
+  d["torque_saturation"] = per_joint(s.torque_saturation, "instants", "first_time", "peak_ratio",
+                                     [](const TorqueSaturation& z) {
+                                       return std::tuple{z.instants, z.first_time, z.peak_ratio};
+                                     });
+  d["chatter"] =
+      per_joint(s.chatter, "longest", "first_time", "amplitude", [](const SampledChatter& z) {
+        return std::tuple{z.longest, z.first_time, z.amplitude};
+      });
   return d;
 }
 
@@ -162,7 +161,7 @@ void require(bool ok, std::string_view field, std::string_view expected, double 
 
 }  // namespace
 
-void check_options(const SimulationOptions& o, const SystemModel& plant) {
+void check_options(const SimulationOptions& o, std::size_t columns) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   require(positive(o.duration), "duration", "a finite number > 0", o.duration);
   require(positive(o.step), "step", "a finite number > 0", o.step);
@@ -187,8 +186,7 @@ void check_options(const SimulationOptions& o, const SystemModel& plant) {
   require(positive(o.max_force), "max_force", "a finite number > 0", o.max_force);
   require(positive(o.max_recorded_values), "max_recorded_values", "a finite number > 0",
           o.max_recorded_values);
-  const double values =
-      (std::floor(rows) + 1.0) * static_cast<double>(recording_columns(plant).size());
+  const double values = (std::floor(rows) + 1.0) * static_cast<double>(columns);
   if (values > o.max_recorded_values) {
     throw std::invalid_argument(
         fmt::format("SimulationOptions.max_recorded_values: the recording would hold {:.0f} values "
@@ -316,7 +314,9 @@ void expose_sim(py::module_& m) {
                      "largest recording, rows × columns")
       .def(
           "validate",
-          [](const SimulationOptions& o, const SystemModel& plant) { check_options(o, plant); },
+          [](const SimulationOptions& o, const SystemModel& plant) {
+            check_options(o, recording_columns(plant).size());
+          },
           py::arg("plant"),
           "Raises ValueError naming the first field `coop run` would reject for this plant.")
       .def("__repr__", [](const SimulationOptions& o) {
@@ -349,7 +349,7 @@ void expose_sim(py::module_& m) {
   m.def(
       "simulate",
       [](const SimulationSetup& setup, const ControllerParams& params) {
-        check_options(setup.options, setup.plant);
+        check_options(setup.options, recording_columns(setup).size());
         SimulationStats stats;
         Recording rec;
         try {

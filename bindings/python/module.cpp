@@ -9,6 +9,7 @@ PYBIND11_MODULE(_coop, m) {
   coop::python::expose_chain(m);
   coop::python::expose_object(m);
   coop::python::expose_cooperative(m);
+  coop::python::expose_spatial(m);
   coop::python::expose_planning(m);
   coop::python::expose_control(m);
   coop::python::expose_sim(m);

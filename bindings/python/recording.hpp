@@ -30,8 +30,9 @@ pybind11::object summary_entry(const std::string& name, const std::string& contr
                                const HealthInputs* health = nullptr);
 
 /// Throws std::invalid_argument naming the first field of `options` that `coop run` would
-/// reject for `plant` (the checks of the scenario loader's `simulation` section).
-void check_options(const SimulationOptions& options, const SystemModel& plant);
+/// reject for a recording of `columns` columns (the checks of the scenario loader's
+/// `simulation` section).
+void check_options(const SimulationOptions& options, std::size_t columns);
 
 /// Sets the Python error coop.SimulationError for `e` (attributes time, message, partial,
 /// stats, summary, run) and returns the exception object. `run` empty: no run name.

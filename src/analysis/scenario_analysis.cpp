@@ -19,6 +19,15 @@ std::vector<double> default_instants(const Scenario& scenario) {
   return {0.0, 0.5 * t_f, horizon};
 }
 
+void check_analysis_form(const Scenario& scenario) {
+  if (scenario.is_object_space()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: coop analyze takes the paper's planar two-arm form for now; this one is in the "
+        "object-space form ({})",
+        scenario.source, scenario.is_spatial() ? "space: spatial" : "task.object"));
+  }
+}
+
 void validate_analysis_options(const Scenario& scenario, const AnalysisOptions& options) {
   const double horizon = scenario.simulation.duration;
   for (double t : options.instants) {
@@ -149,6 +158,7 @@ RunAnalysis analyze_run(const Scenario& sc, const RunSpec& run, const AnalysisOp
 ScenarioAnalysis analyze_scenario(const Scenario& scenario, const std::vector<RunSpec>& runs,
                                   const AnalysisOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  check_analysis_form(scenario);
   validate_analysis_options(scenario, options);
   ScenarioAnalysis out;
   out.source = scenario.source;

@@ -158,17 +158,9 @@ class ObjectSpaceRecorder {
                     typename S::Angular(h.template tail<S::kAngular>()));
       push(h_obj);
     }
-    // Each hand's wrench on the object at its grasp point: the tip for the elastic object, the
-    // grasp frame's origin on the body for the rigid one.
-    for (int i = 0; i < n; ++i) {
-      const auto a = static_cast<std::size_t>(i);
-      if (rigid) {
-        const typename S::Vector p_g = data_.X_WO.act(plant.rigid_object.grasps[a].p);
-        push(shift_wrench<S>(data_.hand_wrenches[a], p_g - data_.arms[a].X_W_tip.p));
-      } else {
-        push(data_.hand_wrenches[a]);
-      }
-    }
+    // Each hand's wrench on the object where a wrist sensor reads it: at the hand frame's origin
+    // (the tip), world-aligned; what ControllerTpl::sense() gives.
+    for (const typename S::Motion& h : data_.hand_wrenches) push(h);
     // docs/model.md §8: each arm's internal wrench, h_int,i = h_is − (1/N) Σ_j h_js (the rows of
     // U⁻¹; h_r,k = h_int,k+1), then its squeeze: the internal force along the line from the
     // object centre to the grasp point, f_int,i · u_i, tension positive.

@@ -36,6 +36,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
         plant(plant_model),
         controller(control),
         data(plant_model),
+        sensed(plant_model),
         controlled(Controlled::error_checker_type(options.tolerance, options.tolerance)),
         // x = (q, q̇, object): ẋ_q = q̇ exactly (plant_dynamics()), the first nq rows of ẋ
         radau(plant_model.state_size(), {options.tolerance, options.tolerance, options.step,
@@ -52,7 +53,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
     ++evaluations;
     const Eigen::Index nq = tau.size();
     if (continuous) {
-      const Status s = controller.update(t, xm.head(nq), xm.segment(nq, nq), tau);
+      const Status s = sim.control(t, xm, tau);
       if (!ok(s)) controller_status = s;
       if (torque_limits) sim.saturate(t, tau, false);
     }
@@ -96,6 +97,7 @@ struct SimulatorTpl<S>::Impl final : OdeSystem {
   const SystemModelTpl<S>& plant;
   ControllerTpl<S>& controller;
   SystemDataTpl<S> data;
+  SystemDataTpl<S> sensed;  ///< plant_kinematics() at the state of a sensing controller's update
   Rk4 rk4;
   Controlled controlled;
   Radau5 radau;
@@ -155,6 +157,17 @@ template <class S>
 SimulatorTpl<S>::~SimulatorTpl() = default;
 
 template <class S>
+Status SimulatorTpl<S>::control(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+  const Eigen::Index nq = tau.size();
+  if (controller_.senses_wrenches()) {
+    plant_kinematics(plant_, impl_->sensed, x);
+    controller_.sense(impl_->sensed.hand_wrenches);
+  }
+  return controller_.update(t, x.head(nq), x.segment(nq, nq), tau);
+}
+
+template <class S>
 void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   t_ = t;
   x_ = x;
@@ -180,8 +193,7 @@ void SimulatorTpl<S>::reset(double t, const Eigen::Ref<const Eigen::VectorXd>& x
   next_sample_ = t;
   if (!impl_->continuous) {
     // First zero-order-hold sample at t.
-    const Eigen::Index nq = tau_.size();
-    controller_status_ = controller_.update(t, x_.head(nq), x_.segment(nq, nq), impl_->tau);
+    controller_status_ = control(t, x_, impl_->tau);
     count_chatter(t, impl_->tau);
     saturate(t, impl_->tau, true);
     sample_index_ = 1;
@@ -198,8 +210,7 @@ template <class S>
 const Eigen::VectorXd& SimulatorTpl<S>::torque() noexcept {
   if (impl_->continuous) {
     // counted at the accepted steps (check_step()), not here
-    const Eigen::Index nq = tau_.size();
-    controller_.update(t_, x_.head(nq), x_.segment(nq, nq), tau_);
+    control(t_, x_, tau_);
     saturate(t_, tau_, false);
   } else {
     tau_ = impl_->tau;
@@ -318,7 +329,7 @@ StepStatus SimulatorTpl<S>::check_step(double t,
   }
   if (options_.torque_limits && impl_->continuous) {
     // the demand at the step's end (SimulationStats::torque_saturation)
-    const Status s = controller_.update(t, x.head(nq), x.segment(nq, nq), step_tau_);
+    const Status s = control(t, x, step_tau_);
     if (ok(s)) saturate(t, step_tau_, true);
   }
   return StepStatus::kOk;
@@ -332,8 +343,8 @@ StepStatus SimulatorTpl<S>::integrate_segment(double t_end) noexcept {
   if (length <= 0.0) return StepStatus::kOk;
   // An interval no step can take, below min_step or within a few ulps of t_end (an output
   // instant k Δt_out, or a loop's t += Δt, just past the sample j T taken): the state holds.
-  if (length <= std::max(options_.min_step, 4.0 * std::numeric_limits<double>::epsilon() *
-                                                std::abs(t_end))) {
+  if (length <=
+      std::max(options_.min_step, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t_end))) {
     t_ = t_end;
     return StepStatus::kOk;
   }
@@ -442,8 +453,7 @@ StepStatus SimulatorTpl<S>::advance_to(double t_end) noexcept {
     status = integrate_segment(sample_due ? std::min(t_end, next_sample_) : t_end);
     if (status == StepStatus::kOk && sample_due && t_ >= next_sample_ - slack) {
       // Zero-order hold: sample the controller at t_k = t_0 + k T, hold until t_{k+1}.
-      const Eigen::Index nq = tau_.size();
-      const Status s = controller_.update(t_, x_.head(nq), x_.segment(nq, nq), impl_->tau);
+      const Status s = control(t_, x_, impl_->tau);
       count_chatter(t_, impl_->tau);
       saturate(t_, impl_->tau, true);
       if (!ok(s)) {
@@ -791,10 +801,16 @@ template class SimulatorTpl<Spatial>;
 template <class S>
 Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& params,
                    SimulationStats* stats, const std::atomic<bool>* stop) {
-  const SimulationOptions& opt = setup.options;
-  std::unique_ptr<ControllerTpl<S>> controller =
+  const std::unique_ptr<ControllerTpl<S>> controller =
       make_configured_controller<S>(setup.controller, params);
-  SimulatorTpl<S> sim(setup.plant, *controller, opt);
+  return simulate(setup, *controller, stats, stop);
+}
+
+template <class S>
+Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& controller,
+                   SimulationStats* stats, const std::atomic<bool>* stop) {
+  const SimulationOptions& opt = setup.options;
+  SimulatorTpl<S> sim(setup.plant, controller, opt);
   sim.reset(0.0, initial_state(setup));
 
   Recording rec;
@@ -866,6 +882,8 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
   template std::vector<std::string> recording_columns<S>(const SimulationSetupTpl<S>&); \
   template Eigen::VectorXd initial_state<S>(const SimulationSetupTpl<S>&);              \
   template Recording simulate<S>(const SimulationSetupTpl<S>&, const ControllerParams&, \
+                                 SimulationStats*, const std::atomic<bool>*);           \
+  template Recording simulate<S>(const SimulationSetupTpl<S>&, ControllerTpl<S>&,       \
                                  SimulationStats*, const std::atomic<bool>*);
 COOP_INSTANTIATE_SIMULATE(Planar)
 COOP_INSTANTIATE_SIMULATE(Spatial)

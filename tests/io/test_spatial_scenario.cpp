@@ -154,14 +154,20 @@ TEST(SpatialScenario, DualArmBoxRunsAndTheHandsCarryTheBox) {
 
 // docs/model.md §7: dual_arm_box's box starts where its grasps carry it (object.start: static,
 // the default). Checked from first principles on the recorded row at t = 0: the hands' forces
-// (h_<arm>_f, at the grasp points) balance the weight, Σ f_i + m g = 0, and their moments
-// about the centre of mass balance, Σ (p_G,i − c) × f_i + m_i = 0, with p_G,i the grasp frames
-// on the recorded box pose. The relaxed start carries almost none of the weight. Catches a
-// settle that is skipped, solved for the wrong sign of gravity, or balanced at the wrong point.
+// (h_<arm>_f, at the arms' tips, where a wrist sensor reads them) balance the weight,
+// Σ f_i + m g = 0, and their moments about the centre of mass balance, Σ (p_i − c) × f_i + m_i
+// = 0, with p_i each tip from the forward kinematics of the recorded q. The relaxed start
+// carries almost none of the weight. Catches a settle that is skipped, solved for the wrong sign
+// of gravity, or balanced at the wrong point, and wrenches recorded at another point (the grasp
+// frame's origin: 1e-2 N·m off), in another frame or with the other sign.
 TEST(SpatialScenario, DualArmBoxStartsWhereItsGraspsCarryTheBox) {
   for (const bool relaxed : {false, true}) {
-    std::vector<std::string> overrides = {"simulation.duration=0.001",
-                                          "simulation.output_step=0.001"};
+    // Grasp springs stiffer along some axes than others and the centre of mass off the middle:
+    // with isotropic springs and a symmetric load, each grasp's offset p_G − p_i is parallel to
+    // its force, and the moments at p_G and at p_i agree.
+    std::vector<std::string> overrides = {
+        "simulation.duration=0.001", "simulation.output_step=0.001",
+        "object.grasp_stiffness=[5000, 4000, 3000, 100, 120, 140]", "object.com=[0.04, 0.01, 0.0]"};
     if (relaxed) overrides.push_back("object.start=relaxed");
     const Scenario sc = load_scenario(kScenarios + "dual_arm_box.yaml", overrides);
     const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
@@ -181,9 +187,13 @@ TEST(SpatialScenario, DualArmBoxStartsWhereItsGraspsCarryTheBox) {
         f[k] = at0("h_" + arm + "_f" + std::string(1, "xyz"[k]));
         n[k] = at0("h_" + arm + "_m" + std::string(1, "xyz"[k]));
       }
-      const Eigen::Vector3d p_g = X_o.act(setup.plant.rigid_object.grasps[i].p);
+      const ChainModel<Spatial>& chain = setup.plant.arms[i];
+      Eigen::VectorXd q(chain.nq());
+      for (int k = 0; k < chain.nq(); ++k) q[k] = at0("q_" + arm + "_" + std::to_string(k + 1));
+      ChainData<Spatial> data(chain);
+      forward_kinematics(chain, data, q);
       force += f;
-      moment += (p_g - c).cross(f) + n;
+      moment += (data.X_W_tip.p - c).cross(f) + n;
     }
     const double weight = m * 9.81;
     RecordProperty(relaxed ? "relaxed_residual_N" : "static_residual_N", test::sci(force.norm()));

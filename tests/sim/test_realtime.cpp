@@ -662,5 +662,57 @@ TEST(RealTime, SpatialSimulatorStepWithARigidObjectDoesNotAllocate) {
   }
 }
 
+// A controller of one's own that senses the wrist wrenches (ControllerTpl::sense()): the plant
+// kinematics the simulator computes for it before every update are on the real-time path too.
+class SensingScheme final : public SpatialController {
+ public:
+  explicit SensingScheme(std::unique_ptr<SpatialController> scheme) : scheme_(std::move(scheme)) {}
+  void configure(const SpatialControllerSetup&, const ControllerParams&) override {}
+  bool senses_wrenches() const noexcept override { return true; }
+  void sense(const std::vector<Spatial::Motion>& h) noexcept override {
+    ++senses;
+    for (const Spatial::Motion& w : h) load += w.norm();
+  }
+  Status update(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& dq,
+                Eigen::Ref<Eigen::VectorXd> tau) noexcept override {
+    return scheme_->update(t, q, dq, tau);
+  }
+  ControllerType type() const override { return scheme_->type(); }
+  long senses = 0;
+  double load = 0.0;
+
+ private:
+  std::unique_ptr<SpatialController> scheme_;
+};
+
+TEST(RealTime, SpatialSimulatorWithASensingControllerDoesNotAllocate) {
+  const test::PandasHoldingBox p = test::passive_pandas_holding_rigid_box(2e3, 60.0, 50.0, 2.0);
+  const SpatialControllerSetup setup = test::holding_setup(p);
+  const Eigen::VectorXd x0 = test::box_at_rest(p);
+  for (double period : {0.0, 2e-5}) {
+    SimulationOptions opt;
+    opt.integrator = IntegratorType::kRadau;
+    opt.step = 2e-5;
+    opt.control_period = period;
+    SensingScheme c(make_configured_controller(setup, test::spatial_joint_space_params()));
+    SpatialSimulator sim(p.model, c, opt);
+    AllocationGuard g;
+    sim.reset(0.0, x0);
+    StepStatus worst = StepStatus::kOk;
+    for (int k = 1; k <= 10; ++k) {
+      const StepStatus s = sim.advance_to(2e-3 * k);
+      if (s != StepStatus::kOk) worst = s;
+    }
+    g.stop();
+    EXPECT_EQ(worst, StepStatus::kOk) << period;
+    EXPECT_EQ(g.allocations(), 0) << period;
+    EXPECT_EQ(g.frees(), 0) << period;
+    EXPECT_EQ(g.eigen_violations(), 0) << period;
+    EXPECT_GT(c.senses, 10) << period;  // sensed before every update
+    EXPECT_GT(c.load, 0.0) << period;   // the hands carry the box
+  }
+}
+
 }  // namespace
 }  // namespace coop

@@ -19,7 +19,7 @@ Quick start::
 
 from ._coop import *  # noqa: F401,F403
 from ._coop import __version__  # noqa: F401
-from .results import Results, run, write_results  # noqa: F401
+from .results import Results, run, run_controller, write_results  # noqa: F401
 from .sweep import read_sweep_table, sweep  # noqa: F401
 from .analysis import analyze  # noqa: F401
 

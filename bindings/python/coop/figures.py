@@ -278,10 +278,15 @@ def runs_from_results(results):
     Returns:
         dict run name -> :class:`RunData` (``path`` None), coloured as :func:`load_runs` does.
     """
+    from . import object_figures  # it imports this module
     out = {}
     for name, res in results.items():
         columns = {k: np.asarray(v, dtype=float) for k, v in res["signals"].items()}
-        missing = [c for c in REQUIRED_COLUMNS if c not in columns]
+        summary = res.get("summary")
+        # a run's summary in the object-space form lists its internal wrenches
+        object_space = "internal_wrenches" in summary if summary else "e_p_o" in columns
+        required = object_figures.REQUIRED_COLUMNS if object_space else REQUIRED_COLUMNS
+        missing = [c for c in required if c not in columns]
         if missing:
             raise ResultsError(f"results[{name!r}]: missing column(s) {', '.join(missing)}")
         if len(columns["t"]) == 0:

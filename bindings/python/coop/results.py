@@ -17,7 +17,11 @@ RUN_NAME = re.compile(r"[A-Za-z0-9_]+")
 
 REQUIRED_SIGNALS = ("t", "p_a_x", "p_a_y", "p_a_ref_x", "p_a_ref_y", "h_r_fx", "h_r_fy",
                     "h_r_m")
-"""Columns the summary needs (docs/output.md)."""
+"""Columns the summary needs in the paper's two-arm form (docs/output.md)."""
+
+OBJECT_SPACE_SIGNALS = ("t", "e_p_o", "e_R_o")
+"""Columns the summary needs in the object-space form (docs/output.md): with ``e_p_o`` the
+signals are read in that form."""
 
 
 class Results(dict):
@@ -67,6 +71,38 @@ def run(scenario, runs=None, on_failure="raise"):
     return Results(out, scenario)
 
 
+def run_controller(scenario, law, name="own", controller=None, on_failure="raise"):
+    """Simulate a control law of one's own on a scenario's system, through the same recording,
+    summary and health verdict as :func:`run` (docs/own-controller.md).
+
+    Args:
+        scenario: a :class:`coop.Scenario` of any form (planar, spatial, N arms).
+        law: a callable ``law(t, q, dq, wrenches) -> tau``: time [s], stacked joint positions
+            and rates (shape (nq,)), and ``wrenches`` (shape (n_arms, 3) planar, (n_arms, 6)
+            spatial): what each wrist force/torque sensor reads, the wrench the hand exerts on
+            the object at its tip, world-aligned, force first [N, N·m]. It returns the joint
+            torques, shape (nq,). With ``simulation.control_period`` > 0 it is called at the
+            control samples only and its torques are held in between; otherwise at every
+            evaluation of the plant's right-hand side. An exception in ``law`` stops the run and
+            propagates.
+        name: the run's name ([A-Za-z0-9_]+; it names ``<name>.csv``).
+        controller: the label of ``"controller"`` in the result and summary.json; default
+            ``name``.
+        on_failure: as in :func:`run`.
+
+    Returns:
+        :class:`Results` with one entry, ``name``, as :func:`run` gives for a scenario run;
+        merge it with :func:`run`'s (``results.update(...)``) to write and plot them together.
+    """
+    if on_failure not in ("raise", "keep"):
+        raise ValueError(f"on_failure: expected 'raise' or 'keep', got {on_failure!r}")
+    if not RUN_NAME.fullmatch(str(name)):
+        raise ValueError(f"name: a run name must match [A-Za-z0-9_]+, got {name!r}")
+    label = str(controller) if controller is not None else str(name)
+    entry = _coop._run_controller(scenario, law, str(name), label, on_failure == "keep")
+    return Results({str(name): entry}, scenario)
+
+
 def _entry(name, result):
     if not RUN_NAME.fullmatch(str(name)):
         raise ValueError(f"results[{name!r}]: a run name must match [A-Za-z0-9_]+ "
@@ -75,7 +111,8 @@ def _entry(name, result):
         raise ValueError(f"results[{name!r}]: expected a dict with 'signals' "
                          "(a result of coop.run)")
     signals = dict(result["signals"])
-    missing = [c for c in REQUIRED_SIGNALS if c not in signals]
+    required = OBJECT_SPACE_SIGNALS if "e_p_o" in signals else REQUIRED_SIGNALS
+    missing = [c for c in required if c not in signals]
     if missing:
         raise ValueError(f"results[{name!r}]['signals']: missing column(s) {', '.join(missing)}")
     summary = result.get("summary") or {}
@@ -123,4 +160,4 @@ def write_results(folder, results, scenario=None):
     return [Path(p) for p in written]
 
 
-__all__ = ["Results", "run", "write_results"]
+__all__ = ["Results", "run", "run_controller", "write_results"]

@@ -74,14 +74,19 @@ struct ScenarioAnalysis {
 /// t = 0, t_f/2 (t_f the motion's duration, clipped to the horizon) and the horizon.
 std::vector<double> default_instants(const Scenario& scenario);
 
+/// Checks that the analysis applies: the paper's planar two-arm form (the linearized analysis of
+/// the object-space form, spatial or `task.object`, is not implemented yet).
+/// @throws std::invalid_argument naming the scenario and its form otherwise.
+void check_analysis_form(const Scenario& scenario);
+
 /// Checks the options against the scenario.
 /// @throws std::invalid_argument naming the offending value: an instant outside
 /// [0, simulation.duration], a period ≤ 0 (or not finite), path_samples < 2.
 void validate_analysis_options(const Scenario& scenario, const AnalysisOptions& options);
 
 /// Analyses the given runs of the scenario (all when `runs` is empty).
-/// @throws std::invalid_argument as validate_analysis_options(), or when the reference cannot
-/// be inverted at an instant.
+/// @throws std::invalid_argument as check_analysis_form() and validate_analysis_options(), or
+/// when the reference cannot be inverted at an instant.
 ScenarioAnalysis analyze_scenario(const Scenario& scenario, const std::vector<RunSpec>& runs,
                                   const AnalysisOptions& options = {});
 

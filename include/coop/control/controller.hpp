@@ -93,6 +93,17 @@ class ControllerTpl {
                         Eigen::Ref<Eigen::VectorXd> tau) noexcept = 0;
 
   virtual ControllerType type() const = 0;
+
+  /// Whether update() reads the wrist wrenches: the simulator then calls sense() before every
+  /// update(), at the same state. The built-in schemes do not (false).
+  virtual bool senses_wrenches() const noexcept { return false; }
+  /// The wrist force/torque sensors at the state of the next update(): h_i, the wrench hand i
+  /// exerts on the object, world-aligned at its tip (the hand frame's origin), force first
+  /// (SystemDataTpl::hand_wrenches; the columns h_<arm>_… of docs/output.md).
+  /// @note Real-time safe: no allocation, no throw.
+  virtual void sense(const std::vector<typename S::Motion>& hand_wrenches) noexcept {
+    static_cast<void>(hand_wrenches);
+  }
 };
 
 using Controller = ControllerTpl<Planar>;

@@ -129,6 +129,10 @@ class SimulatorTpl {
   struct Impl;
 
  private:
+  /// controller_.update() at (t, x), with the wrist wrenches at x first for a controller that
+  /// senses them (ControllerTpl::senses_wrenches()).
+  Status control(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                 Eigen::Ref<Eigen::VectorXd> tau) noexcept;
   StepStatus check_state() noexcept;
   /// The first entry of x that is not finite, or a joint rate with |q̇| > max_joint_speed; −1
   /// if none (the divergence test of check_state() and check_step()).
@@ -274,6 +278,14 @@ Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup);
 /// @throws SimulationError on divergence, step-size underflow or a failed controller.
 template <class S>
 Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& params,
+                   SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr);
+
+/// simulate() with a controller of one's own (docs/own-controller.md): `controller`, configured
+/// by the caller, closes the loop instead of one built from ControllerParams; the recording,
+/// its columns and the failures are those of the built-in schemes. A controller that
+/// senses_wrenches() gets the wrist wrenches before every update().
+template <class S>
+Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& controller,
                    SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace coop
