@@ -56,6 +56,7 @@ add_library(coop
   src/planning/task_reference.cpp
   src/planning/kinematic_inversion.cpp
   src/planning/chain_inverse_kinematics.cpp
+  src/planning/chain_ik_search.cpp
   src/planning/reference_check.cpp
   src/control/controller.cpp
   src/sim/plant.cpp

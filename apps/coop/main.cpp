@@ -18,14 +18,18 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "coop/analysis/scenario_analysis.hpp"
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/planar_chain.hpp"
 #include "coop/arm/urdf.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/results_folder.hpp"
 #include "coop/io/scenario.hpp"
+#include "coop/io/scenario_completion.hpp"
+#include "coop/planning/chain_ik_search.hpp"
 #include "coop/sim/simulator.hpp"
 #include "coop/sweep/sweep_runner.hpp"
 #include "coop/sweep/sweep_spec.hpp"
@@ -352,8 +356,9 @@ int plot_command(const std::string& dir, bool animation) {
 
 // --- coop analyze ----------------------------------------------------------------------------
 
-// "0,1.5,4" -> {0, 1.5, 4}.
-std::vector<double> parse_instants(const std::string& text) {
+// "0,1.5,4" -> {0, 1.5, 4}; `option` and `what` name the option and its numbers in the error.
+std::vector<double> parse_numbers(const std::string& text, std::string_view option,
+                                  std::string_view what) {
   std::vector<double> out;
   std::size_t begin = 0;
   while (begin <= text.size()) {
@@ -367,8 +372,7 @@ std::vector<double> parse_instants(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != item.size() || !std::isfinite(v)) {
-      throw BadInput(
-          fmt::format("--at: expected comma-separated times in seconds, got '{}'", text));
+      throw BadInput(fmt::format("{}: expected comma-separated {}, got '{}'", option, what, text));
     }
     out.push_back(v);
     begin = end + 1;
@@ -388,7 +392,7 @@ int analyze_command(const std::string& file, const std::vector<std::string>& run
   std::vector<coop::RunSpec> runs;
   for (const coop::RunSpec* r : select_runs(sc, run_names)) runs.push_back(*r);
   coop::AnalysisOptions options;
-  if (!at.empty()) options.instants = parse_instants(at);
+  if (!at.empty()) options.instants = parse_numbers(at, "--at", "times in seconds");
   options.period = period;
   try {
     coop::validate_analysis_options(sc, options);
@@ -445,7 +449,8 @@ const char* joint_type(coop::JointType type) {
 }
 
 // Prints the chain that load_urdf() makes of the file: joints, bodies, total mass, reach.
-int inspect_command(const std::string& file, const std::string& base, const std::string& tip) {
+int inspect_command(const std::string& file, const std::string& base, const std::string& tip,
+                    const std::string& at) {
   coop::UrdfOptions options;
   options.base = base;
   options.tip = tip;
@@ -493,19 +498,105 @@ int inspect_command(const std::string& file, const std::string& base, const std:
     fmt::print("not part of the chain (behind moving joints off the path): {}\n",
                names_of(info.ignored));
   }
-  // Reach at q = 0: Σ |o_{k+1} − o_k| over the joint origins o_1 … o_n, plus |tip − o_n|.
-  coop::ChainData<coop::Spatial> data(model);
-  coop::forward_kinematics(model, data, Eigen::VectorXd::Zero(model.nq()));
-  double reach = 0.0;
-  for (int k = 1; k < model.nq(); ++k) {
-    reach += (data.X_W[static_cast<std::size_t>(k + 1)].p - data.X_W[static_cast<std::size_t>(k)].p)
-                 .norm();
-  }
-  reach += (data.X_W_tip.p - data.X_W[static_cast<std::size_t>(model.nq())].p).norm();
   fmt::print(
-      "reach: {:g} m (the sum of the distances between successive joint origins and from "
-      "the last joint to the tip, at q = 0)\n",
-      reach);
+      "reach: {:g} m (the sum of the distances between successive joint origins and from the "
+      "last joint to the tip, plus each prismatic joint's travel: how far from joint 1 the tip "
+      "can be)\n",
+      coop::chain_reach(model));
+  if (!at.empty()) {
+    const std::vector<double> values = parse_numbers(at, "--at", "joint positions [rad or m]");
+    if (static_cast<int>(values.size()) != model.nq()) {
+      throw BadInput(
+          fmt::format("{}: --at: expected {} joint positions (one per moving joint), "
+                      "got {}",
+                      file, model.nq(), values.size()));
+    }
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), model.nq());
+    coop::ChainData<coop::Spatial> data(model);
+    coop::forward_kinematics(model, data, q);
+    const Eigen::Matrix3d& R = data.X_W_tip.R;
+    const Eigen::Vector3d& p = data.X_W_tip.p;
+    // URDF's rpy: R = R_z(y) R_y(p) R_x(r)
+    const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+    const double roll = std::atan2(R(2, 1), R(2, 2));
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    const Eigen::Quaterniond quat(R);
+    fmt::print("tip at q = ({}), in the base link's frame:\n", fmt::join(values, ", "));
+    fmt::print("  position ({:.9g}, {:.9g}, {:.9g}) m, {:.6g} m from joint 1\n", p.x(), p.y(),
+               p.z(), (p - coop::chain_reach_origin(model)).norm());
+    fmt::print(
+        "  rpy ({:.9g}, {:.9g}, {:.9g}) rad; quaternion (w, x, y, z) ({:.9g}, {:.9g}, "
+        "{:.9g}, {:.9g})\n",
+        roll + 0.0, pitch + 0.0, yaw + 0.0, quat.w() + 0.0, quat.x() + 0.0, quat.y() + 0.0,
+        quat.z() + 0.0);  // + 0.0: no "-0"
+    const auto [joint, margin] = coop::nearest_joint_limit(model, q);
+    if (joint < 0) {
+      fmt::print("  no joint has position limits\n");
+    } else {
+      const auto& j = model.joints[static_cast<std::size_t>(joint)];
+      fmt::print("  nearest limit: {} at {:g} {} from its {} limit{}\n", j.name, margin,
+                 j.type == coop::JointType::kPrismatic ? "m" : "rad",
+                 q[joint] - j.limits.lower <= j.limits.upper - q[joint] ? "lower" : "upper",
+                 margin < 0.0 ? " (beyond it)" : "");
+    }
+  }
+  return kExitOk;
+}
+
+// --- coop complete ----------------------------------------------------------------------------
+
+// Finds the seeds a scenario leaves out, prints what the task asks of each arm, writes the file.
+int complete_command(const std::string& file, std::string out, int restarts) {
+  coop::ChainIkSearchOptions search;
+  search.restarts = restarts;
+  coop::ScenarioCompletion c = coop::complete_scenario(file, search);
+  int found = 0;
+  for (const coop::ArmCompletion& a : c.arms) {
+    std::vector<std::string> seed;
+    for (Eigen::Index k = 0; k < a.seed.size(); ++k)
+      seed.push_back(fmt::format("{:.6g}", a.seed[k]));
+    if (a.searched) {
+      ++found;
+      fmt::print(
+          "arm '{}': seed [{}] (searched: {} of {} solves within the joint limits "
+          "converged; the best-conditioned kept, manipulability {:.4g})\n",
+          a.arm, fmt::join(seed, ", "), a.solutions, a.attempts, a.manipulability);
+    } else {
+      fmt::print("arm '{}': seed [{}] (the file's)\n", a.arm, fmt::join(seed, ", "));
+    }
+    fmt::print(
+        "  along the task: reach margin {:.4g} m at t = {:.4g} s (reach {:.4g} m from "
+        "joint 1)",
+        a.reach_margin, a.reach_margin_time, a.reach);
+    if (a.limit_joint.empty()) {
+      fmt::print("; no joint has position limits\n");
+    } else {
+      fmt::print("; nearest limit {} at {:.4g} from it at t = {:.4g} s\n", a.limit_joint,
+                 a.limit_margin, a.limit_time);
+    }
+  }
+  const double period = c.scenario.simulation.control_period;
+  fmt::print(
+      "gains: coop analyze does not take the object-space form yet, so no gains are predicted "
+      "for {}; start from a shipped scenario's for similar arms and check them with "
+      "scripts/sampled_gains.py (docs/own-robot.md)\n",
+      period > 0.0 ? fmt::format("control_period = {:g} s", period)
+                   : std::string("continuous control"));
+  if (out.empty()) {
+    const std::filesystem::path in(file);
+    out = (in.parent_path() / (in.stem().string() + ".complete.yaml")).string();
+  }
+  const std::filesystem::path target(out);
+  std::filesystem::path folder = target.parent_path();
+  if (folder.empty()) folder = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw BadInput(fmt::format("{}: --out: no such folder {}", out, folder.string()));
+  }
+  const std::string text = coop::relocated_text(c.scenario, folder);
+  coop::parse_scenario(text, out);  // the completed file loads as it is
+  coop::write_file_atomically(target, text);
+  fmt::print("wrote {} ({} seed{} found)\n", out, found, found == 1 ? "" : "s");
   return kExitOk;
 }
 
@@ -713,6 +804,26 @@ int main(int argc, char** argv) {
   inspect->add_option("robot", robot_file, "robot file (URDF)")->required();
   inspect->add_option("--tip", tip_link, "tip link (default: the only leaf link)");
   inspect->add_option("--base", base_link, "base link (default: the URDF's root link)");
+  std::string inspect_at;
+  inspect->add_option("--at", inspect_at,
+                      "comma-separated joint positions [rad or m]: print the tip pose there and "
+                      "the joint nearest its limit");
+
+  CLI::App* complete = app.add_subcommand(
+      "complete",
+      "find the seed postures a scenario leaves out and report the reach and joint-limit "
+      "margins along its task (docs/own-robot.md)");
+  std::string complete_file;
+  std::string complete_out;
+  int restarts = 32;
+  complete->add_option("scenario", complete_file, "scenario file (YAML), object-space form")
+      ->required();
+  complete->add_option("--out", complete_out,
+                       "the completed file (default: SCENARIO's folder, <stem>.complete.yaml)");
+  complete
+      ->add_option("--restarts", restarts,
+                   "inverse kinematics restarts per arm, besides none (default 32)")
+      ->check(CLI::Range(1, 100000));
 
   CLI::App* sweep =
       app.add_subcommand("sweep", "run a parameter sweep of a scenario (docs/sweep.md)");
@@ -765,7 +876,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*inspect) return inspect_command(robot_file, base_link, tip_link);
+    if (*inspect) return inspect_command(robot_file, base_link, tip_link, inspect_at);
+    if (*complete) return complete_command(complete_file, complete_out, restarts);
     if (*validate) {
       const coop::Scenario sc = coop::load_scenario(file, overrides);
       fmt::print("{}: ok ({} arms, {} runs)\n", file, sc.n_arms(), sc.runs.size());

@@ -1,6 +1,7 @@
 // Spatial arms from URDF: coop.load_arm() returns an Arm with its kinematics and dynamics as
 // numpy-returning methods (include/coop/arm/urdf.hpp, chain_algorithms.hpp).
 
+#include <fmt/format.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -8,7 +9,9 @@
 #include <optional>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/planar_chain.hpp"
 #include "coop/arm/urdf.hpp"
+#include "coop/planning/chain_ik_search.hpp"
 #include "expose.hpp"
 #include "spatial_arm.hpp"
 
@@ -65,7 +68,72 @@ void expose_chain(py::module_& m) {
       .def("tip_pose", &SpatialArm::tip_pose, py::arg("q"),
            "4 × 4 world transform of the tip frame (tool included)")
       .def("jacobian", &SpatialArm::jacobian, py::arg("q"),
-           "6 × nq tip Jacobian, world-aligned, at the tip origin, linear rows first");
+           "6 × nq tip Jacobian, world-aligned, at the tip origin, linear rows first")
+      .def(
+          "manipulability",
+          [](const SpatialArm& a, const Eigen::VectorXd& q) {
+            if (q.size() != a.nq()) throw std::invalid_argument("q must have size nq");
+            ChainIkData<Spatial> data(a.model());
+            return null_space_objective(a.model(), data, q, NullSpaceObjective::kManipulability);
+          },
+          py::arg("q"), "w = √det(J Jᵀ) of the tip Jacobian at q [Yoshikawa 1985]")
+      .def(
+          "inverse_kinematics",
+          [](const SpatialArm& a, const Eigen::Matrix4d& pose, std::optional<Eigen::VectorXd> seed,
+             int restarts, double tolerance, bool respect_limits, unsigned random_seed,
+             bool full) -> py::object {
+            if (seed && seed->size() != a.nq()) {
+              throw std::invalid_argument(
+                  fmt::format("seed must have size nq = {}, got {}", a.nq(), seed->size()));
+            }
+            if (restarts < 0) throw std::invalid_argument("restarts must be >= 0");
+            ChainIkSearchOptions options;
+            options.restarts = restarts;
+            options.random_seed = random_seed;
+            options.ik.tolerance = tolerance;
+            options.ik.respect_limits = respect_limits;
+            const Pose<Spatial> X_ref = pose_from_matrix(pose);
+            const ChainIkSolution s =
+                search_chain_ik(a.model(), X_ref, seed ? &*seed : nullptr, options);
+            if (full) {
+              py::dict d;
+              d["q"] = s.q;
+              d["converged"] = s.converged();
+              d["status"] = std::string(to_string(s.result.status));
+              d["error"] = s.result.error_norm;
+              d["iterations"] = s.result.iterations;
+              d["manipulability"] = s.manipulability;
+              d["limit_margin"] = s.limit_margin;
+              d["limit_joint"] =
+                  s.limit_joint < 0
+                      ? py::object(py::none())
+                      : py::object(py::str(
+                            a.model().joints[static_cast<std::size_t>(s.limit_joint)].name));
+              d["attempts"] = s.attempts;
+              d["solutions"] = s.solutions;
+              return d;
+            }
+            if (!s.converged()) {
+              throw std::invalid_argument(fmt::format(
+                  "inverse_kinematics: no solution{} in {} attempt(s); the best ended with {} "
+                  "(error {:.3g} m or rad); the pose is {:.4g} m from joint 1, which reaches "
+                  "{:.4g} m",
+                  respect_limits ? " within the joint limits" : "", s.attempts,
+                  to_string(s.result.status), s.result.error_norm,
+                  (X_ref.p - chain_reach_origin(a.model())).norm(), chain_reach(a.model())));
+            }
+            return py::cast(s.q);
+          },
+          py::arg("pose"), py::arg("seed") = py::none(), py::arg("restarts") = 32,
+          py::arg("tolerance") = 1e-10, py::arg("respect_limits") = true,
+          py::arg("random_seed") = 0, py::arg("full") = false,
+          "Joint positions q with tip_pose(q) = pose (4 × 4, world frame) by damped Newton "
+          "within the joint limits: from `seed` if given (its branch, if it converges), else "
+          "from `restarts` postures spread over the joint ranges, keeping the solution of "
+          "largest manipulability (coop::search_chain_ik; deterministic for a random_seed). "
+          "Raises ValueError when no attempt converged; full=True returns a dict instead (q, "
+          "converged, status, error, iterations, manipulability, limit_margin, limit_joint, "
+          "attempts, solutions).");
 
   m.def(
       "load_arm",

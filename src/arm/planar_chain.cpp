@@ -80,6 +80,15 @@ double chain_reach(const ChainModel<S>& model) {
 template double chain_reach(const ChainModel<Planar>&);
 template double chain_reach(const ChainModel<Spatial>&);
 
+template <class S>
+typename S::Vector chain_reach_origin(const ChainModel<S>& model) {
+  if (model.joints.empty()) return model.base.p;
+  return model.base.act(model.joints.front().placement.p);
+}
+
+template Planar::Vector chain_reach_origin(const ChainModel<Planar>&);
+template Spatial::Vector chain_reach_origin(const ChainModel<Spatial>&);
+
 namespace {
 
 // A spatial rotation about z, as the planar rotation it is; throws otherwise.

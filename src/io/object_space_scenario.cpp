@@ -11,6 +11,9 @@
 #include <string_view>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/planar_chain.hpp"
+#include "coop/io/scenario_completion.hpp"
+#include "coop/planning/chain_ik_search.hpp"
 #include "coop/planning/chain_inverse_kinematics.hpp"
 #include "limits.hpp"
 #include "scenario_readers.hpp"
@@ -128,16 +131,20 @@ ArmEntry<S> read_arm(const Reader& r, const Field& field, const std::filesystem:
       {"name", "urdf", "tip", "tool", "base", "seed", "stick", "links", "elbow", "model"});
   const Field name_field = m.require("name");
   const std::string name = r.name(name_field.mark, name_field.path, name_field.node);
+  // complete_scenario() finds the seeds a file leaves out (empty here).
+  const std::optional<Field> seed = r.completion != nullptr ? m.get("seed") : m.require("seed");
   ArmEntry<S> out{Form<S>::read_chain(r, m, name, folder),
                   {},
                   std::nullopt,
                   field,
-                  m.require("seed"),
+                  seed.value_or(field),
                   m.get("model"),
                   m.get("links").has_value()};
   const auto n = static_cast<std::size_t>(out.arm.nq());
-  out.seed = r.vector(out.seed_field, n, Sign::kAny,
-                      fmt::format("{} values (one per joint of {})", n, name));
+  if (seed) {
+    out.seed = r.vector(out.seed_field, n, Sign::kAny,
+                        fmt::format("{} values (one per joint of {})", n, name));
+  }
   if (auto f = m.get("stick")) out.stick = read_pose<S>(r, *f);
   return out;
 }
@@ -333,6 +340,54 @@ void check_layout(const Reader& r, const std::vector<ArmEntry<S>>& entries, cons
   }
 }
 
+/// complete_scenario(): each arm's entry in the completion, and the seed of every arm without
+/// one: search_chain_ik() on its hand's reference at t = 0 (the controllers' model, as the
+/// inversion runs), within the joint limits.
+template <class S>
+void find_seeds(const Reader& r, const std::vector<ArmEntry<S>>& entries,
+                ObjectSpaceSystem<S>& sp) {
+  const SystemModelTpl<S>& model = sp.model;
+  const auto n = static_cast<std::size_t>(model.n_arms());
+  std::vector<Pose<S>> X_s(n);
+  std::vector<typename S::Motion> V_s(n);
+  stick_tip_references<S>(sp.task, 0.0, X_s, V_s);
+  std::vector<ArmCompletion>& out = *r.completion->arms;
+  out.clear();
+  for (std::size_t a = 0; a < n; ++a) {
+    const ChainModel<S>& arm = model.arms[a];
+    ArmCompletion& c = out.emplace_back();
+    c.arm = arm.name;
+    c.reach = chain_reach(arm);
+    if (entries[a].seed.size() == arm.nq()) {
+      c.seed = entries[a].seed;
+      continue;
+    }
+    c.searched = true;
+    c.insert_at = static_cast<std::size_t>(entries[a].field.node.Mark().pos);
+    c.flow = entries[a].field.node.Style() == YAML::EmitterStyle::Flow;
+    ChainIkSearchOptions search = *r.completion->search;
+    search.ik.respect_limits = true;
+    const Pose<S> X_ref = X_s[a] * model.sticks[a].inverse();
+    const ChainIkSolution found = search_chain_ik(arm, X_ref, nullptr, search);
+    c.attempts = found.attempts;
+    c.solutions = found.solutions;
+    c.manipulability = found.manipulability;
+    if (!found.converged()) {
+      const double distance = (X_ref.p - chain_reach_origin(arm)).norm();
+      r.fail(entries[a].field,
+             fmt::format("no seed posture for arm '{}': its hand's start pose {} is {:.4g} m from "
+                         "its joint 1 ({} its reach {:.4g} m); none of {} inverse kinematics "
+                         "solves within the joint limits converged (the best ended with {}, "
+                         "error {:.3g})",
+                         arm.name, Form<S>::describe(X_ref), distance,
+                         distance > c.reach ? "beyond" : "within", c.reach, found.attempts,
+                         to_string(found.result.status), found.result.error_norm));
+    }
+    c.seed = found.q;
+    sp.inversion.seeds[a] = found.q;
+  }
+}
+
 template <class S>
 void check_reach(const Reader& r, const Field& task_field, const ObjectSpaceSystem<S>& sp) {
   const SystemModelTpl<S>& model = sp.model;
@@ -355,25 +410,37 @@ void check_reach(const Reader& r, const Field& task_field, const ObjectSpaceSyst
       const ChainModel<S>& arm = model.arms[a];
       const Pose<S> X_ref = X_s[a] * model.sticks[a].inverse();
       const ClikResult res = solve_chain_ik(arm, data[a], X_ref, q[a], sp.inversion.ik);
-      if (ok(res.status)) continue;
-      // The distance from the arm's base to the hand's reference, against the sum of its
-      // joint-to-joint distances at the seed: a bound on how far the arm reaches.
-      ChainData<S> d(arm);
-      forward_kinematics(arm, d, sp.inversion.seeds[a]);
-      double reach = 0.0;
-      typename S::Vector prev = arm.base.p;
-      for (std::size_t k = 0; k < d.X_W.size(); ++k) {
-        reach += (d.X_W[k].p - prev).norm();
-        prev = d.X_W[k].p;
+      if (ok(res.status) && r.completion != nullptr) {
+        ArmCompletion& c = (*r.completion->arms)[a];
+        const double margin = c.reach - (X_ref.p - chain_reach_origin(arm)).norm();
+        if (margin < c.reach_margin) {
+          c.reach_margin = margin;
+          c.reach_margin_time = t;
+        }
+        const auto [joint, limit] = nearest_joint_limit(arm, q[a]);
+        if (joint >= 0 && limit < c.limit_margin) {
+          c.limit_margin = limit;
+          c.limit_joint = arm.joints[static_cast<std::size_t>(joint)].name;
+          c.limit_time = t;
+        }
       }
-      reach += (d.X_W_tip.p - prev).norm();
+      if (ok(res.status)) continue;
+      // The distance from joint 1 to the hand's reference, against the arm's reach from there
+      // (chain_reach(), what `coop inspect` prints).
+      const double reach = chain_reach(arm);
+      const double distance = (X_ref.p - chain_reach_origin(arm)).norm();
       r.fail_involving(
           task_field.mark, task_field.path, {"task", "arms", "object"},
           fmt::format("arm '{}' cannot reach its hand's reference at t = {:.4g} s: pose {} is "
-                      "{:.4g} m from the base, the arm reaches about {:.4g} m; the inverse "
-                      "kinematics ended with {} (error {:.3g} after {} iterations)",
-                      arm.name, t, Form<S>::describe(X_ref), (X_ref.p - arm.base.p).norm(), reach,
-                      to_string(res.status), res.error_norm, res.iterations));
+                      "{:.4g} m from the arm's joint 1, {} its reach {:.4g} m (coop inspect); "
+                      "the inverse kinematics from its seed ended with {} (error {:.3g} after {} "
+                      "iterations){}",
+                      arm.name, t, Form<S>::describe(X_ref), distance,
+                      distance > reach ? "beyond" : "within", reach, to_string(res.status),
+                      res.error_norm, res.iterations,
+                      distance > reach ? ""
+                                       : ": the orientation, the joint limits or the seed's "
+                                         "branch may stop it (coop complete searches for a seed)"));
     }
   }
 }
@@ -459,6 +526,7 @@ void read_object_space_system(const Reader& r, const MapView& top,
   check_layout(r, entries, object, sp);
   const Field task = top.require("task");
   read_task(r, task, sp);
+  if (r.completion != nullptr) find_seeds(r, entries, sp);
   try {
     sp.task.validate(n);
     sp.inversion.validate(sp.model);

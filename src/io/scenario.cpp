@@ -1,6 +1,8 @@
 #include "coop/io/scenario.hpp"
+#include "coop/io/scenario_completion.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
@@ -310,6 +312,7 @@ Planar::Vector read_planar_gravity(const Reader& r, const Field& field) {
 namespace {
 
 using internal::ArmInitial;
+using internal::CompletionContext;
 using internal::read_initial;
 using internal::read_run;
 using internal::read_xyz_rpy;
@@ -1037,10 +1040,12 @@ YAML::Node load_yaml(const std::string& yaml_text, const std::string& source) {
 /// The overrides applied to `root` (the tree of `yaml_text`), then the scenario read from it.
 Scenario read_tree(YAML::Node root, const std::string& yaml_text, const std::string& source,
                    const std::vector<std::string>& overrides, bool effective_text,
-                   ReferenceCheckCache* checks = nullptr) {
+                   ReferenceCheckCache* checks = nullptr,
+                   CompletionContext* completion = nullptr) {
   std::vector<AppliedOverride> applied;
   for (const std::string& text : overrides) applied.push_back(apply_override(root, text));
-  const Reader reader(source, std::move(applied));
+  Reader reader(source, std::move(applied));
+  reader.completion = completion;
   try {
     Scenario sc =
         read_scenario(reader, MapView(reader, root_field(root), top_level_keys()), source, checks);
@@ -1196,7 +1201,10 @@ std::string relocated_text(const Scenario& sc, const std::filesystem::path& fold
   return out;
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+
+// The text of a scenario file, refused when unreadable or larger than kMaxScenarioBytes.
+std::string read_scenario_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ScenarioError(path, 0, 0, "", "cannot read the scenario file: it is a directory");
@@ -1217,7 +1225,49 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         path, 0, 0, "",
         fmt::format("the scenario file is larger than {} bytes (1 MiB)", kMaxScenarioBytes));
   }
-  return parse_scenario(text, path, overrides);
+  return text;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_scenario(read_scenario_file(path), path, overrides);
+}
+
+ScenarioCompletion complete_scenario(const std::string& path, const ChainIkSearchOptions& search) {
+  const std::string text = read_scenario_file(path);
+  ScenarioCompletion out;
+  CompletionContext context{&search, &out.arms};
+  out.scenario = read_tree(load_yaml(text, path), text, path, {}, true, nullptr, &context);
+  if (!out.scenario.is_object_space()) {
+    throw ScenarioError(path, 0, 0, "task",
+                        "coop complete takes the object-space form (space: spatial, or a planar "
+                        "task.object): the paper's task of Eqs. (10)-(14) needs no seeds");
+  }
+  // `seed: [...]` at each searched arm's map, back to front so that offsets stay valid
+  std::vector<const ArmCompletion*> searched;
+  for (const ArmCompletion& a : out.arms) {
+    if (a.searched) searched.push_back(&a);
+  }
+  std::sort(searched.begin(), searched.end(),
+            [](const ArmCompletion* a, const ArmCompletion* b) { return a->insert_at > b->insert_at; });
+  std::string completed = text;
+  for (const ArmCompletion* a : searched) {
+    std::vector<std::string> values;
+    for (Eigen::Index k = 0; k < a->seed.size(); ++k) values.push_back(fmt::format("{:.6g}", a->seed[k]));
+    const std::string seed = fmt::format("seed: [{}]", fmt::join(values, ", "));
+    if (a->flow) {
+      completed.insert(a->insert_at + 1, seed + ", ");  // after `{`
+    } else {
+      // before the first key, on its own line at the key's column
+      const std::size_t line_start = completed.rfind('\n', a->insert_at);
+      const std::size_t column =
+          a->insert_at - (line_start == std::string::npos ? 0 : line_start + 1);
+      completed.insert(a->insert_at, seed + "\n" + std::string(column, ' '));
+    }
+  }
+  out.scenario.text = completed;
+  return out;
 }
 
 }  // namespace coop

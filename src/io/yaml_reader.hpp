@@ -20,7 +20,18 @@
 
 #include "overrides.hpp"
 
+namespace coop {
+struct ArmCompletion;
+struct ChainIkSearchOptions;
+}  // namespace coop
+
 namespace coop::internal {
+
+/// complete_scenario()'s options and findings, filled by the object-space reader.
+struct CompletionContext {
+  const ChainIkSearchOptions* search = nullptr;
+  std::vector<ArmCompletion>* arms = nullptr;
+};
 
 /// A YAML node, its key path and the place that errors about it point to (the key for a null
 /// value, whose own mark yaml-cpp puts after the key).
@@ -75,6 +86,10 @@ class Reader {
  public:
   Reader(std::string file, std::vector<AppliedOverride> overrides)
       : file_(std::move(file)), overrides_(std::move(overrides)) {}
+
+  /// Set by complete_scenario(): arms may omit `seed:` (searched for), and what the task asks of
+  /// each arm is recorded there.
+  CompletionContext* completion = nullptr;
 
   [[noreturn]] void fail(const YAML::Mark& mark, const std::string& path,
                          const std::string& message) const;

@@ -2,10 +2,12 @@
 // the shipped robots (reach, masses and joints against the published numbers, summed here),
 // the options, and the exit code 2 with the loader's one-line message on bad files.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -39,8 +41,36 @@ TEST(Inspect, PrintsThePaperArm) {
   // 0.4 + 0.3 + 0.2 m, the planar arm's reach (docs/model.md §2).
   EXPECT_TRUE(has(r,
                   "reach: 0.9 m (the sum of the distances between successive joint origins "
-                  "and from the last joint to the tip, at q = 0)"))
+                  "and from the last joint to the tip, plus each prismatic joint's travel: how "
+                  "far from joint 1 the tip can be)"))
       << r.out;
+}
+
+// --at: the tip pose at q by forward kinematics. The paper's arm at q = (π/2, −π/2, 0.3): the
+// links of 0.4, 0.3, 0.2 m go up, right, then turn 0.3 rad: tip (0.3 + 0.2 cos 0.3, 0.4 +
+// 0.2 sin 0.3, 0), yaw 0.3. Mutations caught: a swapped rpy order, a tip from another frame, the
+// wrong limit side.
+TEST(Inspect, AtPrintsTheTipPoseAndTheNearestLimit) {
+  const auto r = run("inspect " + kRobots + "paper_3r.urdf --at 1.5707963267948966,-1.5707963267948966,0.3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(has(r, fmt::format("position ({:.9g}, {:.9g}, 0) m", 0.3 + 0.2 * std::cos(0.3),
+                                 0.4 + 0.2 * std::sin(0.3))))
+      << r.out;
+  EXPECT_TRUE(has(r, "rpy (0, 0, 0.3) rad")) << r.out;
+  EXPECT_TRUE(has(r, "no joint has position limits")) << r.out;
+  const auto panda = run("inspect " + kRobots + "panda.urdf --tip panda_link8 --at 0,0,0,-0.1,0,1.0,0");
+  ASSERT_EQ(panda.code, 0) << panda.out;
+  // joint 4's upper limit is −0.0698 rad: 0.0302 rad away, the nearest
+  EXPECT_TRUE(has(panda, "nearest limit: panda_joint4 at 0.0302 rad from its upper limit"))
+      << panda.out;
+  const auto wrong = run("inspect " + kRobots + "panda.urdf --tip panda_link8 --at 0,0");
+  EXPECT_EQ(wrong.code, 2) << wrong.out;
+  EXPECT_TRUE(has(wrong, "--at: expected 7 joint positions (one per moving joint), got 2"))
+      << wrong.out;
+  const auto junk = run("inspect " + kRobots + "paper_3r.urdf --at 0,x,0");
+  EXPECT_EQ(junk.code, 2) << junk.out;
+  EXPECT_TRUE(has(junk, "--at: expected comma-separated joint positions [rad or m], got '0,x,0'"))
+      << junk.out;
 }
 
 TEST(Inspect, ShippedRobotsReachAndMassFromThePublishedTables) {
@@ -149,7 +179,7 @@ TEST(Inspect, BadFilesExitWithTwoAndTheLoadersMessageOnly) {
 TEST(Inspect, IsAListedCommandAndNeedsAFile) {
   const Result unknown = run("inspekt x.urdf");
   EXPECT_EQ(unknown.code, 2);
-  EXPECT_TRUE(has(unknown, "commands: run, plot, view, validate, inspect, sweep, analyze (coop --help)")) << unknown.out;
+  EXPECT_TRUE(has(unknown, "commands: run, plot, view, validate, inspect, complete, sweep, analyze (coop --help)")) << unknown.out;
   EXPECT_EQ(run("inspect").code, 2);
   const Result help = run("inspect --help");
   EXPECT_EQ(help.code, 0);

@@ -2,6 +2,7 @@
 // study through the spatial path equals the planar one; the shipped dual-arm scenario loads and
 // runs; bad input is refused with its location.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +10,8 @@
 #include <string>
 
 #include "coop/arm/chain_algorithms.hpp"
+#include "coop/arm/planar_chain.hpp"
+#include "coop/arm/urdf.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
 #include "support/compare.hpp"
@@ -617,7 +620,18 @@ TEST(SpatialScenarioReject, UnreachableWaypointNamesArmTimePoseAndReach) {
     return replaced(t, "{xyz: [0.5, 0.0, 0.6], rpy", "{xyz: [0.5, 0.0, 1.6], rpy");
   });
   expect_error(e, "task", "arm 'left' cannot reach its hand's reference at t = ");
-  EXPECT_NE(e.message().find("from the base, the arm reaches about"), std::string::npos)
+  // The reach is the one `coop inspect` prints (chain_reach(), from joint 1): one figure.
+  // Mutation caught: a reach summed from the base (0.333 m more for the Panda).
+  UrdfOptions options;
+  options.tip = "panda_link8";
+  const double reach = chain_reach(load_urdf(std::string(COOP_SOURCE_DIR) + "/robots/panda.urdf",
+                                             options));
+  // 1.6 m up is within the Panda's reach from joint 1, but not with the hand turned down: the
+  // message says so rather than blaming the distance
+  EXPECT_NE(e.message().find(fmt::format("m from the arm's joint 1, within its reach {:.4g} m "
+                                         "(coop inspect)",
+                                         reach)),
+            std::string::npos)
       << e.message();
   EXPECT_NE(e.message().find("xyz = ["), std::string::npos) << e.message();
 }

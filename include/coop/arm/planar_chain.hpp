@@ -36,6 +36,11 @@ std::optional<StraightLinks> straight_links(const ChainModel<Planar>& model);
 template <class S>
 double chain_reach(const ChainModel<S>& model);
 
+/// Joint 1's origin in the world frame, base · placement_1: the point chain_reach() is measured
+/// from (fixed whatever q).
+template <class S>
+typename S::Vector chain_reach_origin(const ChainModel<S>& model);
+
 /// The planar chain of a spatial one that moves in the world's x–y plane: every joint revolute
 /// about the world z axis (or prismatic in the plane), every frame's z axis along the world z at
 /// q = 0. Positions are projected on the plane and inertias reduced to their z components, so the
