@@ -593,7 +593,12 @@ int complete_command(const std::string& file, std::string out, int restarts) {
   if (!std::filesystem::is_directory(folder, ec)) {
     throw BadInput(fmt::format("{}: --out: no such folder {}", out, folder.string()));
   }
-  const std::string text = coop::relocated_text(c.scenario, folder);
+  // relative urdf: paths rewritten only for another folder: the same folder keeps every byte
+  std::filesystem::path from = std::filesystem::path(file).parent_path();
+  if (from.empty()) from = ".";
+  const bool same_folder =
+      std::filesystem::weakly_canonical(from, ec) == std::filesystem::weakly_canonical(folder, ec);
+  const std::string text = same_folder ? c.scenario.text : coop::relocated_text(c.scenario, folder);
   coop::parse_scenario(text, out);  // the completed file loads as it is
   coop::write_file_atomically(target, text);
   fmt::print("wrote {} ({} seed{} found)\n", out, found, found == 1 ? "" : "s");

@@ -192,7 +192,7 @@ def test_the_examples_write_a_folder_coop_plot_reads(tmp_path):
     # examples/own_controller.cpp and examples/own_controller.py: one law in C++ and Python.
     # Both complete; the load feedback cancels the object's load on the arms, so each tracks
     # q̄(t) better than scheme 2 alone (measured in docs/own-controller.md).
-    binary = BUILD / "bin" / "own_controller"
+    binary = (BUILD / "bin" / "own_controller").resolve()
     if not binary.exists():
         pytest.skip("examples not built (COOP_BUILD_EXAMPLES=OFF)")
     cpp, py = tmp_path / "cpp", tmp_path / "py"
@@ -201,7 +201,7 @@ def test_the_examples_write_a_folder_coop_plot_reads(tmp_path):
         pathlib.Path(BOX).read_text().replace("duration: 5.0", "duration: 1.0")
         .replace("../robots/", str(ROOT / "robots") + "/"))
     subprocess.run([str(binary), overrides_box, str(cpp)], check=True, timeout=600)
-    env = dict(os.environ, PYTHONPATH=str(BUILD / "python"))
+    env = dict(os.environ, PYTHONPATH=str((BUILD / "python").resolve()))
     subprocess.run(["/usr/bin/python3", str(ROOT / "examples" / "own_controller.py"),
                     overrides_box, str(py)], check=True, timeout=600, env=env)
     for folder in (cpp, py):
