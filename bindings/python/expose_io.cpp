@@ -209,6 +209,27 @@ void expose_io(py::module_& m) {
             return limits;
           },
           "each arm's joint effort limits (list per arm, file order; inf where none is given)")
+      .def_property_readonly(
+          "prismatic_joints",
+          [](const Scenario& s) {
+            // One list per arm, in file order: whether each joint is prismatic (its effort in
+            // N, its position in m) rather than revolute (N·m, rad).
+            std::vector<std::vector<bool>> out;
+            const auto collect = [&](const auto& arms) {
+              for (const auto& arm : arms) {
+                std::vector<bool>& row = out.emplace_back();
+                for (const auto& joint : arm.joints)
+                  row.push_back(joint.type == JointType::kPrismatic);
+              }
+            };
+            if (s.spatial) {
+              collect(s.spatial->plant.arms);
+            } else {
+              collect(s.plant.arms);
+            }
+            return out;
+          },
+          "whether each joint is prismatic (list per arm, file order)")
       .def(
           "arm_frames",
           [](const Scenario& s, int arm, const Eigen::MatrixXd& Q) {

@@ -178,6 +178,17 @@ void read_body(const Reader& r, const MapView& m, bool required, Inertia<S>& I) 
   if (auto f = required ? std::optional<Field>(m.require("inertia")) : m.get("inertia")) {
     const std::size_t n = S::kAngular == 1 ? 1 : 6;
     I.I_c = Form<S>::inertia(r.vector(*f, n, Sign::kAny, Form<S>::kInertiaWhat));
+    // The rotational inertia alone through the body's own check (a unit mass at the origin, one
+    // grasp): a non-physical one is reported at this key.
+    RigidObjectModelTpl<S> probe;
+    probe.inertia.mass = 1.0;
+    probe.inertia.I_c = I.I_c;
+    probe.grasps.assign(1, Pose<S>{});
+    try {
+      probe.finalize(1);
+    } catch (const std::invalid_argument& e) {
+      r.fail(*f, e.what());
+    }
   }
 }
 

@@ -1,5 +1,4 @@
 #include "coop/io/scenario.hpp"
-#include "coop/io/scenario_completion.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -20,6 +19,7 @@
 #include "coop/arm/arm_model.hpp"
 #include "coop/arm/planar_chain.hpp"
 #include "coop/arm/urdf.hpp"
+#include "coop/io/scenario_completion.hpp"
 #include "coop/planning/reference_check.hpp"
 #include "coop/sim/simulator.hpp"
 #include "limits.hpp"
@@ -65,6 +65,11 @@ ChainModel<Spatial> read_urdf_chain(const Reader& r, const MapView& m, const Fie
   try {
     spatial = load_urdf(path.string(), options);
   } catch (const UrdfError& e) {
+    // About the tip link the scenario names: reported at `tip:` (or its --set), not at `urdf:`.
+    const std::optional<Field> tip = m.get("tip");
+    if (tip && !options.tip.empty() && e.element() == fmt::format("link '{}'", options.tip)) {
+      r.fail(*tip, e.what());
+    }
     r.fail(urdf, e.what());
   }
   spatial.name = name;
@@ -1040,8 +1045,7 @@ YAML::Node load_yaml(const std::string& yaml_text, const std::string& source) {
 /// The overrides applied to `root` (the tree of `yaml_text`), then the scenario read from it.
 Scenario read_tree(YAML::Node root, const std::string& yaml_text, const std::string& source,
                    const std::vector<std::string>& overrides, bool effective_text,
-                   ReferenceCheckCache* checks = nullptr,
-                   CompletionContext* completion = nullptr) {
+                   ReferenceCheckCache* checks = nullptr, CompletionContext* completion = nullptr) {
   std::vector<AppliedOverride> applied;
   for (const std::string& text : overrides) applied.push_back(apply_override(root, text));
   Reader reader(source, std::move(applied));
@@ -1249,12 +1253,14 @@ ScenarioCompletion complete_scenario(const std::string& path, const ChainIkSearc
   for (const ArmCompletion& a : out.arms) {
     if (a.searched) searched.push_back(&a);
   }
-  std::sort(searched.begin(), searched.end(),
-            [](const ArmCompletion* a, const ArmCompletion* b) { return a->insert_at > b->insert_at; });
+  std::sort(searched.begin(), searched.end(), [](const ArmCompletion* a, const ArmCompletion* b) {
+    return a->insert_at > b->insert_at;
+  });
   std::string completed = text;
   for (const ArmCompletion* a : searched) {
     std::vector<std::string> values;
-    for (Eigen::Index k = 0; k < a->seed.size(); ++k) values.push_back(fmt::format("{:.6g}", a->seed[k]));
+    for (Eigen::Index k = 0; k < a->seed.size(); ++k)
+      values.push_back(fmt::format("{:.6g}", a->seed[k]));
     const std::string seed = fmt::format("seed: [{}]", fmt::join(values, ", "));
     if (a->flow) {
       completed.insert(a->insert_at + 1, seed + ", ");  // after `{`

@@ -771,7 +771,30 @@ std::string describe_failure(const SimulatorTpl<S>& sim, const std::vector<std::
   switch (status) {
     case StepStatus::kDiverged: {
       std::string what = describe_divergence(sim, columns, nq, options);
-      if (options.control_period > 0.0) {
+      // The earliest joint clamped at its effort limit: the arms could not give the torque
+      // asked of them, which the control period does not explain.
+      int clamped = -1;
+      if (options.torque_limits) {
+        const std::vector<TorqueSaturation>& z = sim.torque_saturation();
+        for (std::size_t k = 0; k < z.size(); ++k) {
+          if (z[k].instants > 0 &&
+              (clamped < 0 || z[k].first_time < z[static_cast<std::size_t>(clamped)].first_time)) {
+            clamped = static_cast<int>(k);
+          }
+        }
+      }
+      if (clamped >= 0) {
+        const TorqueSaturation& z = sim.torque_saturation()[static_cast<std::size_t>(clamped)];
+        const std::size_t column = static_cast<std::size_t>(clamped) + 1;  // q_<arm>_<k>
+        const std::string joint =
+            column < columns.size() ? columns[column].substr(2) : fmt::format("{}", clamped);
+        what += fmt::format(
+            "; the joint torques were clamped at their effort limits from t = {:.4g} s (joint "
+            "{} first, demand up to {:.3g} times its limit): the arms could not give the "
+            "torque the task asks for (a lighter object, a slower motion or lower gains; "
+            "simulation.torque_limits: false shows the demand)",
+            z.first_time, joint, z.peak_ratio);
+      } else if (options.control_period > 0.0) {
         what += fmt::format(
             "; with zero-order-hold control, the control period {:g} s is likely above the "
             "closed loop's stable bound: shorten it or lower the gains (docs/scenario.md, "

@@ -462,6 +462,29 @@ TEST(Cli, SampledDivergencePointsToTheControlPeriod) {
       << r.out;
 }
 
+// A 40 kg box is beyond what the Pandas' effort limits hold: the torques saturate from the
+// first samples, and the arms then move faster than max_joint_speed allows. The message blames
+// the saturation, not the control period (the 3 kg box of the file, with the same speed bound,
+// completes). Mutation caught: the period hint given whenever control is sampled.
+TEST(Cli, DivergenceUnderSaturatedTorquesBlamesTheLimitsNotThePeriod) {
+  const std::string box = std::string(COOP_SOURCE_DIR) + "/scenarios/dual_arm_box.yaml";
+  const fs::path out = fresh_dir("saturated");
+  const Result r = run("run " + box + " --run joint_space --out " + out.string() +
+                       " --set object.mass=40 --set simulation.max_joint_speed=1");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("the joint torques were clamped at their effort limits from t = "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("the arms could not give the torque the task asks for"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("is likely above the closed loop's stable bound"), std::string::npos)
+      << r.out;
+  const Result nominal =
+      run("run " + box + " --run joint_space --out " + fresh_dir("unsaturated").string() +
+          " --set simulation.max_joint_speed=1");
+  EXPECT_EQ(nominal.code, 0) << nominal.out;
+}
+
 TEST(Cli, StartFarFromTheRestShapeIsWarned) {
   const fs::path out = fresh_dir("far");
   // Arm 2's first joint 0.05 rad off q̄_21(0) = atan2(4, 3): its hand moves ~4 cm.

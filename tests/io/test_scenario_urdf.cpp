@@ -194,7 +194,7 @@ TEST_F(UrdfScenario, BadUrdfArmsNameTheKeyAndTheFile) {
   {
     const ScenarioError e =
         error(paper_with("    urdf: robots/paper_3r.urdf\n    tip: link9\n", kUrdfArm2));
-    EXPECT_EQ(e.key(), "arms[0].urdf") << e.what();
+    EXPECT_EQ(e.key(), "arms[0].tip") << e.what();  // the key that names the missing link
     EXPECT_NE(e.message().find("link9"), std::string::npos) << e.what();
   }
 }

@@ -595,7 +595,7 @@ TEST(SpatialScenarioReject, NonPhysicalInertia) {
   expect_error(box_error([](std::string t) {
                  return replaced(t, "[0.0125, 0.025, 0.0325,", "[0.0125, 0.025, 0.05,");
                }),
-               "object", "triangle");
+               "object.inertia", "triangle");
 }
 
 TEST(SpatialScenarioReject, GainsOfTheWrongSizeStateTheExpectedSize) {
@@ -624,8 +624,8 @@ TEST(SpatialScenarioReject, UnreachableWaypointNamesArmTimePoseAndReach) {
   // Mutation caught: a reach summed from the base (0.333 m more for the Panda).
   UrdfOptions options;
   options.tip = "panda_link8";
-  const double reach = chain_reach(load_urdf(std::string(COOP_SOURCE_DIR) + "/robots/panda.urdf",
-                                             options));
+  const double reach =
+      chain_reach(load_urdf(std::string(COOP_SOURCE_DIR) + "/robots/panda.urdf", options));
   // 1.6 m up is within the Panda's reach from joint 1, but not with the hand turned down: the
   // message says so rather than blaming the distance
   EXPECT_NE(e.message().find(fmt::format("m from the arm's joint 1, within its reach {:.4g} m "
@@ -634,6 +634,30 @@ TEST(SpatialScenarioReject, UnreachableWaypointNamesArmTimePoseAndReach) {
             std::string::npos)
       << e.message();
   EXPECT_NE(e.message().find("xyz = ["), std::string::npos) << e.message();
+}
+
+// A link the URDF does not have is reported at `tip:`, or at the --set that wrote it; a
+// non-physical rotational inertia of the controllers' model at `object.model.inertia` (the
+// plant's: NonPhysicalInertia). Mutations caught: the error located at `urdf:` or at `object`.
+TEST(SpatialScenarioReject, ABadTipOrInertiaIsReportedAtItsKey) {
+  expect_error(box_error([](std::string t) {
+                 return replaced(t, "    tip: panda_link8\n", "    tip: panda_link9\n");
+               }),
+               "arms[0].tip", "link 'panda_link9': no such link (tip)");
+  try {
+    load_scenario(kScenarios + "dual_arm_box.yaml", {"arms[1].tip=panda_link9"});
+    ADD_FAILURE() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), "--set") << e.what();
+    EXPECT_EQ(e.key(), "arms[1].tip") << e.what();
+    EXPECT_NE(e.message().find("no such link (tip)"), std::string::npos) << e.what();
+  }
+  expect_error(box_error([](std::string t) {
+                 return replaced(t, "  model:                                            # what",
+                                 "  model:\n    inertia: [0.01, 0.02, 0.03, 0.0, 0.0, 0.1]\n"
+                                 "  # what");
+               }),
+               "object.model.inertia", "positive definite");
 }
 
 TEST(SpatialScenarioReject, LinksInASpatialScenario) {

@@ -253,7 +253,18 @@ def external_figure(runs, components, t_f=None):
     return _components_figure(runs, prefixes, lines, t_f, [d.name for d in runs])
 
 
-def torques_figure(data, arm_limits, info=None, t_f=None):
+def torque_unit(prismatic):
+    """The axis label of one arm's joint efforts: τ [N·m] for revolute joints, f [N] for
+    prismatic ones (``prismatic``: one bool per joint), both with the prismatic joints named."""
+    if not any(prismatic):
+        return r"$\tau_k$ [N$\cdot$m]"
+    if all(prismatic):
+        return r"$f_k$ [N]"
+    joints = ", ".join(str(k) for k, p in enumerate(prismatic, start=1) if p)
+    return r"$\tau_k$ [N$\cdot$m]," + f" joint {joints} [N]"
+
+
+def torques_figure(data, arm_limits, info=None, t_f=None, prismatic=None):
     """Each arm's joint torques of one run: one axes per arm, one line per joint.
 
     Args:
@@ -261,6 +272,8 @@ def torques_figure(data, arm_limits, info=None, t_f=None):
         arm_limits: list of ``(arm name, effort limits)`` in arm order.
         info: the run's entry of summary.json (its ``peak_torque_over_limit`` and
             ``torque_limits_hit`` go into the title), or None.
+        prismatic: per arm, whether each joint is prismatic (``Scenario.prismatic_joints``):
+            its effort is drawn in N; None: every joint revolute.
 
     Returns:
         Figure; when every joint of the run has a finite limit, the lines are τ_k / τ_max,k with
@@ -271,7 +284,8 @@ def torques_figure(data, arm_limits, info=None, t_f=None):
     fig = _new_figure(10.0, 1.0 + 2.0 * len(arm_limits))
     axes, legend_ax = _time_axes(fig, len(arm_limits), 1)
     cmap = figures.run_palette(max(len(limits) for _, limits in arm_limits))
-    for (ax,), (arm, limits) in zip(axes, arm_limits):
+    prismatic = prismatic or [[False] * len(limits) for _, limits in arm_limits]
+    for (ax,), (arm, limits), kinds in zip(axes, arm_limits, prismatic):
         for k, effort in enumerate(limits, start=1):
             tau = data[f"tau_{arm}_{k}"]
             ax.plot(data.t, tau / effort if relative else tau, color=cmap[k - 1], lw=1.1)
@@ -280,7 +294,7 @@ def torques_figure(data, arm_limits, info=None, t_f=None):
                 ax.axhline(bound, color="k", lw=0.9, ls=(0, (5, 3)), zorder=1)
             ax.set_ylabel(f"{arm}\n" + r"$\tau_k / \tau_{k,\max}$")
         else:
-            ax.set_ylabel(f"{arm}\n" + r"$\tau_k$ [N$\cdot$m]")
+            ax.set_ylabel(f"{arm}\n" + torque_unit(kinds))
     n_joints = max(len(limits) for _, limits in arm_limits)
     handles = [Line2D([], [], color=cmap[k], lw=2, label=f"joint {k + 1}")
                for k in range(n_joints)]
@@ -306,10 +320,11 @@ def torques_figure(data, arm_limits, info=None, t_f=None):
     return _finish(fig, [data], lines, t_f, axes, data.t_end)
 
 
-def figure_tasks(summary, runs, arm_limits=None):
+def figure_tasks(summary, runs, arm_limits=None, prismatic=None):
     """The figures of an object-space folder: list of ``(stem, build)`` (see
     :func:`coop.figures.draw_figures`); ``arm_limits``: list of ``(arm, effort limits)`` for
-    the torque figures (None: left out)."""
+    the torque figures (None: left out); ``prismatic``: per arm, whether each joint is
+    prismatic (None: every joint revolute)."""
     wrenches = internal_wrenches(summary)
     ref = figures._reference_run(runs)
     t_f = motion_end_time(ref)
@@ -325,8 +340,8 @@ def figure_tasks(summary, runs, arm_limits=None):
         for name, data in runs.items():
             info = summary["runs"].get(name)
             tasks.append((f"torques_{name}",
-                          (lambda d, i: lambda: torques_figure(d, arm_limits, i, t_f))(data,
-                                                                                       info)))
+                          (lambda d, i: lambda: torques_figure(d, arm_limits, i, t_f,
+                                                               prismatic))(data, info)))
     return tasks
 
 
@@ -358,6 +373,6 @@ def caption(stem, runs):
 
 
 __all__ = ["REQUIRED_COLUMNS", "is_object_space", "internal_wrenches", "split_components",
-           "wrench_symbol", "force_norm",
+           "wrench_symbol", "force_norm", "torque_unit",
            "motion_end_time", "load_runs", "tracking_figure", "comparison_figure",
            "internal_figure", "external_figure", "torques_figure", "figure_tasks", "caption"]

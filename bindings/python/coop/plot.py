@@ -227,7 +227,8 @@ def _plot_object_space(results_dir, summary, scenario, runs, say):
     ref = next(iter(runs.values()))
     arm_limits = (list(zip(ref.arm_names, scenario.effort_limits))
                   if scenario is not None else None)
-    tasks = object_figures.figure_tasks(summary, runs, arm_limits)
+    prismatic = scenario.prismatic_joints if scenario is not None else None
+    tasks = object_figures.figure_tasks(summary, runs, arm_limits, prismatic)
     images = figures.draw_figures(results_dir, tasks, _idle_cpus(), first="comparison")
     say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'} "
         f"({time.perf_counter() - t0:.1f} s)")

@@ -191,6 +191,24 @@ def test_torque_figure_is_tau_over_the_urdf_effort_limit(three_arms):
         fig._suptitle.get_text()
 
 
+def test_torque_figure_draws_a_prismatic_joint_in_newtons(three_arms):
+    # Without effort limits the efforts are drawn as they are: N·m for a revolute joint, N for a
+    # prismatic one. The shipped arms are revolute; the labels of a prismatic joint are checked
+    # on the same data, declared prismatic. Mutation caught: every axis labelled N·m.
+    summary = figures.load_summary(three_arms)
+    data = object_figures.load_runs(three_arms, ["object_space"], summary)["object_space"]
+    no_limits = [(arm, [float("inf")] * 6) for arm in data.arm_names]
+    kinds = [[False] * 6, [True] * 6, [False, True, False, False, False, False]]
+    fig = object_figures.torques_figure(data, no_limits, prismatic=kinds)
+    labels = [ax.get_ylabel() for ax in fig.axes[:3]]
+    assert labels[0].endswith(r"$\tau_k$ [N$\cdot$m]")
+    assert labels[1].endswith("$f_k$ [N]")
+    assert labels[2].endswith(r"$\tau_k$ [N$\cdot$m], joint 2 [N]")
+    import coop
+    sc = coop.load_scenario(str(three_arms / "scenario.yaml"), [])
+    assert sc.prismatic_joints == [[False] * 6] * 3
+
+
 def test_planar_object_space_runs_split_force_and_moment(planar):
     summary = figures.load_summary(planar)
     wrenches = object_figures.internal_wrenches(summary)

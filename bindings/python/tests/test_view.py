@@ -7,6 +7,7 @@ network switched off (DevTools offline emulation, every host resolved to nothing
 """
 
 import io
+import json
 import math
 import os
 import pathlib
@@ -193,7 +194,7 @@ def browser():
                 "--disable-background-networking", "--disable-component-update",
                 "--no-first-run", f"--user-data-dir={profile}"):
         options.add_argument(arg)
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
     driver.set_page_load_timeout(60)
     driver.execute_cdp_cmd("Network.enable", {})
@@ -209,6 +210,7 @@ def _open(driver, page):
     from selenium.webdriver.support.ui import WebDriverWait
 
     driver.get_log("browser")  # drop what earlier pages logged
+    driver.get_log("performance")
     driver.get(page.resolve().as_uri())
     WebDriverWait(driver, 30).until(lambda d: d.execute_script(
         "var v = document.getElementById('coop-view');"
@@ -251,7 +253,18 @@ def test_page_loads_offline_with_no_console_error(browser, paper, page):
         "return performance.getEntriesByType('resource').map(function (e) { return e.name; })"
         ".filter(function (n) { return n.indexOf('data:') !== 0; });")
     assert fetched == [], f"the page fetched {fetched}"
-    assert browser.execute_script("return navigator.onLine;") is False
+    # Offline is what the page asks of the network, not a browser flag (navigator.onLine reads
+    # true under the emulation in some Chromium builds): every request the DevTools protocol saw
+    # is the page itself or inline data.
+    requests = []
+    for entry in browser.get_log("performance"):
+        message = json.loads(entry["message"])["message"]
+        if message.get("method") == "Network.requestWillBeSent":
+            requests.append(message["params"]["request"]["url"])
+    page_uri = (paper / page).resolve().as_uri()
+    assert page_uri in requests, requests          # the log saw the page load: it can fail
+    others = [u for u in requests if u != page_uri and not u.startswith(("data:", "blob:"))]
+    assert others == [], f"the page requested {others}"
     assert browser.execute_script(
         "return document.querySelector('#coop-view canvas').getContext('webgl') !== null "
         "|| document.querySelector('#coop-view canvas').getContext('webgl2') !== null;")
