@@ -14,11 +14,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "coop/analysis/scenario_analysis.hpp"
@@ -231,6 +234,57 @@ void print_findings(const coop::RunSummary& s) {
   }
 }
 
+// A long run's progress on stderr: after an interval of wall time (5 s, or the environment's
+// COOP_PROGRESS_INTERVAL in seconds), and every interval since, "coop: run 'x': t = … s of … s
+// (… %), … s elapsed"; nothing for a run that ends sooner.
+class RunProgress {
+ public:
+  RunProgress(std::string run, double duration, const std::atomic<double>& reached)
+      : run_(std::move(run)),
+        duration_(duration),
+        reached_(reached),
+        interval_(interval()),
+        start_(std::chrono::steady_clock::now()),
+        thread_([this] { report(); }) {}
+  ~RunProgress() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  RunProgress(const RunProgress&) = delete;
+  RunProgress& operator=(const RunProgress&) = delete;
+
+ private:
+  static std::chrono::duration<double> interval() {
+    const char* v = std::getenv("COOP_PROGRESS_INTERVAL");
+    const double seconds = v != nullptr ? std::atof(v) : 0.0;
+    return std::chrono::duration<double>(seconds > 0.0 && std::isfinite(seconds) ? seconds : 5.0);
+  }
+  void report() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, interval_, [this] { return done_; })) {
+      const double t = reached_.load(std::memory_order_relaxed);
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      fmt::print(stderr, "coop: run '{}': t = {:.4g} s of {:.4g} s ({:.0f} %), {:.0f} s elapsed\n",
+                 run_, t, duration_, 100.0 * t / duration_, elapsed);
+    }
+  }
+
+  std::string run_;
+  double duration_;
+  const std::atomic<double>& reached_;
+  std::chrono::duration<double> interval_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::thread thread_;  ///< last: started once the rest is set
+};
+
 int run_command(const std::string& file, const std::vector<std::string>& run_names,
                 std::string out_dir, const std::vector<std::string>& overrides, bool strict) {
   // First: a SIGINT/SIGTERM while the scenario loads stops before the first run, cleanly.
@@ -270,9 +324,14 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       break;
     }
     try {
-      const coop::Recording rec =
-          sc.is_spatial() ? coop::simulate(spatial_setup, run->controller, &stats, &g_stop)
-                          : coop::simulate(setup, run->controller, &stats, &g_stop);
+      std::atomic<double> reached{0.0};
+      coop::Recording rec;
+      {
+        const RunProgress progress(run->name, sc.simulation.duration, reached);
+        rec = sc.is_spatial()
+                  ? coop::simulate(spatial_setup, run->controller, &stats, &g_stop, &reached)
+                  : coop::simulate(setup, run->controller, &stats, &g_stop, &reached);
+      }
       const coop::RunSummary& summary =
           folder.add(run->name, std::string(coop::to_string(run->controller.type)), rec, stats);
       print_summary_line(summary);
@@ -348,10 +407,11 @@ int python_command(const std::string& module, const std::string& dir,
 #endif
 }
 
-int plot_command(const std::string& dir, bool animation) {
-  return python_command(
-      "plot", dir,
-      animation ? std::vector<std::string>{} : std::vector<std::string>{"--no-animation"});
+int plot_command(const std::string& dir, bool animation, const std::string& metrics = "") {
+  std::vector<std::string> options;
+  if (!animation) options.emplace_back("--no-animation");
+  if (!metrics.empty()) options.insert(options.end(), {"--metrics", metrics});
+  return python_command("plot", dir, options);
 }
 
 // --- coop analyze ----------------------------------------------------------------------------
@@ -789,6 +849,10 @@ int main(int argc, char** argv) {
   std::string results_dir;
   plot_cmd->add_option("dir", results_dir, "results folder written by coop run")->required();
   plot_cmd->add_flag("--no-animation", no_animation, "skip the GIF/MP4");
+  std::string plot_metrics;
+  plot_cmd->add_option("--metrics", plot_metrics,
+                       "a sweep folder: the metrics to draw, comma-separated shell-style "
+                       "patterns, e.g. 'h_r_f*_T,tracking_max' (default: all)");
 
   CLI::App* view_cmd = app.add_subcommand(
       "view", "interactive 3D view of existing results: one HTML page that opens offline");
@@ -908,7 +972,7 @@ int main(int argc, char** argv) {
       return code;
     }
     if (*plot_cmd) {
-      const int code = plot_command(results_dir, !no_animation);
+      const int code = plot_command(results_dir, !no_animation, plot_metrics);
       return code == 0 ? kExitOk : (code == 2 ? kExitBadInput : kExitOther);
     }
     if (*view_cmd) {

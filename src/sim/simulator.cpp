@@ -823,15 +823,17 @@ template class SimulatorTpl<Spatial>;
 
 template <class S>
 Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& params,
-                   SimulationStats* stats, const std::atomic<bool>* stop) {
+                   SimulationStats* stats, const std::atomic<bool>* stop,
+                   std::atomic<double>* reached) {
   const std::unique_ptr<ControllerTpl<S>> controller =
       make_configured_controller<S>(setup.controller, params);
-  return simulate(setup, *controller, stats, stop);
+  return simulate(setup, *controller, stats, stop, reached);
 }
 
 template <class S>
 Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& controller,
-                   SimulationStats* stats, const std::atomic<bool>* stop) {
+                   SimulationStats* stats, const std::atomic<bool>* stop,
+                   std::atomic<double>* reached) {
   const SimulationOptions& opt = setup.options;
   SimulatorTpl<S> sim(setup.plant, controller, opt);
   sim.reset(0.0, initial_state(setup));
@@ -895,6 +897,7 @@ Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& control
       throw SimulationError(what, sim.time(), std::move(rec), final_stats());
     }
     record(t_k, sim.state(), torque());
+    if (reached != nullptr) reached->store(t_k, std::memory_order_relaxed);
   }
   if (stats != nullptr) *stats = final_stats();
   return rec;
@@ -905,9 +908,11 @@ Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& control
   template std::vector<std::string> recording_columns<S>(const SimulationSetupTpl<S>&); \
   template Eigen::VectorXd initial_state<S>(const SimulationSetupTpl<S>&);              \
   template Recording simulate<S>(const SimulationSetupTpl<S>&, const ControllerParams&, \
-                                 SimulationStats*, const std::atomic<bool>*);           \
+                                 SimulationStats*, const std::atomic<bool>*,            \
+                                 std::atomic<double>*);                                 \
   template Recording simulate<S>(const SimulationSetupTpl<S>&, ControllerTpl<S>&,       \
-                                 SimulationStats*, const std::atomic<bool>*);
+                                 SimulationStats*, const std::atomic<bool>*,            \
+                                 std::atomic<double>*);
 COOP_INSTANTIATE_SIMULATE(Planar)
 COOP_INSTANTIATE_SIMULATE(Spatial)
 #undef COOP_INSTANTIATE_SIMULATE

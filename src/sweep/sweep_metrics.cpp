@@ -16,7 +16,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Seconds before T over which the RMS is taken.
 constexpr double kLastWindow = 1.0;
-/// Band of the settling time, relative to the peak of the internal force.
+/// Band of the settling time about the final internal force, relative to its peak.
 constexpr double kSettlingBand = 0.01;
 
 std::string text(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x); }
@@ -109,13 +109,18 @@ SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& st
     // RMS_c = √(Σ h_c² / n) over t ≥ T − 1 s.
     m.rms_last[c] = std::sqrt(m.rms_last[c] / static_cast<double>(n));
   }
-  // t_s = min{t_k : |f(t_j)| ≤ 0.01 max|f| for all j ≥ k}, compared squared.
+  // F = the largest internal force magnitude; t_s = min{t_k : |F(t_j) − F(T)| ≤ 0.01 max F for
+  // all j ≥ k}: settled to its final value, a held force as a vanishing one. Not settled (NaN)
+  // when t_s falls in the last window, where the final value is no evidence of rest.
   m.settling_time = peak_sq == 0.0 ? 0.0 : kNaN;
-  const double band_sq = kSettlingBand * kSettlingBand * peak_sq;
+  const double band = kSettlingBand * std::sqrt(peak_sq);
+  const double F_T = std::sqrt(largest_force_sq(rows - 1));
+  double settled = kNaN;
   for (std::size_t r = rows; peak_sq > 0.0 && r-- > 0;) {
-    if (largest_force_sq(r) > band_sq) break;
-    m.settling_time = recording.at(r, t);
+    if (std::abs(std::sqrt(largest_force_sq(r)) - F_T) > band) break;
+    settled = recording.at(r, t);
   }
+  if (peak_sq > 0.0 && settled < t_from) m.settling_time = settled;
   return m;
 }
 
@@ -144,6 +149,16 @@ std::vector<std::string> metric_columns(const MetricSchema& schema) {
     columns.emplace_back(c);
   }
   return columns;
+}
+
+std::vector<std::string> metric_units(const MetricSchema& schema) {
+  std::vector<std::string> units;
+  for (int k = 0; k < 3; ++k) {  // _T, _peak, _rms_last
+    for (const bool force : schema.force) units.emplace_back(force ? "N" : "N m");
+  }
+  units.insert(units.end(), 3 * schema.squeeze.size(), "N");
+  for (const char* u : {"m", "m", "s", "count", "count"}) units.emplace_back(u);
+  return units;
 }
 
 std::vector<std::string> metric_fields(const SweepMetrics& m) {

@@ -476,6 +476,11 @@ std::size_t assemble(const SweepSpec& spec, const fs::path& dir, std::size_t* fi
     j["monte_carlo"] = mc;
   }
   j["parameters"] = spec.parameter_names();
+  nlohmann::ordered_json units = nlohmann::ordered_json::object();
+  const std::vector<std::string> columns = metric_columns(spec.metrics);
+  const std::vector<std::string> unit = metric_units(spec.metrics);
+  for (std::size_t k = 0; k < columns.size(); ++k) units[columns[k]] = unit[k];
+  j["metric_units"] = units;
   j["points"] = spec.point_count();
   j["rows"] = spec.point_count() * spec.runs.size();
   j["counts"] = counts;

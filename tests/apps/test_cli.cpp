@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 
 using Result = coop::test::CliResult;
 
-Result run(const std::string& args) { return coop::test::run_cli(args); }
+Result run(const std::string& args, const std::string& prefix = "") {
+  return coop::test::run_cli(args, prefix);
+}
 
 const std::string kPaper = std::string(COOP_SOURCE_DIR) + "/scenarios/paper.yaml";
 
@@ -483,6 +485,27 @@ TEST(Cli, DivergenceUnderSaturatedTorquesBlamesTheLimitsNotThePeriod) {
       run("run " + box + " --run joint_space --out " + fresh_dir("unsaturated").string() +
           " --set simulation.max_joint_speed=1");
   EXPECT_EQ(nominal.code, 0) << nominal.out;
+}
+
+// A long run says how far it got, on stderr, at each interval of wall time (5 s; 0.05 s here
+// through COOP_PROGRESS_INTERVAL), with the simulated time growing; a short run says nothing.
+TEST(Cli, LongRunsReportTheirProgress) {
+  const fs::path out = fresh_dir("progress");
+  const Result r = run("run " + kPaper + " --run joint_space --out " + out.string() +
+                           " --set simulation.integrator=rk4 --set simulation.step=2e-6",
+                       "COOP_PROGRESS_INTERVAL=0.05 ");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<double> times;
+  for (std::size_t at = r.out.find("coop: run 'joint_space': t = "); at != std::string::npos;
+       at = r.out.find("coop: run 'joint_space': t = ", at + 1)) {
+    times.push_back(std::stod(r.out.substr(at + 29)));
+  }
+  ASSERT_GE(times.size(), 2u) << r.out;
+  for (std::size_t k = 1; k < times.size(); ++k) EXPECT_GE(times[k], times[k - 1]) << r.out;
+  EXPECT_LE(times.back(), 4.0) << r.out;
+  EXPECT_NE(r.out.find(" s of 4 s ("), std::string::npos) << r.out;
+  const Result quick = run("run " + kPaper + " --run joint_space --out " + out.string());
+  EXPECT_EQ(quick.out.find("coop: run 'joint_space': t = "), std::string::npos) << quick.out;
 }
 
 TEST(Cli, StartFarFromTheRestShapeIsWarned) {

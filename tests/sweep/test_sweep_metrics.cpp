@@ -39,6 +39,10 @@ TEST(SweepMetrics, ClosedFormDecay) {
                 "h_r_fx_T", "h_r_fy_T", "h_r_m_T", "h_r_fx_peak", "h_r_fy_peak", "h_r_m_peak",
                 "h_r_fx_rms_last", "h_r_fy_rms_last", "h_r_m_rms_last", "tracking_rms",
                 "tracking_max", "settling_time", "steps", "rhs_evaluations"}));
+  // one unit per column: forces N, the planar moment N m
+  EXPECT_EQ(metric_units(schema),
+            (std::vector<std::string>{"N", "N", "N m", "N", "N", "N m", "N", "N", "N m", "m", "m",
+                                      "s", "count", "count"}));
   const SweepMetrics m = sweep_metrics(rec, stats, schema);
   EXPECT_NEAR(m.final[0], -100.0 * std::exp(-30.0), 1e-15);
   EXPECT_DOUBLE_EQ(m.peak[0], 100.0);
@@ -61,10 +65,28 @@ TEST(SweepMetrics, ClosedFormDecay) {
   EXPECT_EQ(f.back(), "345");
 }
 
-TEST(SweepMetrics, ABiasThatNeverSettlesHasNoSettlingTime) {
-  Recording rec = decay(0.1, 2.0, 1e-2);
-  // A constant −57 N bias on top: |h_r_f| ends at 57 % of its peak.
+// A held force settles to its final value as a vanishing one does. A constant −57 N bias on
+// top of the decay: F = 57 + 100 e^{−t/τ}, peak 157 N, band 1.57 N about F(T) ≈ 57 N, reached
+// when 100 e^{−t/τ} = 1.57: t = τ ln(100/1.57). Mutation caught: the band about 0 (never settles,
+// the old definition's NaN for every held force).
+TEST(SweepMetrics, AHeldForceSettlesToItsFinalValue) {
+  Recording rec = decay(0.1, 2.0, 1e-3);
   for (std::size_t r = 0; r < rec.rows(); ++r) rec.values[r * rec.columns.size() + 5] -= 57.0;
+  const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns));
+  const double band = 0.01 * 157.0;
+  EXPECT_NEAR(m.settling_time, 0.1 * std::log(100.0 / (band + 100.0 * std::exp(-20.0))), 1e-3);
+  EXPECT_NEAR(m.settling_time, 0.1 * std::log(100.0 / band), 1e-3);
+}
+
+// A force still moving at the end has no settling time: the band is met only in the last
+// second (the RMS window), where the final value says nothing about rest. Mutation caught: a
+// settling time at the last sample for every run.
+TEST(SweepMetrics, AForceStillMovingAtTheEndHasNoSettlingTime) {
+  Recording rec = decay(0.1, 2.0, 1e-3);
+  for (std::size_t r = 0; r < rec.rows(); ++r) {
+    const double t = rec.values[r * rec.columns.size()];
+    rec.values[r * rec.columns.size() + 5] -= 50.0 * std::sin(2.0 * kPi * 3.0 * t);  // 3 Hz
+  }
   const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns));
   EXPECT_TRUE(std::isnan(m.settling_time));
   EXPECT_EQ(metric_fields(m)[11], "nan");
@@ -111,6 +133,19 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
   EXPECT_EQ(columns.front(), "h_r1_fx_T");
   EXPECT_EQ(columns[12 + 11], "h_r2_mz_peak");
   EXPECT_EQ(columns.size(), 3u * 12u + 3u * 3u + 5u);
+  const std::vector<std::string> units = metric_units(schema);
+  ASSERT_EQ(units.size(), columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    // by the column's own name: h_r<k>_f… N, h_r<k>_m… N m, squeeze N
+    const std::string& c = columns[k];
+    const std::string expected = c.starts_with("squeeze_")   ? "N"
+                                 : c.find("_f") == 4         ? "N"
+                                 : c.find("_m") == 4         ? "N m"
+                                 : c.starts_with("tracking") ? "m"
+                                 : c == "settling_time"      ? "s"
+                                                             : "count";
+    EXPECT_EQ(units[k], expected) << c;
+  }
   // After the wrenches' figures, each arm's squeeze at T, then the least, then the greatest.
   EXPECT_EQ(columns[36], "squeeze_a_T");
   EXPECT_EQ(columns[36 + 3 + 1], "squeeze_b_min");
@@ -141,11 +176,13 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
   EXPECT_TRUE(std::isnan(none.squeeze_max[2]));
   EXPECT_NEAR(m.tracking_rms, 2e-3, 1e-15);
   EXPECT_NEAR(m.tracking_max, 2e-3, 1e-15);
-  // The largest force is h_r1's until 100 e^{−t/0.1} = 30 e^{−t/0.3}, then h_r2's; it falls to
-  // 1 % of its 100 N peak when 30 e^{−t/0.3} = 1: t = 0.3 ln 30 (h_r1 alone would give
-  // 0.1 ln 100, and the moments, which are not forces, would never settle).
-  EXPECT_NEAR(m.settling_time, 0.3 * std::log(30.0), 1e-3);
-  EXPECT_GE(m.settling_time, 0.3 * std::log(30.0));
+  // The largest force is h_r1's until 100 e^{−t/0.1} = 30 e^{−t/0.3}, then h_r2's; it comes
+  // within 1 % of its 100 N peak of its final value F(T) = 30 e^{−10} when 30 e^{−t/0.3} =
+  // 1 + F(T): t = 0.3 ln(30 / (1 + F(T))) (h_r1 alone would give 0.1 ln 100, and the moments,
+  // which are not forces, would never settle).
+  const double settles = 0.3 * std::log(30.0 / (1.0 + 30.0 * std::exp(-10.0)));
+  EXPECT_NEAR(m.settling_time, settles, 1e-3);
+  EXPECT_GE(m.settling_time, settles);
   // A recording without one of the schema's columns is not measured by it.
   Recording other = rec;
   other.columns[1] = "h_r3_fx";

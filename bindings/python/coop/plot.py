@@ -1,6 +1,6 @@
 """Figures, animation and HTML report of a `coop run` results folder.
 
-Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b]``
+Usage: ``python3 -m coop.plot DIR [--no-animation] [--runs a,b] [--metrics p,q]``
 
 Writes ``DIR/figures/*.png|svg``, ``DIR/figures/animation.gif`` (and ``.mp4`` when ffmpeg is
 installed) and ``DIR/report.html``, which holds the interactive view of :mod:`coop.view`. A
@@ -44,6 +44,9 @@ def _parser():
                    help="skip the GIF/MP4 animation")
     p.add_argument("--runs", metavar="A,B", default=None,
                    help="comma-separated run names (default: every run with a CSV file)")
+    p.add_argument("--metrics", metavar="P,Q", default=None,
+                   help="a sweep folder: the metrics to draw, comma-separated shell-style "
+                        "patterns (default: all)")
     p.add_argument("--quiet", action="store_true", help="print only errors")
     return p
 
@@ -264,7 +267,12 @@ def main(argv=None):
     start = time.perf_counter()
     if (results_dir / "sweep.csv").is_file():  # a `coop sweep` folder: coop.sweep_figures
         from . import sweep_figures
-        return sweep_figures.main(results_dir, say)
+        patterns = [m for m in args.metrics.split(",") if m] if args.metrics else None
+        try:
+            return sweep_figures.main(results_dir, say, patterns)
+        except ValueError as e:
+            print(f"coop.plot: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
     try:
         summary, scenario, arms, runs = load_folder(results_dir, args.runs)
     except (figures.ResultsError, _Usage) as e:

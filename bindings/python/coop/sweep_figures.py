@@ -7,6 +7,7 @@ axes. Writes ``DIR/figures/sweep_*.png|svg`` and ``DIR/report.html``. ``coop plo
 """
 
 import datetime
+import fnmatch
 import html
 import json
 import os
@@ -16,6 +17,7 @@ import numpy as np
 
 from .sweep import read_sweep_table
 
+
 def metric_names(table):
     """The metric columns of a sweep table, in sweep.csv's order: everything after ``reason``
     (h_r… components at T, peak and RMS, each arm's squeeze at T, least and greatest, then
@@ -24,9 +26,31 @@ def metric_names(table):
     return names[names.index("reason") + 1:]
 
 
-def _unit(metric):
-    """The unit of a metric column: internal-wrench components by their name (<wrench>_fx … N,
-    <wrench>_m… N m), squeezes in N, tracking in m, settling time in s."""
+def select_metrics(table, patterns=None):
+    """The metrics to draw: every metric column, or those matching one of ``patterns``
+    (shell-style, e.g. ``["h_r_f*_T", "tracking_max"]``), in sweep.csv's order.
+
+    Raises:
+        ValueError: a pattern matches no metric (the message lists them).
+    """
+    names = metric_names(table)
+    if not patterns:
+        return names
+    chosen = [n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)]
+    unmatched = [p for p in patterns if not any(fnmatch.fnmatchcase(n, p) for n in names)]
+    if unmatched:
+        raise ValueError(f"--metrics: {', '.join(unmatched)} matches no metric of sweep.csv "
+                         f"({', '.join(names)})")
+    return chosen
+
+
+def _unit(metric, meta=None):
+    """The unit of a metric column, as sweep.json's ``metric_units`` gives it (folders before
+    it: internal-wrench components by their name, <wrench>_fx … N, <wrench>_m… N m, squeezes in
+    N, tracking in m, settling time in s)."""
+    units = (meta or {}).get("metric_units", {})
+    if metric in units:
+        return "" if units[metric] == "count" else f" [{units[metric]}]"
     parts = metric.split("_")
     if metric.startswith("squeeze_"):
         return " [N]"
@@ -54,6 +78,11 @@ def _save(fig, folder, stem):
     return png
 
 
+def _title_room(fig):
+    """The fraction of the figure's height below its title: the title keeps 0.45 in."""
+    return 1.0 - 0.45 / fig.get_figheight()
+
+
 def _panels(plt, n):
     cols = 4
     rows = (n + cols - 1) // cols
@@ -63,17 +92,16 @@ def _panels(plt, n):
     return fig, list(axes.flat[:n])
 
 
-def _lines(plt, table, meta, folder):
+def _lines(plt, table, meta, folder, metrics):
     axis = meta["parameters"][0]
     values = meta["grid"][axis]
     x, labels = _axis_positions(values)
-    metrics = metric_names(table)
     fig, axes = _panels(plt, len(metrics))
     for ax, metric in zip(axes, metrics):
         for run in meta["runs"]:
             rows = table[table["run"] == run]
             ax.plot(x[: len(rows)], rows[metric].astype(float), marker="o", ms=3, label=run)
-        ax.set_title(metric + _unit(metric), fontsize=9)
+        ax.set_title(metric + _unit(metric, meta), fontsize=9)
         ax.set_xlabel(axis, fontsize=8)
         if labels is not None:
             ax.set_xticks(x, labels, fontsize=7)
@@ -81,20 +109,19 @@ def _lines(plt, table, meta, folder):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.suptitle(f"Metrics against {axis}, one line per run")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, _title_room(fig)))
     png = _save(fig, folder, "sweep_lines")
     plt.close(fig)
     return {"sweep_lines": (png, f"Each metric against {axis}, one line per run; missing "
                                  "points are diverged or invalid runs.")}
 
 
-def _heat_maps(plt, table, meta, folder):
+def _heat_maps(plt, table, meta, folder, metrics):
     a, b = meta["parameters"][:2]
     va, vb = meta["grid"][a], meta["grid"][b]
     images = {}
     for run in meta["runs"]:
         rows = table[table["run"] == run]
-        metrics = metric_names(table)
         fig, axes = _panels(plt, len(metrics))
         for ax, metric in zip(axes, metrics):
             grid = rows[metric].astype(float).reshape(len(va), len(vb))
@@ -103,11 +130,11 @@ def _heat_maps(plt, table, meta, folder):
             ax.set_yticks(range(len(va)), [str(v) for v in va], fontsize=6)
             ax.set_xlabel(b, fontsize=8)
             ax.set_ylabel(a, fontsize=8)
-            ax.set_title(metric + _unit(metric), fontsize=9)
+            ax.set_title(metric + _unit(metric, meta), fontsize=9)
             fig.colorbar(im, ax=ax)
         fig.suptitle(f"Run {run}: metrics over {a} \u00d7 {b} (blank: not measured or never "
                      "settled)")
-        fig.tight_layout()
+        fig.tight_layout(rect=(0, 0, 1, _title_room(fig)))
         stem = f"sweep_heat_{run}"
         images[stem] = (_save(fig, folder, stem),
                         f"Run {run}: each metric as a heat map over {a} (rows) and {b} "
@@ -117,8 +144,7 @@ def _heat_maps(plt, table, meta, folder):
     return images
 
 
-def _histograms(plt, table, meta, folder):
-    metrics = metric_names(table)
+def _histograms(plt, table, meta, folder, metrics):
     fig, axes = _panels(plt, len(metrics))
     for ax, metric in zip(axes, metrics):
         for run in meta["runs"]:
@@ -126,19 +152,20 @@ def _histograms(plt, table, meta, folder):
             v = v[np.isfinite(v)]
             if len(v):
                 ax.hist(v, bins=min(30, max(5, len(v) // 3)), alpha=0.5, label=run)
-        ax.set_title(metric + _unit(metric), fontsize=9)
+        ax.set_title(metric + _unit(metric, meta), fontsize=9)
         ax.tick_params(labelsize=7)
     axes[0].legend(fontsize=7)
     fig.suptitle(f"Distributions over the {meta['points']} points, one colour per run")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, _title_room(fig)))
     png = _save(fig, folder, "sweep_histograms")
     plt.close(fig)
     return {"sweep_histograms": (png, "Histogram of each metric over the sweep's points, one "
                                       "colour per run (finite values only).")}
 
 
-def make_sweep_figures(results_dir):
-    """Draw the figures of a sweep folder; return {stem: (png path, caption)}."""
+def make_sweep_figures(results_dir, metrics=None):
+    """Draw the figures of a sweep folder; return {stem: (png path, caption)}. ``metrics``:
+    shell-style patterns of the metrics to draw (:func:`select_metrics`), None for all."""
     import matplotlib
 
     matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
@@ -150,11 +177,12 @@ def make_sweep_figures(results_dir):
     folder = results_dir / "figures"
     grid_axes = list(meta.get("grid", {}))
     monte_carlo = "monte_carlo" in meta
+    chosen = select_metrics(table, metrics)
     if not monte_carlo and len(grid_axes) == 1:
-        return _lines(plt, table, meta, folder)
+        return _lines(plt, table, meta, folder, chosen)
     if not monte_carlo and len(grid_axes) == 2:
-        return _heat_maps(plt, table, meta, folder)
-    return _histograms(plt, table, meta, folder)
+        return _heat_maps(plt, table, meta, folder, chosen)
+    return _histograms(plt, table, meta, folder, chosen)
 
 
 def build_sweep_report(results_dir, images):
@@ -212,10 +240,11 @@ def _findings_section(table, limit=50):
     return out
 
 
-def main(results_dir, say=print):
-    """Figures and report.html of a sweep folder; returns the exit code (0)."""
+def main(results_dir, say=print, metrics=None):
+    """Figures and report.html of a sweep folder; returns the exit code (0). ``metrics``: as
+    :func:`make_sweep_figures`."""
     results_dir = Path(results_dir)
-    images = make_sweep_figures(results_dir)
+    images = make_sweep_figures(results_dir, metrics)
     say(f"figures: {len(images)} PNG + SVG in {results_dir / 'figures'}")
     path = results_dir / "report.html"
     tmp = results_dir / ".report.html.tmp"

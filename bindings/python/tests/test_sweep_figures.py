@@ -59,6 +59,35 @@ def test_spatial_sweep_plots_its_own_internal_wrench_components(tmp_path):
     assert (out / "figures" / "sweep_lines.png").stat().st_size > 10000
 
 
+def test_units_come_from_sweep_json_and_metrics_can_be_chosen(tmp_path):
+    # sweep.json's metric_units names every metric column's unit (the figures read it, not the
+    # names); coop plot --metrics draws the chosen panels only, and a pattern that matches
+    # nothing exits 2 naming the metrics. Mutations caught: a unit list shifted by a column,
+    # --metrics ignored.
+    import json
+    from coop.sweep_figures import _unit, metric_names, select_metrics
+    out = tmp_path / "units"
+    table = coop.sweep({**BASE, "grid": {"object.length": [0.199, 0.201],
+                                         "simulation.integrator": ["radau", "dopri5"]}},
+                       out=out, as_frame=False)
+    meta = json.loads((out / "sweep.json").read_text())
+    units = meta["metric_units"]
+    assert list(units) == metric_names(table)
+    assert (units["h_r_fx_T"], units["h_r_m_peak"], units["tracking_rms"],
+            units["settling_time"], units["steps"]) == ("N", "N m", "m", "s", "count")
+    assert _unit("h_r_m_rms_last", meta) == " [N m]" and _unit("steps", meta) == ""
+    assert select_metrics(table, ["h_r_f*_T", "tracking_max"]) == [
+        "h_r_fx_T", "h_r_fy_T", "tracking_max"]
+    whole = (out / "figures" / "sweep_heat_joint_space.png")
+    coop_cli("plot", out)
+    all_size = whole.stat().st_size
+    coop_cli("plot", out, "--metrics", "h_r_fx_T,tracking_max")
+    assert whole.stat().st_size < 0.5 * all_size     # 2 panels instead of 14
+    bad = coop_cli("plot", out, "--metrics", "nothing_*", check=False)
+    assert bad.returncode == 2
+    assert "nothing_* matches no metric of sweep.csv" in bad.stderr
+
+
 def test_runs_with_health_findings_are_counted_and_listed(tmp_path):
     """A grid that tightens the tracking bound below the paper's error on one point: that
     point's two runs are listed under "Health findings" with their codes, the other's are not."""

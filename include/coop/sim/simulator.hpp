@@ -275,10 +275,13 @@ Eigen::VectorXd initial_state(const SimulationSetupTpl<S>& setup);
 /// (docs/model.md §8); energy (kinetic + elastic); h_r in the object frame.
 /// @param stop checked at every output step; when it reads true, the run ends with
 ///        SimulationInterrupted (safe to set from a signal handler: std::atomic<bool> is lock-free)
+/// @param reached if not null, set to each output instant once it is recorded [s]: another
+///        thread may read it for a progress display (`coop run`)
 /// @throws SimulationError on divergence, step-size underflow or a failed controller.
 template <class S>
 Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& params,
-                   SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr);
+                   SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr,
+                   std::atomic<double>* reached = nullptr);
 
 /// simulate() with a controller of one's own (docs/own-controller.md): `controller`, configured
 /// by the caller, closes the loop instead of one built from ControllerParams; the recording,
@@ -286,6 +289,7 @@ Recording simulate(const SimulationSetupTpl<S>& setup, const ControllerParams& p
 /// senses_wrenches() gets the wrist wrenches before every update().
 template <class S>
 Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& controller,
-                   SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr);
+                   SimulationStats* stats = nullptr, const std::atomic<bool>* stop = nullptr,
+                   std::atomic<double>* reached = nullptr);
 
 }  // namespace coop

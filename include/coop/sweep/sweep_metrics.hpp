@@ -43,9 +43,10 @@ struct SweepMetrics {
   std::vector<double> squeeze_final, squeeze_min, squeeze_max;
   double tracking_rms = 0.0;  ///< RMS of the position tracking error [m]
   double tracking_max = 0.0;  ///< its max [m]
-  /// First sample time after which the largest internal force magnitude, max over the
-  /// internal wrenches of |f|, stays within 1 % of its peak over the run [s]; NaN if the last
-  /// sample is still above (0 if the peak is 0).
+  /// First sample time after which the largest internal force magnitude F, max over the
+  /// internal wrenches of |f|, stays within 1 % of its peak of its final value F(T) [s]: a
+  /// force that vanishes and one that is held settle alike; NaN if that time falls in the last
+  /// second (not settled before the end), 0 if the peak is 0.
   double settling_time = 0.0;
   long steps = 0;            ///< accepted integrator steps
   long rhs_evaluations = 0;  ///< right-hand-side evaluations
@@ -63,6 +64,11 @@ SweepMetrics unmeasured_metrics(const MetricSchema& schema, const SimulationStat
 /// <c>_peak, <c>_rms_last, then squeeze_<arm>_T, squeeze_<arm>_min, squeeze_<arm>_max for each
 /// squeeze column, then tracking_rms, tracking_max, settling_time, steps, rhs_evaluations.
 std::vector<std::string> metric_columns(const MetricSchema& schema);
+
+/// The unit of each metric column, in the order of metric_columns(): "N" for a force component
+/// and a squeeze, "N m" for a moment, "m" for tracking, "s" for the settling time, "count" for
+/// the counters (sweep.json's "metric_units").
+std::vector<std::string> metric_units(const MetricSchema& schema);
 
 /// The metrics as sweep.csv prints them (shortest round-trip form; NaN as `nan`).
 std::vector<std::string> metric_fields(const SweepMetrics& metrics);
