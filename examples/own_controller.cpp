@@ -54,6 +54,10 @@ class LoadCompensated final : public coop::SpatialController {
   }
 
   coop::ControllerType type() const override { return coop::ControllerType::kJointSpace; }
+  // scheme 2's joint reference, recorded as qbar_<arm>_<k>
+  const coop::StackedJointVector* last_joint_reference() const noexcept override {
+    return scheme_2_->last_joint_reference();
+  }
 
  private:
   coop::SpatialSystemModel model_;

@@ -27,6 +27,24 @@ namespace coop::python {
 
 namespace {
 
+// One list per arm of the scenario (file order, either form): `value(joint)` for each joint.
+template <class T, class Value>
+std::vector<std::vector<T>> per_joint(const Scenario& s, Value value) {
+  std::vector<std::vector<T>> out;
+  const auto collect = [&](const auto& arms) {
+    for (const auto& arm : arms) {
+      std::vector<T>& row = out.emplace_back();
+      for (const auto& joint : arm.joints) row.push_back(value(joint));
+    }
+  };
+  if (s.spatial) {
+    collect(s.spatial->plant.arms);
+  } else {
+    collect(s.plant.arms);
+  }
+  return out;
+}
+
 // One run's result dict of coop.run(): signals, stats, summary (with the health verdict) and,
 // for a run that stopped early with keep_failures, what it recorded and why it stopped.
 template <class Simulate>
@@ -192,42 +210,16 @@ void expose_io(py::module_& m) {
       .def_property_readonly(
           "effort_limits",
           [](const Scenario& s) {
-            // One list per arm, in file order: each joint's effort limit [N·m or N], inf
-            // where the arm's description gives none.
-            std::vector<std::vector<double>> limits;
-            const auto collect = [&](const auto& arms) {
-              for (const auto& arm : arms) {
-                std::vector<double>& row = limits.emplace_back();
-                for (const auto& joint : arm.joints) row.push_back(joint.limits.effort);
-              }
-            };
-            if (s.spatial) {
-              collect(s.spatial->plant.arms);
-            } else {
-              collect(s.plant.arms);
-            }
-            return limits;
+            // [N·m or N], inf where the arm's description gives none
+            return per_joint<double>(s, [](const auto& joint) { return joint.limits.effort; });
           },
           "each arm's joint effort limits (list per arm, file order; inf where none is given)")
       .def_property_readonly(
           "prismatic_joints",
           [](const Scenario& s) {
-            // One list per arm, in file order: whether each joint is prismatic (its effort in
-            // N, its position in m) rather than revolute (N·m, rad).
-            std::vector<std::vector<bool>> out;
-            const auto collect = [&](const auto& arms) {
-              for (const auto& arm : arms) {
-                std::vector<bool>& row = out.emplace_back();
-                for (const auto& joint : arm.joints)
-                  row.push_back(joint.type == JointType::kPrismatic);
-              }
-            };
-            if (s.spatial) {
-              collect(s.spatial->plant.arms);
-            } else {
-              collect(s.plant.arms);
-            }
-            return out;
+            // a prismatic joint's effort is in N and its position in m (revolute: N·m, rad)
+            return per_joint<bool>(
+                s, [](const auto& joint) { return joint.type == JointType::kPrismatic; });
           },
           "whether each joint is prismatic (list per arm, file order)")
       .def(

@@ -349,17 +349,7 @@ void expose_sim(py::module_& m) {
   m.def(
       "simulate",
       [](const SimulationSetup& setup, const ControllerParams& params) {
-        check_options(setup.options, recording_columns(setup).size());
-        SimulationStats stats;
-        Recording rec;
-        try {
-          py::gil_scoped_release release;
-          rec = simulate(setup, params, &stats);
-        } catch (const SimulationError& e) {
-          simulation_error(e, "", std::string(to_string(params.type)));
-          throw py::error_already_set();
-        }
-        return py::make_tuple(to_python(rec), to_python(stats));
+        return simulate_to_python(setup, params);
       },
       py::arg("setup"), py::arg("params"),
       "(signals, stats): signals maps each CSV column name (docs/output.md) to an array of "

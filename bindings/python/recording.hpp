@@ -39,4 +39,22 @@ void check_options(const SimulationOptions& options, std::size_t columns);
 pybind11::object simulation_error(const SimulationError& e, const std::string& run,
                                   const std::string& controller);
 
+/// coop.simulate(setup, params) of either form: the options checked as `coop run` does, the run
+/// without the GIL, (signals, stats) or coop.SimulationError.
+template <class S>
+pybind11::tuple simulate_to_python(const SimulationSetupTpl<S>& setup,
+                                   const ControllerParams& params) {
+  check_options(setup.options, recording_columns(setup).size());
+  SimulationStats stats;
+  Recording rec;
+  try {
+    const pybind11::gil_scoped_release release;
+    rec = simulate(setup, params, &stats);
+  } catch (const SimulationError& e) {
+    simulation_error(e, "", std::string(to_string(params.type)));
+    throw pybind11::error_already_set();
+  }
+  return pybind11::make_tuple(to_python(rec), to_python(stats));
+}
+
 }  // namespace coop::python

@@ -395,6 +395,7 @@ class JointReferenceController : public ControllerBase<S> {
   const StackedJointVector& q_bar() const {
     return reference_ ? reference_->q_bar : object_reference_->q_bar;
   }
+  const StackedJointVector* last_joint_reference() const noexcept override { return &q_bar(); }
   const StackedJointVector& dq_bar() const {
     return reference_ ? reference_->dq_bar : object_reference_->dq_bar;
   }

@@ -586,7 +586,9 @@ void read_object_space_runs(const Reader& r, const MapView& top, Scenario& sc,
     sc.plant.joint_stops = stops;
   }
   const double rows = std::floor(sc.simulation.duration / sc.simulation.output_step + 0.5) + 1.0;
-  const double columns = static_cast<double>(recording_columns(setup).size());
+  // and qbar_<arm>_<k>, which schemes 2 and 3 add: the most any run records
+  const double columns = static_cast<double>(recording_columns(setup).size() +
+                                             static_cast<std::size_t>(setup.plant.nq()));
   if (rows * columns > sc.simulation.max_recorded_values) {
     r.fail_involving(simulation ? simulation->mark : YAML::Mark::null_mark(),
                      "simulation.output_step",

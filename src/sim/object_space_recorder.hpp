@@ -64,7 +64,8 @@ void push_wrench_columns(std::vector<std::string>& c, const std::string& name) {
 }
 
 template <class S>
-std::vector<std::string> object_space_columns(const SystemModelTpl<S>& plant) {
+std::vector<std::string> object_space_columns(const SystemModelTpl<S>& plant,
+                                              bool joint_reference = false) {
   std::vector<std::string> c{"t"};
   for (const char* prefix : {"q", "dq", "tau"}) {
     for (const ChainModel<S>& arm : plant.arms) {
@@ -92,6 +93,11 @@ std::vector<std::string> object_space_columns(const SystemModelTpl<S>& plant) {
   for (const ChainModel<S>& arm : plant.arms) push_wrench_columns<S>(c, "h_int_" + arm.name);
   for (const ChainModel<S>& arm : plant.arms) c.push_back("squeeze_" + arm.name);
   c.emplace_back("energy");
+  if (joint_reference) {
+    for (const ChainModel<S>& arm : plant.arms) {
+      for (int k = 1; k <= arm.nq(); ++k) c.push_back(fmt::format("qbar_{}_{}", arm.name, k));
+    }
+  }
   return c;
 }
 
@@ -101,12 +107,16 @@ class ObjectSpaceRecorder {
  public:
   /// @throws std::invalid_argument without an object-space task in a spatial setup (the
   /// planar two-arm task of Eqs. (10)–(14) is converted, object_task_from()).
-  ObjectSpaceRecorder(const SimulationSetupTpl<S>& setup, Recording& rec)
+  /// @param q_ref the controller's joint reference at its last update
+  ///        (ControllerTpl::last_joint_reference()), recorded as qbar_<arm>_<k>; null: none
+  ObjectSpaceRecorder(const SimulationSetupTpl<S>& setup, Recording& rec,
+                      const StackedJointVector* q_ref = nullptr)
       : setup_(setup),
         rec_(rec),
         data_(setup.plant),
-        X_s_(static_cast<std::size_t>(setup.plant.n_arms())) {
-    rec.columns = object_space_columns(setup.plant);
+        X_s_(static_cast<std::size_t>(setup.plant.n_arms())),
+        qbar_(q_ref) {
+    rec.columns = object_space_columns(setup.plant, q_ref != nullptr);
     if (setup.controller.task) {
       task_ = *setup.controller.task;
     } else if constexpr (kIsPlanar<S>) {
@@ -180,6 +190,7 @@ class ObjectSpaceRecorder {
       v.push_back(length > 0.0 ? f.dot(d) / length : 0.0);
     }
     v.push_back(energy);
+    if (qbar_ != nullptr) push(*qbar_);
   }
 
  private:
@@ -204,6 +215,7 @@ class ObjectSpaceRecorder {
   SystemDataTpl<S> data_;
   ObjectTask<S> task_;
   std::vector<Pose<S>> X_s_;
+  const StackedJointVector* qbar_;
   StackedMotionMatrix<S> U_inv_;
   StackedMotion<S> h_s_ = StackedMotion<S>::Zero(S::kDim * static_cast<int>(X_s_.size()));
   StackedMotion<S> h_o_ = h_s_;

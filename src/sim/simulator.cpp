@@ -853,7 +853,7 @@ Recording simulate(const SimulationSetupTpl<S>& setup, ControllerTpl<S>& control
   }
   if (!record) {
     recording_columns(setup);  // refuses what the object-space form does not record
-    object_recorder.emplace(setup, rec);
+    object_recorder.emplace(setup, rec, controller.last_joint_reference());
     record = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& tau) {
       object_recorder->record(t, x, tau);
     };

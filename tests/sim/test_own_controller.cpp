@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "coop/arm/chain_algorithms.hpp"
 #include "coop/io/scenario.hpp"
+#include "coop/planning/object_task.hpp"
 #include "coop/sim/simulator.hpp"
 
 namespace coop {
@@ -49,6 +52,9 @@ class Sensing final : public ControllerTpl<S> {
     return scheme_->update(t, q, dq, tau);
   }
   ControllerType type() const override { return scheme_->type(); }
+  const StackedJointVector* last_joint_reference() const noexcept override {
+    return scheme_->last_joint_reference();
+  }
 
   std::vector<Sample> samples;
 
@@ -168,6 +174,51 @@ TEST(OwnController, SensedWrenchesAreTheRecordedWristWrenches) {
     std::vector<std::string> arms;
     for (const ChainModel<Planar>& arm : setup.plant.arms) arms.push_back(arm.name);
     expect_sensed_columns(simulate(setup, own), own, arms, "redundant_planar");
+  }
+}
+
+// Schemes 2 and 3 record their joint reference q̄(t) as qbar_<arm>_<k>, scheme 1 (which has
+// none) does not. Checked independently: each arm's tip at q_ref (forward kinematics of the
+// controllers' model) is the hand's reference at t from the object task, X_s(t) · stick⁻¹.
+// Mutations caught: q̄ of another instant (a sample behind), of another arm, or q for q̄.
+TEST(OwnController, SchemesTwoAndThreeRecordTheirJointReference) {
+  const Scenario sc =
+      load_scenario(scenario_path("dual_arm_box.yaml"), {"simulation.duration=0.5"});
+  const SpatialSimulationSetup setup = sc.spatial_simulation_setup();
+  const SpatialSystemModel& model = setup.controller.model;
+  for (const char* name : {"joint_space", "object_space_task_spec", "object_space"}) {
+    const Recording rec = simulate(setup, run_named(sc, name).controller);
+    const bool has =
+        std::find(rec.columns.begin(), rec.columns.end(), "qbar_left_1") != rec.columns.end();
+    if (std::string(name) == "object_space") {
+      EXPECT_FALSE(has) << "scheme 1 has no joint reference";
+      continue;
+    }
+    ASSERT_TRUE(has) << name;
+    std::vector<Pose<Spatial>> X_s(2);
+    std::vector<Spatial::Motion> V_s(2);
+    double worst = 0.0, moved = 0.0;
+    for (std::size_t row = 0; row < rec.rows(); row += 50) {
+      const double t = rec.at(row, rec.column("t"));
+      stick_tip_references<Spatial>(*setup.controller.task, t, X_s, V_s);
+      for (std::size_t a = 0; a < 2; ++a) {
+        const ChainModel<Spatial>& arm = model.arms[a];
+        Eigen::VectorXd q_ref(arm.nq()), q(arm.nq());
+        for (int k = 0; k < arm.nq(); ++k) {
+          const std::string j = arm.name + "_" + std::to_string(k + 1);
+          q_ref[k] = rec.at(row, rec.column("qbar_" + j));
+          q[k] = rec.at(row, rec.column("q_" + j));
+        }
+        ChainData<Spatial> d(arm);
+        forward_kinematics(arm, d, q_ref);
+        const Pose<Spatial> hand = X_s[a] * model.sticks[a].inverse();
+        worst = std::max({worst, (d.X_W_tip.p - hand.p).norm(), (d.X_W_tip.R - hand.R).norm()});
+        moved = std::max(moved, (q_ref - q).lpNorm<Eigen::Infinity>());
+      }
+    }
+    // the inversion's tolerance is 1e-12 (mixed m and rad); measured below 1e-11
+    EXPECT_LT(worst, 1e-9) << name;
+    EXPECT_GT(moved, 1e-6) << name << ": q_ref is not q";
   }
 }
 

@@ -336,7 +336,14 @@ TEST(Simulator, SimulateRecordsARigidObjectsStateAndItsBalance) {
   setup.options.duration = 3.0;
   const Recording rec = simulate(setup, test::paper_params(ControllerType::kJointSpace));
   const int nq = setup.plant.nq();
-  ASSERT_EQ(rec.columns, recording_columns(setup));
+  // scheme 2 appends its joint reference q̄(t)
+  std::vector<std::string> expected = recording_columns(setup);
+  for (const ChainModel<Planar>& arm : setup.plant.arms) {
+    for (int k = 1; k <= arm.nq(); ++k) {
+      expected.push_back("qbar_" + arm.name + "_" + std::to_string(k));
+    }
+  }
+  ASSERT_EQ(rec.columns, expected);
   EXPECT_EQ(rec.columns[static_cast<std::size_t>(1 + 3 * nq)], "p_o_x");
   EXPECT_EQ(rec.columns[static_cast<std::size_t>(1 + 3 * nq + 3)], "v_o_x");
   // At t = 0 the body sits where the hands hold it, at rest: the grasp springs are relaxed.

@@ -114,8 +114,13 @@ def test_a_python_law_runs_through_the_pipeline(path, overrides, run):
     mine = coop.run_controller(sc, law, "mine")["mine"]
     theirs = coop.run(sc, [spec.name])[spec.name]
     assert mine["controller"] == "mine" and mine["failed"] is None
-    for k, v in theirs["signals"].items():
-        np.testing.assert_array_equal(mine["signals"][k], v, err_msg=k)
+    # a Python law has no joint reference to record: scheme 2's qbar_ columns are its only
+    # columns the law's run lacks
+    extra = set(theirs["signals"]) - set(mine["signals"])
+    assert all(k.startswith("qbar_") for k in extra), extra
+    assert set(mine["signals"]) <= set(theirs["signals"])
+    for k, v in mine["signals"].items():
+        np.testing.assert_array_equal(v, theirs["signals"][k], err_msg=k)
     assert mine["summary"]["health"] == theirs["summary"]["health"]
     assert mine["summary"]["rows"] == theirs["summary"]["rows"]
     arms = [a.name for a in sc.arms]

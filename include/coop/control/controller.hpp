@@ -94,6 +94,11 @@ class ControllerTpl {
 
   virtual ControllerType type() const = 0;
 
+  /// q̄, the joint reference of the last update(), for a scheme that tracks one (schemes 2 and
+  /// 3), else null: what the object-space recording's qbar_<arm>_<k> columns hold. Valid while
+  /// the controller lives.
+  virtual const StackedJointVector* last_joint_reference() const noexcept { return nullptr; }
+
   /// Whether update() reads the wrist wrenches: the simulator then calls sense() before every
   /// update(), at the same state. The built-in schemes do not (false).
   virtual bool senses_wrenches() const noexcept { return false; }

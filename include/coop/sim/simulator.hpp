@@ -255,7 +255,8 @@ std::vector<std::string> recording_columns(const SystemModel& plant,
 /// pose (…_ref_…); the errors e_p_o [m] and e_R_o [rad] (angle of the log map); h_a and the
 /// N−1 internal wrenches (h_r for two arms, h_r1 … beyond) at the object centre, world frame,
 /// then the same in the object frame (…_obj_…); each hand's wrench on the object at its
-/// grasp point, world frame (h_<arm>_…); energy.
+/// tip, world frame (h_<arm>_…); energy. simulate() appends, for a controller with a joint
+/// reference (ControllerTpl::last_joint_reference(): schemes 2 and 3), qbar_<arm>_<k>.
 /// @throws std::invalid_argument for kMetrics in the object-space form (not recorded yet).
 template <class S>
 std::vector<std::string> recording_columns(const SimulationSetupTpl<S>& setup);
