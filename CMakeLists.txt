@@ -64,6 +64,7 @@ add_library(coop
   src/sim/radau5.cpp
   src/io/yaml_reader.cpp
   src/io/overrides.cpp
+  src/io/run_model.cpp
   src/io/scenario.cpp
   src/io/object_space_scenario.cpp
   src/io/health.cpp

@@ -300,10 +300,6 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
   }
   const std::filesystem::path dir(out_dir);
   remove_stale_outputs(dir, runs);
-  const coop::SimulationSetup setup =
-      sc.is_spatial() ? coop::SimulationSetup{} : sc.simulation_setup();
-  const coop::SpatialSimulationSetup spatial_setup =
-      sc.is_spatial() ? sc.spatial_simulation_setup() : coop::SpatialSimulationSetup{};
   if (!sc.is_object_space()) print_branch_warnings(sc);
   for (const std::string& w : coop::scenario_warnings(sc)) {
     fmt::print(stderr, "coop: warning: {}\n", w);
@@ -328,9 +324,10 @@ int run_command(const std::string& file, const std::vector<std::string>& run_nam
       coop::Recording rec;
       {
         const RunProgress progress(run->name, sc.simulation.duration, reached);
-        rec = sc.is_spatial()
-                  ? coop::simulate(spatial_setup, run->controller, &stats, &g_stop, &reached)
-                  : coop::simulate(setup, run->controller, &stats, &g_stop, &reached);
+        rec = sc.is_spatial() ? coop::simulate(sc.spatial_simulation_setup(*run), run->controller,
+                                               &stats, &g_stop, &reached)
+                              : coop::simulate(sc.simulation_setup(*run), run->controller, &stats,
+                                               &g_stop, &reached);
       }
       const coop::RunSummary& summary =
           folder.add(run->name, std::string(coop::to_string(run->controller.type)), rec, stats);

@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "coop/arm/chain_algorithms.hpp"
 #include "coop/control/controller.hpp"
@@ -26,6 +27,17 @@ namespace py = pybind11;
 namespace coop::python {
 
 namespace {
+
+// The run of that name. @throws std::invalid_argument (ValueError) naming the runs there are
+const RunSpec& run_named(const Scenario& s, const std::string& name) {
+  std::string known;
+  for (const RunSpec& r : s.runs) {
+    if (r.name == name) return r;
+    known += (known.empty() ? "" : ", ") + r.name;
+  }
+  throw std::invalid_argument(
+      fmt::format("{}: no run named '{}' (runs: {})", s.source, name, known));
+}
 
 // One list per arm of the scenario (file order, either form): `value(joint)` for each joint.
 template <class T, class Value>
@@ -162,7 +174,10 @@ void expose_io(py::module_& m) {
 
   py::class_<RunSpec>(m, "RunSpec")
       .def_readonly("name", &RunSpec::name)
-      .def_readonly("controller", &RunSpec::controller);
+      .def_readonly("controller", &RunSpec::controller)
+      .def_readonly("model_keys", &RunSpec::model_keys,
+                    "the run's own model (runs.<name>.model) as the file's keys, e.g. "
+                    "'arms[1].model.mass_scale=1.2'; empty: the file's model");
 
   py::class_<Scenario>(m, "Scenario", "A validated scenario file (docs/scenario.md).")
       .def_readonly("source", &Scenario::source)
@@ -299,20 +314,30 @@ void expose_io(py::module_& m) {
                              })
       .def(
           "controller_setup",
-          [](const Scenario& s) {
-            return s.spatial ? py::cast(s.spatial_controller_setup())
-                             : py::cast(s.controller_setup());
+          [](const Scenario& s, const std::optional<std::string>& run) {
+            const Scenario& b = run ? s.believed_by(run_named(s, *run)) : s;
+            return s.spatial ? py::cast(b.spatial_controller_setup())
+                             : py::cast(b.controller_setup());
           },
-          "The controllers' model and task: ControllerSetup or SpatialControllerSetup.")
+          py::arg("run") = py::none(),
+          "The controllers' model and task: ControllerSetup or SpatialControllerSetup; with "
+          "run (a name), as that run's controllers believe them (its own model:).")
       .def(
           "simulation_setup",
-          [](const Scenario& s) {
-            return s.spatial ? py::cast(s.spatial_simulation_setup())
-                             : py::cast(s.simulation_setup());
+          [](const Scenario& s, const std::optional<std::string>& run) {
+            if (!run) {
+              return s.spatial ? py::cast(s.spatial_simulation_setup())
+                               : py::cast(s.simulation_setup());
+            }
+            const RunSpec& r = run_named(s, *run);
+            return s.spatial ? py::cast(s.spatial_simulation_setup(r))
+                             : py::cast(s.simulation_setup(r));
           },
+          py::arg("run") = py::none(),
           "The plant, controllers' setup, options and initial state of this scenario: "
           "SimulationSetup or SpatialSimulationSetup, for coop.simulate() and "
-          "coop.initial_state().");
+          "coop.initial_state(); with run (a name), the controllers' setup and start as that "
+          "run's controllers believe them (its own model:).");
 
   m.def("load_scenario", &load_scenario, py::arg("path"),
         py::arg("overrides") = std::vector<std::string>(),
@@ -324,9 +349,6 @@ void expose_io(py::module_& m) {
   m.def(
       "_run_scenario",
       [](const Scenario& s, const std::vector<std::string>& names, bool keep_failures) {
-        const SimulationSetup setup = s.is_spatial() ? SimulationSetup{} : s.simulation_setup();
-        const SpatialSimulationSetup spatial_setup =
-            s.is_spatial() ? s.spatial_simulation_setup() : SpatialSimulationSetup{};
         std::string known;
         for (const RunSpec& r : s.runs) known += (known.empty() ? "" : ", ") + r.name;
         for (const std::string& n : names) {
@@ -337,18 +359,22 @@ void expose_io(py::module_& m) {
           }
         }
         py::dict out;
-        const HealthInputs health = health_inputs(s);
         for (const RunSpec& r : s.runs) {
           if (!names.empty() && std::find(names.begin(), names.end(), r.name) == names.end()) {
             continue;
           }
           out[py::str(r.name)] =
-              run_entry(r.name, std::string(to_string(r.controller.type)), health, keep_failures,
-                        [&](SimulationStats& stats) {
+              run_entry(r.name, std::string(to_string(r.controller.type)), health_inputs(s, r),
+                        keep_failures, [&](SimulationStats& stats) {
                           py::gil_scoped_release release;
-                          return s.is_spatial() ? simulate(spatial_setup, r.controller, &stats)
-                                                : simulate(setup, r.controller, &stats);
+                          return s.is_spatial()
+                                     ? simulate(s.spatial_simulation_setup(r), r.controller, &stats)
+                                     : simulate(s.simulation_setup(r), r.controller, &stats);
                         });
+          if (!r.model_keys.empty()) {  // as summary.json has it
+            py::dict summary = out[py::str(r.name)]["summary"];
+            summary["model"] = r.model_keys;
+          }
         }
         return out;
       },

@@ -92,7 +92,7 @@ OperatingPointAnalysis analyze_point(const SystemModel& plant, Controller& contr
 
 RunAnalysis analyze_run(const Scenario& sc, const RunSpec& run, const AnalysisOptions& options,
                         const std::vector<double>& instants) {
-  const ControllerSetup setup = sc.controller_setup();
+  const ControllerSetup setup = sc.believed_by(run).controller_setup();
   const SystemModel& plant = sc.plant;
   const int nq = plant.nq();
   std::unique_ptr<Controller> controller = make_configured_controller(setup, run.controller);

@@ -118,17 +118,20 @@ double HealthInputs::fall_bound() const {
   return std::isnan(bounds.fall_distance) ? std::max(object_size, 0.05) : bounds.fall_distance;
 }
 
-HealthInputs health_inputs(const Scenario& sc) {
+HealthInputs health_inputs(const Scenario& sc) { return health_inputs(sc, RunSpec{}); }
+
+HealthInputs health_inputs(const Scenario& sc, const RunSpec& run) {
+  const Scenario& believed = sc.believed_by(run);
   HealthInputs in;
   in.bounds = sc.health;
   in.torque_limits = sc.simulation.torque_limits;
   in.chatter_amplitude = sc.simulation.chatter_amplitude;
   in.duration = sc.simulation.duration;
   if (sc.is_spatial()) {
-    object_inputs(sc.spatial->plant, sc.spatial->model, in);
+    object_inputs(sc.spatial->plant, believed.spatial->model, in);
     in.motion_end = sc.spatial->task.trajectory.duration();
   } else {
-    object_inputs(sc.plant, sc.model, in);
+    object_inputs(sc.plant, believed.model, in);
     in.motion_end = sc.object_task ? sc.object_task->trajectory.duration()
                                    : sc.reference.task.absolute_position.duration;
   }

@@ -174,7 +174,7 @@ AppliedOverride apply_override(YAML::Node& root, const std::string& text) {
     }
     if (!last) current.reset(next);
   }
-  return {canonical, trim(text)};
+  return {canonical, trim(text), {}, YAML::Mark::null_mark()};
 }
 
 }  // namespace coop::internal

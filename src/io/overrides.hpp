@@ -15,10 +15,13 @@ namespace coop::internal {
 /// The file name of errors about a `--set` override (line and column 0).
 inline constexpr const char* kOverrideSource = "--set";
 
-/// A `--set` that was applied: the canonical key path it wrote and its text.
+/// A value written over the file's: the canonical key path it wrote and, for a `--set`, its
+/// text; for a key of a run's `model:` (docs/scenario.md), where that key stands instead.
 struct AppliedOverride {
   std::string path;
   std::string text;
+  std::string origin;      ///< e.g. runs.heavy.model.arms.left.mass_scale; empty for a --set
+  YAML::Mark origin_mark;  ///< the origin's place in the file
 };
 
 /// One segment of a key path.

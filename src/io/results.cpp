@@ -292,6 +292,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
           {"orientation_error_max", s.orientation_error_max},
       };
       add_counters(jr[s.name], s);
+      if (!s.model.empty()) jr[s.name]["model"] = s.model;
       continue;
     }
     jr[s.name] = {
@@ -305,6 +306,7 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
         {"min_task_singular_value", s.min_task_singular_value},
     };
     add_counters(jr[s.name], s);
+    if (!s.model.empty()) jr[s.name]["model"] = s.model;
   }
   j["runs"] = jr;
   nlohmann::ordered_json jf = nlohmann::ordered_json::object();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "coop/io/scenario.hpp"
@@ -26,7 +27,14 @@ const RunSummary& ResultsFolder::add(const std::string& name, const std::string&
   write_file_atomically(csv, to_csv(recording));
   written_.push_back(csv);
   RunSummary& s = summaries_.emplace_back(summarize(name, controller, recording, stats));
-  if (health_) s.health = assess_health(recording, stats, *health_);
+  if (!health_) return s;
+  // the model error of the model this run's controllers believe (a run's own model:)
+  const auto run = std::find_if(scenario_->runs.begin(), scenario_->runs.end(),
+                                [&name](const RunSpec& r) { return r.name == name; });
+  const bool own_model = run != scenario_->runs.end() && run->model;
+  if (own_model) s.model = run->model_keys;
+  s.health =
+      assess_health(recording, stats, own_model ? health_inputs(*scenario_, *run) : *health_);
   return s;
 }
 

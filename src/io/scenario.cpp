@@ -80,12 +80,16 @@ bool uses_object_space(ControllerType type) {
   return type == ControllerType::kObjectSpace || type == ControllerType::kObjectSpaceTaskSpec;
 }
 
+const std::vector<std::string_view>& run_keys() {
+  static const std::vector<std::string_view> keys = {
+      "controller", "kp", "kd", "null_space_kp", "null_space_kd", "weight_feedforward", "model"};
+  return keys;
+}
+
 RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int task_dim) {
   RunSpec run;
   run.name = r.name(entry.key_mark, entry.value.path, YAML::Node(entry.key));
-  const MapView m(
-      r, entry.value,
-      {"controller", "kp", "kd", "null_space_kp", "null_space_kd", "weight_feedforward"});
+  const MapView m(r, entry.value, run_keys());
   run.controller.type = r.choice<ControllerType>(
       m.require("controller"), {{"none", ControllerType::kNone},
                                 {"gravity", ControllerType::kGravity},
@@ -658,8 +662,8 @@ Field root_field(const YAML::Node& root) {
 
 /// @param top the scenario's top level (a MapView of top_level_keys())
 /// @param checks if not null, where the reference check's results are kept across reads
-Scenario read_scenario(const Reader& r, const MapView& top, const std::string& source,
-                       ReferenceCheckCache* checks) {
+Scenario read_scenario_form(const Reader& r, const MapView& top, const std::string& source,
+                            ReferenceCheckCache* checks) {
   Scenario sc;
   sc.source = source;
   read_health(r, top, sc.health);
@@ -817,6 +821,40 @@ Scenario read_scenario(const Reader& r, const MapView& top, const std::string& s
   return sc;
 }
 
+/// read_scenario_form(), then each run's `model:` (docs/scenario.md, "A run's own model"): the
+/// scenario read again with the run's keys written over the file's, as the run's controllers
+/// believe it.
+Scenario read_scenario(const Reader& r, const MapView& top, const std::string& source,
+                       ReferenceCheckCache* checks) {
+  Scenario sc = read_scenario_form(r, top, source, checks);
+  const std::vector<Entry> runs = r.entries(top.require("runs"), "");
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::optional<Field> model = MapView(r, runs[k].value, internal::run_keys()).get("model");
+    if (!model) continue;
+    internal::RunModelTree tree = internal::read_run_model(r, top, *model, sc);
+    if (tree.applied.empty()) continue;
+    // runs with the same keys share one reading
+    const auto same = std::find_if(sc.runs.begin(), sc.runs.begin() + static_cast<long>(k),
+                                   [&](const RunSpec& o) { return o.model_keys == tree.keys; });
+    if (same != sc.runs.begin() + static_cast<long>(k)) {
+      sc.runs[k].model = same->model;
+      sc.runs[k].model_keys = std::move(tree.keys);
+      continue;
+    }
+    const Reader believed = r.with(std::move(tree.applied));
+    try {
+      sc.runs[k].model = std::make_shared<const Scenario>(read_scenario_form(
+          believed, MapView(believed, root_field(tree.root), top_level_keys()), source, checks));
+    } catch (const ScenarioError& e) {
+      if (e.line() > 0 || e.file() != source) throw;
+      // about a map the run's keys were written into, which has no place in the file
+      r.fail(*model, e.key().empty() ? e.message() : fmt::format("{}: {}", e.key(), e.message()));
+    }
+    sc.runs[k].model_keys = std::move(tree.keys);
+  }
+  return sc;
+}
+
 }  // namespace
 
 namespace {
@@ -858,9 +896,7 @@ void add_effort_warnings(const std::vector<ChainModel<S>>& arms, std::vector<std
 // than a quarter of the smaller arm's reach, joints starting outside their position limits, and
 // a hand force at t = 0 beyond ten times what the model error implies (health_inputs()).
 template <class S>
-void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
-                        std::vector<std::string>& out) {
-  const SystemModelTpl<S>& plant = setup.plant;
+void add_layout_warnings(const SystemModelTpl<S>& plant, std::vector<std::string>& out) {
   const auto& arms = plant.arms;
   for (std::size_t j = 0; j < arms.size(); ++j) {
     for (std::size_t i = 0; i < j; ++i) {
@@ -874,6 +910,14 @@ void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
       }
     }
   }
+}
+
+/// `prefix` ("" or "run 'x': ") before each warning; `health` gives the model error.
+template <class S>
+void add_start_warnings(const HealthInputs& health, const SimulationSetupTpl<S>& setup,
+                        const std::string& prefix, std::vector<std::string>& out) {
+  const SystemModelTpl<S>& plant = setup.plant;
+  const auto& arms = plant.arms;
   Eigen::VectorXd x0;
   try {
     x0 = initial_state(setup);
@@ -887,9 +931,9 @@ void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
       const double q = x0[plant.joint_offset(i) + k];
       if (beyond_limits(l, q) > 0.0) {
         out.push_back(fmt::format(
-            "arm '{}' starts with joint {} at {:.4g}, outside its position limits [{:.4g}, "
+            "{}arm '{}' starts with joint {} at {:.4g}, outside its position limits [{:.4g}, "
             "{:.4g}]: give arms[].seed (or initial) within them",
-            arm.name, k + 1, q, l.lower, l.upper));
+            prefix, arm.name, k + 1, q, l.lower, l.upper));
       }
     }
   }
@@ -924,13 +968,12 @@ void add_start_warnings(const Scenario& sc, const SimulationSetupTpl<S>& setup,
       if ((!tie && forces[i] > forces[arm]) || (tie && offset[i] > offset[arm])) arm = i;
     }
   }
-  const HealthInputs health = health_inputs(sc);
   const double implied = std::max(health.model_error_force, 1.0);
   if (force > health.bounds.initial_force * implied) {
     out.push_back(fmt::format(
-        "arm '{}' starts with a force of {:.4g} N on the object, {:.3g} times the {:.4g} N the "
+        "{}arm '{}' starts with a force of {:.4g} N on the object, {:.3g} times the {:.4g} N the "
         "object-model error implies: the hands do not start where the object is held",
-        arms[arm].name, force, force / implied, health.model_error_force));
+        prefix, arms[arm].name, force, force / implied, health.model_error_force));
   }
 }
 
@@ -945,10 +988,13 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
       add_effort_warnings(sc.plant.arms, out);
     }
   }
+  const HealthInputs health = health_inputs(sc);
   if (sc.is_spatial()) {
-    add_start_warnings(sc, sc.spatial_simulation_setup(), out);
+    add_layout_warnings(sc.spatial->plant, out);
+    add_start_warnings(health, sc.spatial_simulation_setup(), "", out);
   } else {
-    add_start_warnings(sc, sc.simulation_setup(), out);
+    add_layout_warnings(sc.plant, out);
+    add_start_warnings(health, sc.simulation_setup(), "", out);
   }
   return out;
 }
@@ -959,6 +1005,14 @@ std::vector<std::string> run_warnings(const Scenario& sc, const RunSpec& run) {
     add_self_motion_warnings(sc.spatial->plant.arms, run, out);
   } else {
     add_self_motion_warnings(sc.plant.arms, run, out);
+  }
+  if (run.model) {  // its own start (q̄(0) as its controllers believe it) and model error
+    const std::string prefix = fmt::format("run '{}': ", run.name);
+    if (sc.is_spatial()) {
+      add_start_warnings(health_inputs(sc, run), sc.spatial_simulation_setup(run), prefix, out);
+    } else {
+      add_start_warnings(health_inputs(sc, run), sc.simulation_setup(run), prefix, out);
+    }
   }
   return out;
 }
@@ -988,6 +1042,24 @@ SpatialSimulationSetup Scenario::spatial_simulation_setup() const {
   setup.q0 = spatial->initial.q;
   setup.dq0 = spatial->initial.dq;
   setup.object_start = spatial->object_start;
+  return setup;
+}
+
+SimulationSetup Scenario::simulation_setup(const RunSpec& run) const {
+  SimulationSetup setup = simulation_setup();
+  if (!run.model) return setup;
+  setup.controller = run.model->controller_setup();
+  setup.q0 = run.model->initial.q;
+  setup.dq0 = run.model->initial.dq;
+  return setup;
+}
+
+SpatialSimulationSetup Scenario::spatial_simulation_setup(const RunSpec& run) const {
+  SpatialSimulationSetup setup = spatial_simulation_setup();
+  if (!run.model) return setup;
+  setup.controller = run.model->spatial_controller_setup();
+  setup.q0 = run.model->spatial->initial.q;
+  setup.dq0 = run.model->spatial->initial.dq;
   return setup;
 }
 

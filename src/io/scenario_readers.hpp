@@ -24,8 +24,26 @@ ChainModel<Spatial> read_urdf_chain(const Reader& r, const MapView& m, const Fie
 
 bool uses_object_space(ControllerType type);
 
+/// The keys of a run's map.
+const std::vector<std::string_view>& run_keys();
+
 /// One entry of `runs`: gains of task_dim·n_arms (schemes 1, 3) or nq (scheme 2) values.
 RunSpec read_run(const Reader& r, const Entry& entry, int n_arms, int nq, int task_dim);
+
+/// A run's `model:` over the file (read_run_model()).
+struct RunModelTree {
+  YAML::Node root;                       ///< the file's tree with the run's model keys written
+  std::vector<AppliedOverride> applied;  ///< each key written, with the run's key it came from
+  std::vector<std::string> keys;         ///< "arms[1].model.mass_scale=1.2", in the run's order
+};
+
+/// `runs.<name>.model` (docs/scenario.md, "A run's own model") of a scenario `sc` read from
+/// `top`: `arms.<name>.{mass_scale, links, stick}` stand for `arms[i].model.…` and
+/// `arms[i].stick`, `object.length` for `object.model_length`, `object.{mass, com, inertia,
+/// grasps}` for `object.model.…`. Written over a copy of the tree (`top` unchanged); an empty
+/// root when the map sets nothing.
+RunModelTree read_run_model(const Reader& r, const MapView& top, const Field& model,
+                            const Scenario& sc);
 
 /// Per-arm initial state as read (empty = not given).
 struct ArmInitial {

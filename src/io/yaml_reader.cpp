@@ -159,6 +159,10 @@ std::string describe(const YAML::Node& node) {
 void Reader::fail(const YAML::Mark& mark, const std::string& path,
                   const std::string& message) const {
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+    if (is_within(path, it->path) && !it->origin.empty()) {
+      // at the run's model key that wrote it (which a --set may have written in turn)
+      fail(it->origin_mark, it->origin + path.substr(it->path.size()), message);
+    }
     if (is_within(path, it->path)) {
       throw ScenarioError(kOverrideSource, 0, 0, path,
                           fmt::format("{} (from --set {})", message, it->text));
@@ -176,6 +180,10 @@ void Reader::fail_involving(const YAML::Mark& mark, const std::string& path,
     for (const std::string_view p : involved) {
       const std::string key(p);
       if (is_within(it->path, key) || is_within(key, it->path)) {
+        if (!it->origin.empty()) {
+          fail(it->origin_mark, it->origin,
+               is_within(path, it->path) ? message : fmt::format("{}: {}", path, message));
+        }
         // Name the checked key too when the override wrote another one.
         const std::string what =
             is_within(path, it->path) ? message : fmt::format("{}: {}", path, message);

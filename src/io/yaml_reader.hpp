@@ -87,6 +87,14 @@ class Reader {
   Reader(std::string file, std::vector<AppliedOverride> overrides)
       : file_(std::move(file)), overrides_(std::move(overrides)) {}
 
+  /// This reader with `more` written over the tree after its own overrides (a run's model);
+  /// without the completion context.
+  Reader with(std::vector<AppliedOverride> more) const {
+    Reader out(file_, overrides_);
+    out.overrides_.insert(out.overrides_.end(), more.begin(), more.end());
+    return out;
+  }
+
   /// Set by complete_scenario(): arms may omit `seed:` (searched for), and what the task asks of
   /// each arm is recorded there.
   CompletionContext* completion = nullptr;

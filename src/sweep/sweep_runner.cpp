@@ -141,17 +141,28 @@ std::vector<PointResult> evaluate_point(const SweepSpec& spec, const ScenarioDoc
     } else {
       SimulationStats stats;
       try {
-        const Recording rec = sc.is_spatial()
-                                  ? simulate(spatial_setup, it->controller, &stats, stop)
-                                  : simulate(setup, it->controller, &stats, stop);
+        // A run with its own model: the controllers and start it believes, the point's options.
+        const auto own = [&](auto run_setup, const auto& point_setup) {
+          run_setup.options = point_setup.options;
+          return run_setup;
+        };
+        const Recording rec =
+            sc.is_spatial()
+                ? simulate(it->model ? own(sc.spatial_simulation_setup(*it), spatial_setup)
+                                     : spatial_setup,
+                           it->controller, &stats, stop)
+                : simulate(it->model ? own(sc.simulation_setup(*it), setup) : setup, it->controller,
+                           &stats, stop);
         r.metrics = sweep_metrics(rec, stats, spec.metrics);
-        const HealthVerdict verdict = assess_health(rec, stats, health);
+        const HealthVerdict verdict =
+            assess_health(rec, stats, it->model ? health_inputs(sc, *it) : health);
         r.health = finding_codes(verdict);
         if (!pdir.empty()) {
           write_file_atomically(pdir / (name + ".csv"), to_csv(rec));
           summaries.push_back(
               summarize(name, std::string(coop::to_string(it->controller.type)), rec, stats));
           summaries.back().health = verdict;
+          summaries.back().model = it->model_keys;
         }
       } catch (const SimulationInterrupted&) {
         throw;

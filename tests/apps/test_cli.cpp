@@ -508,6 +508,32 @@ TEST(Cli, LongRunsReportTheirProgress) {
   EXPECT_EQ(quick.out.find("coop: run 'joint_space': t = "), std::string::npos) << quick.out;
 }
 
+// A nominal and a mis-modelled run in one folder (runs.<name>.model): the mis-modelled run's
+// summary names its model, and its verdict uses that model's error. With the exact length the
+// controllers explain none of the 100 N start force: initial_force, for that run only.
+// Catches: the verdict or the warning taken from the file's model for every run.
+TEST(Cli, ARunsOwnModelSharesTheFolderWithTheNominalRun) {
+  const fs::path out = fresh_dir("run_model");
+  const Result r = run(
+      "run " + kPaper + " --run object_space --run exact_model --out " + out.string() +
+      " --set 'runs.exact_model={controller: object_space, kp: [20000, 20000, 2000, 0, 0, 0], kd: "
+      "[15000, 15000, 1500, 5000, 5000, 1250], model: {object: {length: 0.201}}}'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: run 'exact_model': arm 'arm1' starts with a force of 100 N on "
+                       "the object, 100 times the 0 N the object-model error implies"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("warning: arm"), std::string::npos) << r.out;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in)["runs"];
+  EXPECT_FALSE(j["object_space"].contains("model"));
+  EXPECT_EQ(j["exact_model"]["model"], nlohmann::json::array({"object.model_length=0.201"}));
+  EXPECT_EQ(j["object_space"]["health"]["ok"], true);
+  ASSERT_EQ(j["exact_model"]["health"]["findings"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["exact_model"]["health"]["findings"][0]["code"], "initial_force");
+  fs::remove_all(out);
+}
+
 TEST(Cli, StartFarFromTheRestShapeIsWarned) {
   const fs::path out = fresh_dir("far");
   // Arm 2's first joint 0.05 rad off q̄_21(0) = atan2(4, 3): its hand moves ~4 cm.

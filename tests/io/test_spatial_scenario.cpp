@@ -374,7 +374,7 @@ TEST(SpatialScenario, DualArmBoxEveryRunHoldsItsSelfMotion) {
     ControllerParams without = run.controller;
     without.null_space_kp = 0.0;
     without.null_space_kd = 0.0;
-    RunSpec bare{run.name, without};
+    RunSpec bare{run.name, without, nullptr, {}};
     EXPECT_EQ(run_warnings(sc, bare).size(), 2u);  // both Pandas are redundant
     const auto [dq, dh] = drift_of_the_hold(simulate(setup, without));
     EXPECT_GT(dq, 0.1) << run.name;

@@ -101,6 +101,12 @@ def _int(value):
     return "\u2013" if value is None else f"{int(value)}"
 
 
+def _model(info):
+    """A run's own model (summary.json "model", runs.<name>.model), one key per line."""
+    keys = info.get("model") or []
+    return "".join(f"<br>model: {html.escape(str(k))}" for k in keys)
+
+
 def _vector(values):
     if not isinstance(values, (list, tuple)) or len(values) != 3:
         return "\u2013"
@@ -143,7 +149,7 @@ def summary_table(summary, runs=None):
             "<tr>"
             f"<td class=\"name\"><span class=\"swatch\" style=\"background:{colour}\"></span>"
             f"{html.escape(name)}<br><span class=\"ctrl\">"
-            f"{html.escape(str(info.get('controller', '')))}</span></td>"
+            f"{html.escape(str(info.get('controller', '')))}{_model(info)}</span></td>"
             f"<td>{_vector(info.get('h_r_initial'))}</td>"
             f"<td>{_vector(info.get('h_r_final'))}</td>"
             f"<td>{_vector(info.get('h_r_peak_abs'))}</td>"
@@ -199,7 +205,7 @@ def object_space_table(summary, runs):
         info = summary["runs"][name]
         cells = [f"<td class=\"name\"><span class=\"swatch\" style=\"background:"
                  f"{runs[name].colour}\"></span>{html.escape(name)}<br><span class=\"ctrl\">"
-                 f"{html.escape(str(info.get('controller', '')))}</span></td>"]
+                 f"{html.escape(str(info.get('controller', '')))}{_model(info)}</span></td>"]
         for wrench, components in wrenches:
             w = info.get("internal_wrenches", {}).get(wrench, {})
             final = dict(zip(components, w.get("final", [])))

@@ -284,3 +284,29 @@ def test_a_spatial_scenario_runs_from_python_as_from_the_cli(tmp_path):
     assert list(res["signals"]) == list(csv_signals)
     for column in ("quat_o_w", "h_r_fx", "h_r_mz", "h_arm1_fz", "e_R_o"):
         np.testing.assert_array_equal(res["signals"][column], csv_signals[column], err_msg=column)
+
+
+def test_a_runs_own_model_reaches_python_as_the_cli_has_it(tmp_path):
+    # runs.<name>.model (docs/scenario.md, "A run's own model"): coop.run(), the setup of that
+    # run and the file with the same keys give one recording; the other runs keep the file's.
+    # Catches: Scenario.simulation_setup(run=...) or coop.run() ignoring the run's model.
+    path = str(pathlib.Path(PAPER).with_name("dual_arm_box.yaml"))
+    short = ["simulation.duration=0.1"]
+    sc = coop.load_scenario(path, short + ["runs.joint_space_ff.model.object.mass=3.6"])
+    file = coop.load_scenario(path, short + ["object.model.mass=3.6"])
+    [run] = [r for r in sc.runs if r.name == "joint_space_ff"]
+    assert run.model_keys == ["object.model.mass=3.6"]
+    assert all(r.model_keys == [] for r in sc.runs if r.name != "joint_space_ff")
+    res = coop.run(sc, ["joint_space_ff"])["joint_space_ff"]
+    assert res["summary"]["model"] == ["object.model.mass=3.6"]
+    own, _ = coop.simulate(sc.simulation_setup(run="joint_space_ff"), run.controller)
+    expected, _ = coop.simulate(file.simulation_setup(), run.controller)
+    nominal, _ = coop.simulate(sc.simulation_setup(), run.controller)
+    for column in ("h_r_fz", "tau_left_2", "p_o_z"):
+        np.testing.assert_array_equal(res["signals"][column], expected[column], err_msg=column)
+        np.testing.assert_array_equal(own[column], expected[column], err_msg=column)
+    assert not np.array_equal(own["h_r_fz"], nominal["h_r_fz"])
+    assert sc.controller_setup(run="joint_space_ff").model.object.mass == 3.6
+    assert sc.controller_setup().model.object.mass == 3.0
+    with pytest.raises(ValueError, match="no run named 'nope'"):
+        sc.simulation_setup(run="nope")

@@ -14,6 +14,7 @@
 namespace coop {
 
 struct Scenario;
+struct RunSpec;
 
 /// One thing that went wrong in a run.
 struct HealthFinding {
@@ -66,6 +67,9 @@ struct HealthInputs {
 /// The inputs of a scenario: its `health:` bounds, the object's size, weight and model error,
 /// the plant's effort limits, the task's end.
 HealthInputs health_inputs(const Scenario& sc);
+/// The same for one run: its model error is that of the model the run's controllers believe
+/// (Scenario::believed_by()).
+HealthInputs health_inputs(const Scenario& sc, const RunSpec& run);
 
 /// Every finding of a completed run, in the order of docs/robustness.md's table:
 /// - tracking_error, orientation_error: the object's pose error beyond its bound;

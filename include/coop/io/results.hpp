@@ -40,6 +40,8 @@ std::vector<WrenchColumns> internal_wrench_columns(const std::vector<std::string
 struct RunSummary {
   std::string name;
   std::string controller;
+  /// The run's own model (RunSpec::model_keys), empty for the file's; summary.json's "model".
+  std::vector<std::string> model;
   Vector3 h_r_initial = Vector3::Zero();  ///< h_r(0) [N, N, N·m]
   Vector3 h_r_final = Vector3::Zero();    ///< h_r at the horizon
   Vector3 h_r_peak = Vector3::Zero();     ///< max_t |h_r| per component

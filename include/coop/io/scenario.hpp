@@ -39,10 +39,18 @@ class ScenarioError : public std::runtime_error {
   std::string message_;
 };
 
-/// One named run: a controller and its gains.
+struct Scenario;
+
+/// One named run: a controller, its gains and, when it gives `model:`, what its controllers
+/// believe (docs/scenario.md, "A run's own model").
 struct RunSpec {
   std::string name;
   ControllerParams controller;
+  /// The scenario as this run's controllers believe it: the file with the run's model keys
+  /// written over its own, read again (its plant is the file's). Null: the file's model.
+  std::shared_ptr<const Scenario> model;
+  /// Those keys as the file's key paths and values, e.g. `arms[1].model.mass_scale=1.2`.
+  std::vector<std::string> model_keys;
 };
 
 /// Optional initial state; empty vectors mean q(0) = q̄(0), q̇(0) = 0 (docs/model.md §7).
@@ -100,6 +108,10 @@ struct Scenario {
   /// Number of arms of either form.
   int n_arms() const { return spatial ? spatial->plant.n_arms() : plant.n_arms(); }
 
+  /// The scenario as `run`'s controllers believe it: `*run.model` when the run gives `model:`,
+  /// else this one.
+  const Scenario& believed_by(const RunSpec& run) const { return run.model ? *run.model : *this; }
+
   /// The controllers' model and the task reference.
   ControllerSetup controller_setup() const;
   /// The same for a spatial scenario. @pre is_spatial()
@@ -109,6 +121,11 @@ struct Scenario {
   /// Everything simulate() needs for one run of this scenario: plant, controllers' setup,
   /// options and initial state.
   SimulationSetup simulation_setup() const;
+  /// simulation_setup() for `run`: the controllers' setup and the initial state that follows
+  /// from it (q̄(0)) as the run's controllers believe them; the plant and options are the file's.
+  SimulationSetup simulation_setup(const RunSpec& run) const;
+  /// The same for a spatial scenario. @pre is_spatial()
+  SpatialSimulationSetup spatial_simulation_setup(const RunSpec& run) const;
 };
 
 /// The effective scenario text (`sc.text`) as it reads from `folder`: every relative `urdf:` path
