@@ -45,7 +45,8 @@ TEST(SweepMetrics, ClosedFormDecay) {
                                       "s", "count", "count"}));
   const SweepMetrics m = sweep_metrics(rec, stats, schema);
   EXPECT_NEAR(m.final[0], -100.0 * std::exp(-30.0), 1e-15);
-  EXPECT_DOUBLE_EQ(m.peak[0], 100.0);
+  // A decay from the model error's 100 N that never rises: its peak after the start is |h(T)|.
+  EXPECT_DOUBLE_EQ(m.peak[0], -m.final[0]);
   EXPECT_DOUBLE_EQ(m.peak[2], 2.0);
   // Settling to 1 % of the 100 N peak: e^{−t/τ} = 0.01 at t = τ ln 100, on the 1 ms grid.
   EXPECT_NEAR(m.settling_time, kTau * std::log(100.0), 1e-3);
@@ -78,6 +79,29 @@ TEST(SweepMetrics, AHeldForceSettlesToItsFinalValue) {
   EXPECT_NEAR(m.settling_time, 0.1 * std::log(100.0 / band), 1e-3);
 }
 
+// The peak after the start transient: |x| = 10 e^{−t/0.05} + 3 sin²(πt) on t ∈ [0, 1] stops
+// decreasing near t = 0.1 and peaks at about 3 near t = 0.5; a series rising from 0 keeps its
+// whole maximum; a constant keeps its value. Mutation caught: the peak over every sample (10,
+// the start's value, the old definition), and k₀ past the first rise (a later, smaller peak).
+TEST(SweepMetrics, ThePeakIsTakenAfterTheStartTransient) {
+  const std::size_t n = 1001;
+  const auto x = [](std::size_t k) {
+    const double t = 1e-3 * static_cast<double>(k);
+    return -(10.0 * std::exp(-t / 0.05) + 3.0 * std::pow(std::sin(kPi * t), 2));
+  };
+  double expected = 0.0;
+  for (std::size_t k = 300; k < n; ++k) expected = std::max(expected, std::abs(x(k)));
+  EXPECT_DOUBLE_EQ(peak_after_start(n, x), expected);
+  EXPECT_NEAR(expected, 3.0, 1e-3);
+  const auto rising = [&](std::size_t k) { return std::abs(x(n - 1 - k)) - std::abs(x(n - 1)); };
+  double whole = 0.0;
+  for (std::size_t k = 0; k < n; ++k) whole = std::max(whole, std::abs(rising(k)));
+  EXPECT_GT(whole, 9.0);
+  EXPECT_DOUBLE_EQ(peak_after_start(n, rising), whole);
+  EXPECT_DOUBLE_EQ(peak_after_start(n, [](std::size_t) { return -2.5; }), 2.5);
+  EXPECT_DOUBLE_EQ(peak_after_start(1, [](std::size_t) { return 4.0; }), 4.0);
+}
+
 // A force still moving at the end has no settling time: the band is met only in the last
 // second (the RMS window), where the final value says nothing about rest. Mutation caught: a
 // settling time at the last sample for every run.
@@ -94,7 +118,8 @@ TEST(SweepMetrics, AForceStillMovingAtTheEndHasNoSettlingTime) {
 
 // Three arms in space: h_r1 decays from 100 N along x with τ = 0.1 s, h_r2 from 30 N along z
 // with τ = 0.3 s, each with a constant 1 N·m moment; the object-frame copies (h_r1_obj_…) are
-// not internal-wrench columns of the sweep; the tracking error is e_p_o = 2 mm. Arm a's squeeze
+// measured after the world-frame ones, and each wrench's force magnitude (h_r1_f, h_r2_f); the
+// tracking error is e_p_o = 2 mm. Arm a's squeeze
 // is 10 sin(2πt) − 3 (least −13 at t = 0.75, greatest 7 at t = 0.25, −3 at T = 3), arm b's 4 − t
 // (least 1 at T, greatest 4 at 0), arm c's a constant 2.5 N.
 TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestForce) {
@@ -126,18 +151,25 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
   const MetricSchema schema = metric_schema(rec.columns);
   EXPECT_EQ(schema.squeeze, (std::vector<std::string>{"squeeze_a", "squeeze_b", "squeeze_c"}));
   EXPECT_FALSE(schema.paper_form);
-  EXPECT_EQ(schema.wrench_count, 2);
-  ASSERT_EQ(schema.components.size(), 12u);
+  EXPECT_EQ(schema.wrench_count, 4);
+  ASSERT_EQ(schema.components.size(), 24u);
   EXPECT_EQ(schema.components[6], "h_r2_fx");
+  EXPECT_EQ(schema.components[12 + 8], "h_r2_obj_fz");
+  ASSERT_EQ(schema.norms.size(), 2u);
+  EXPECT_EQ(schema.norms[1].name, "h_r2_f");
+  EXPECT_EQ(schema.norms[1].columns, (std::vector<std::string>{"h_r2_fx", "h_r2_fy", "h_r2_fz"}));
   const std::vector<std::string> columns = metric_columns(schema);
   EXPECT_EQ(columns.front(), "h_r1_fx_T");
-  EXPECT_EQ(columns[12 + 11], "h_r2_mz_peak");
-  EXPECT_EQ(columns.size(), 3u * 12u + 3u * 3u + 5u);
+  EXPECT_EQ(columns[24 + 11], "h_r2_mz_peak");
+  EXPECT_EQ(columns[72], "h_r1_f_T");
+  EXPECT_EQ(columns[72 + 3], "h_r2_f_peak");
+  EXPECT_EQ(columns.size(), 3u * 24u + 3u * 2u + 3u * 3u + 5u);
   const std::vector<std::string> units = metric_units(schema);
   ASSERT_EQ(units.size(), columns.size());
   for (std::size_t k = 0; k < columns.size(); ++k) {
-    // by the column's own name: h_r<k>_f… N, h_r<k>_m… N m, squeeze N
-    const std::string& c = columns[k];
+    // by the column's own name: h_r<k>[_obj]_f… N, h_r<k>[_obj]_m… N m, squeeze N
+    std::string c = columns[k];
+    if (const std::size_t at = c.find("_obj"); at != std::string::npos) c.erase(at, 4);
     const std::string expected = c.starts_with("squeeze_")   ? "N"
                                  : c.find("_f") == 4         ? "N"
                                  : c.find("_m") == 4         ? "N m"
@@ -147,15 +179,24 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
     EXPECT_EQ(units[k], expected) << c;
   }
   // After the wrenches' figures, each arm's squeeze at T, then the least, then the greatest.
-  EXPECT_EQ(columns[36], "squeeze_a_T");
-  EXPECT_EQ(columns[36 + 3 + 1], "squeeze_b_min");
-  EXPECT_EQ(columns[36 + 6 + 2], "squeeze_c_max");
-  EXPECT_EQ(columns[36 + 9], "tracking_rms");
+  constexpr std::size_t kSq = 78;
+  EXPECT_EQ(columns[kSq], "squeeze_a_T");
+  EXPECT_EQ(columns[kSq + 3 + 1], "squeeze_b_min");
+  EXPECT_EQ(columns[kSq + 6 + 2], "squeeze_c_max");
+  EXPECT_EQ(columns[kSq + 9], "tracking_rms");
   const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, schema);
-  EXPECT_DOUBLE_EQ(m.peak[0], 100.0);
-  EXPECT_DOUBLE_EQ(m.peak[8], 30.0);  // h_r2_fz
-  EXPECT_DOUBLE_EQ(m.final[5], 1.0);  // h_r1_mz
+  // decays that never rise: the peak after the start is the final value
+  EXPECT_DOUBLE_EQ(m.peak[0], 100.0 * std::exp(-3.0 / 0.1));
+  EXPECT_DOUBLE_EQ(m.peak[8], 30.0 * std::exp(-3.0 / 0.3));  // h_r2_fz
+  EXPECT_DOUBLE_EQ(m.peak[12 + 8], m.peak[8]);               // h_r2_obj_fz
+  EXPECT_DOUBLE_EQ(m.final[5], 1.0);                         // h_r1_mz
   EXPECT_DOUBLE_EQ(m.rms_last[11], 1.0);
+  EXPECT_DOUBLE_EQ(m.norm_final[0], m.final[0]);
+  EXPECT_DOUBLE_EQ(m.norm_peak[1], m.peak[8]);
+  // RMS of 30 e^{−t/0.3} over t ∈ [2, 3] on the 1 ms grid, by the samples
+  double sq = 0.0;
+  for (int k = 2000; k <= 3000; ++k) sq += std::pow(30.0 * std::exp(-k * 1e-3 / 0.3), 2);
+  EXPECT_NEAR(m.norm_rms_last[1], std::sqrt(sq / 1001.0), 1e-12);
   // sin(2π · 3) and sin(2π · 0.75) + 1 are within 1e-15 of 0 in double.
   ASSERT_EQ(m.squeeze_final.size(), 3u);
   EXPECT_NEAR(m.squeeze_final[0], -3.0, 1e-13);
@@ -167,9 +208,9 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
   EXPECT_DOUBLE_EQ(m.squeeze_min[2], 2.5);
   const std::vector<std::string> fields = metric_fields(m);
   ASSERT_EQ(fields.size(), columns.size());
-  EXPECT_EQ(fields[36 + 3 + 1], "1");    // squeeze_b_min
-  EXPECT_EQ(fields[36 + 6 + 1], "4");    // squeeze_b_max
-  EXPECT_EQ(fields[36 + 6 + 2], "2.5");  // squeeze_c_max
+  EXPECT_EQ(fields[kSq + 3 + 1], "1");    // squeeze_b_min
+  EXPECT_EQ(fields[kSq + 6 + 1], "4");    // squeeze_b_max
+  EXPECT_EQ(fields[kSq + 6 + 2], "2.5");  // squeeze_c_max
   // An unmeasured run has no squeeze.
   const SweepMetrics none = unmeasured_metrics(schema, SimulationStats{});
   EXPECT_EQ(metric_fields(none).size(), columns.size());

@@ -1,11 +1,11 @@
 // The thread-pool engine: results independent of --jobs, the records file (torn lines, another
 // sweep's records), resume, and evaluate_point's statuses.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <fmt/format.h>
-
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -59,13 +59,12 @@ TEST(SweepRunner, ResultsDoNotDependOnTheNumberOfThreads) {
 // scenario's (tried: health_inputs() left out, this test fails).
 TEST(SweepRunner, HealthColumnIsTheVerdictOfTheSameRun) {
   const fs::path d = test::fresh_dir("runner_health");
-  const SweepSpec spec = load_sweep(
-      test::write_sweep(d, "h.yaml",
-                        "runs: [joint_space, object_space]\n"
-                        "set: [simulation.duration=0.3]\n"
-                        "grid:\n  health.tracking_error: [1e-9, 1]\n"
-                        "  health.initial_force: [1e-6, 10]\n")
-          .string());
+  const SweepSpec spec = load_sweep(test::write_sweep(d, "h.yaml",
+                                                      "runs: [joint_space, object_space]\n"
+                                                      "set: [simulation.duration=0.3]\n"
+                                                      "grid:\n  health.tracking_error: [1e-9, 1]\n"
+                                                      "  health.initial_force: [1e-6, 10]\n")
+                                        .string());
   run_sweep(spec, d / "out", SweepOptions{});
   const std::string csv = test::read_text(d / "out" / "sweep.csv");
   EXPECT_NE(csv.find(",run,status,health,failed_at,"), std::string::npos);
@@ -190,9 +189,11 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
                                                       "paper_spatial.yaml\n"
                                                       "runs: [joint_space]\n"
                                                       "grid:\n  object.length: [0.2, 0.201]\n");
-  // Two spatial arms: one internal wrench of six components.
+  // Two spatial arms: one internal wrench of six components, in the world and the object frame.
   EXPECT_EQ(spatial.metrics.components,
-            (std::vector<std::string>{"h_r_fx", "h_r_fy", "h_r_fz", "h_r_mx", "h_r_my", "h_r_mz"}));
+            (std::vector<std::string>{"h_r_fx", "h_r_fy", "h_r_fz", "h_r_mx", "h_r_my", "h_r_mz",
+                                      "h_r_obj_fx", "h_r_obj_fy", "h_r_obj_fz", "h_r_obj_mx",
+                                      "h_r_obj_my", "h_r_obj_mz"}));
   SweepOptions one;
   one.jobs = 1;
   run_sweep(spatial, d / "a", one);
@@ -203,10 +204,15 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
   EXPECT_EQ(csv, test::read_text(d / "b" / "sweep.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "index,object.length,run,status,health,failed_at,reason,h_r_fx_T,h_r_fy_T,h_r_fz_T,"
-            "h_r_mx_T,"
-            "h_r_my_T,h_r_mz_T,h_r_fx_peak,h_r_fy_peak,h_r_fz_peak,h_r_mx_peak,h_r_my_peak,"
-            "h_r_mz_peak,h_r_fx_rms_last,h_r_fy_rms_last,h_r_fz_rms_last,h_r_mx_rms_last,"
-            "h_r_my_rms_last,h_r_mz_rms_last,squeeze_arm1_T,squeeze_arm2_T,squeeze_arm1_min,"
+            "h_r_mx_T,h_r_my_T,h_r_mz_T,h_r_obj_fx_T,h_r_obj_fy_T,h_r_obj_fz_T,h_r_obj_mx_T,"
+            "h_r_obj_my_T,h_r_obj_mz_T,h_r_fx_peak,h_r_fy_peak,h_r_fz_peak,h_r_mx_peak,"
+            "h_r_my_peak,h_r_mz_peak,h_r_obj_fx_peak,h_r_obj_fy_peak,h_r_obj_fz_peak,"
+            "h_r_obj_mx_peak,h_r_obj_my_peak,h_r_obj_mz_peak,h_r_fx_rms_last,h_r_fy_rms_last,"
+            "h_r_fz_rms_last,h_r_mx_rms_last,h_r_my_rms_last,h_r_mz_rms_last,h_r_obj_fx_rms_last,"
+            "h_r_obj_fy_rms_last,h_r_obj_fz_rms_last,h_r_obj_mx_rms_last,h_r_obj_my_rms_last,"
+            "h_r_obj_mz_rms_last,h_r_f_T,h_int_arm1_f_T,h_int_arm2_f_T,h_r_f_peak,"
+            "h_int_arm1_f_peak,h_int_arm2_f_peak,h_r_f_rms_last,h_int_arm1_f_rms_last,"
+            "h_int_arm2_f_rms_last,squeeze_arm1_T,squeeze_arm2_T,squeeze_arm1_min,"
             "squeeze_arm2_min,squeeze_arm1_max,squeeze_arm2_max,tracking_rms,tracking_max,"
             "settling_time,steps,rhs_evaluations");
   // Point 1 (the paper's 1 mm error) measures what the same run, loaded with the same override
@@ -221,6 +227,13 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
   ASSERT_EQ(sc.runs[1].name, "joint_space");
   EXPECT_EQ(p[0].metrics.final[0], rec.column_values("h_r_fx").back());
   EXPECT_EQ(p[0].metrics.final[5], rec.column_values("h_r_mz").back());
+  EXPECT_EQ(p[0].metrics.final[6 + 2], rec.column_values("h_r_obj_fz").back());
+  // arm2's internal force magnitude at T, from its own columns (the norms are h_r, arm1, arm2)
+  ASSERT_EQ(p[0].metrics.norm_final.size(), 3u);
+  EXPECT_EQ(p[0].metrics.norm_final[2],
+            std::sqrt(std::pow(rec.column_values("h_int_arm2_fx").back(), 2) +
+                      std::pow(rec.column_values("h_int_arm2_fy").back(), 2) +
+                      std::pow(rec.column_values("h_int_arm2_fz").back(), 2)));
   // Each arm's squeeze, read from the run's own column (arm2's, so that arm order is checked).
   const std::vector<double> sq2 = rec.column_values("squeeze_arm2");
   ASSERT_EQ(p[0].metrics.squeeze_final.size(), 2u);
@@ -242,7 +255,9 @@ TEST(SweepRunner, ObjectSpaceScenariosSweepWithTheirOwnInternalWrenchColumns) {
                                "redundant_planar.yaml\n"
                                "set: [simulation.duration=0.2]\n"
                                "grid:\n  simulation.control_period: [0.0]\n");
-  EXPECT_EQ(planar_os.metrics.components, (std::vector<std::string>{"h_r_fx", "h_r_fy", "h_r_m"}));
+  EXPECT_EQ(planar_os.metrics.components,
+            (std::vector<std::string>{"h_r_fx", "h_r_fy", "h_r_m", "h_r_obj_fx", "h_r_obj_fy",
+                                      "h_r_obj_m"}));
   EXPECT_FALSE(planar_os.metrics.paper_form);
   const std::vector<PointResult> q = evaluate_point(planar_os, 0);
   const Scenario rp =

@@ -11,6 +11,7 @@ import fnmatch
 import html
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -26,15 +27,22 @@ def metric_names(table):
     return names[names.index("reason") + 1:]
 
 
+_COMPONENT = re.compile(r"^h_r\d*(_obj)?_(fx|fy|fz|mx|my|mz|m)_(T|peak|rms_last)$")
+
+
 def select_metrics(table, patterns=None):
-    """The metrics to draw: every metric column, or those matching one of ``patterns``
-    (shell-style, e.g. ``["h_r_f*_T", "tracking_max"]``), in sweep.csv's order.
+    """The metrics to draw: those matching one of ``patterns`` (shell-style, e.g.
+    ``["h_r_f*_T", "tracking_max"]``; ``["*"]`` for all), in sweep.csv's order. Without patterns,
+    every metric, but for an object-space sweep (which has the force magnitudes ``…_f_T``) the
+    internal wrenches by magnitude rather than component by component.
 
     Raises:
         ValueError: a pattern matches no metric (the message lists them).
     """
     names = metric_names(table)
     if not patterns:
+        if any(n.endswith("_f_T") for n in names):
+            return [n for n in names if not _COMPONENT.match(n)]
         return names
     chosen = [n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)]
     unmatched = [p for p in patterns if not any(fnmatch.fnmatchcase(n, p) for n in names)]

@@ -50,8 +50,12 @@ def test_spatial_sweep_plots_its_own_internal_wrench_components(tmp_path):
                         "grid": {"object.length": [0.2, 0.201]}}, out=out, as_frame=False)
     names = metric_names(table)
     assert names[:6] == ["h_r_fx_T", "h_r_fy_T", "h_r_fz_T", "h_r_mx_T", "h_r_my_T", "h_r_mz_T"]
-    assert len(names) == 3 * 6 + 3 * 2 + 5
-    assert names[18:20] == ["squeeze_arm1_T", "squeeze_arm2_T"]
+    # the components in the world and the object frame, the magnitudes of h_r and of each arm's
+    # internal force (T, peak, RMS), the squeezes, tracking, settling and counters
+    assert len(names) == 3 * 12 + 3 * 3 + 3 * 2 + 5
+    assert names[6:8] == ["h_r_obj_fx_T", "h_r_obj_fy_T"]
+    assert names[36:39] == ["h_r_f_T", "h_int_arm1_f_T", "h_int_arm2_f_T"]
+    assert names[45:47] == ["squeeze_arm1_T", "squeeze_arm2_T"]
     assert (_unit("h_r_fz_peak"), _unit("h_r_mz_T"), _unit("tracking_max"),
             _unit("squeeze_arm2_min")) == (" [N]", " [N m]", " [m]", " [N]")
     proc = coop_cli("plot", out)
@@ -98,3 +102,21 @@ def test_runs_with_health_findings_are_counted_and_listed(tmp_path):
     section = report[report.index("<h2>Health findings</h2>"):report.index("<h2>Sweep file")]
     assert section.count("<tr>") == 1 + 2  # the header and the two runs of point 0
     assert "<td>1e-09</td>" in section and "<td>1.0</td>" not in section
+
+
+def test_an_object_space_sweep_draws_its_wrenches_by_magnitude_by_default():
+    # Without --metrics, an object-space sweep (it has the force magnitudes …_f_T) draws them and
+    # not every component in two frames (56 panels for dual_arm_box); "*" draws all; the paper's
+    # form keeps every column. Mutation caught: the default filter applied to the paper's form,
+    # or dropping the magnitudes with the components.
+    import numpy as np
+    from coop.sweep_figures import select_metrics
+    fixed = ["index", "run", "status", "health", "failed_at", "reason"]
+    spatial = ["h_r_fx_T", "h_r_obj_mz_peak", "h_r2_my_rms_last", "h_r_f_T", "h_int_a_f_peak",
+               "squeeze_a_T", "tracking_max", "settling_time"]
+    table = np.zeros(1, dtype=[(n, "f8") for n in fixed + spatial])
+    assert select_metrics(table) == ["h_r_f_T", "h_int_a_f_peak", "squeeze_a_T", "tracking_max",
+                                     "settling_time"]
+    assert select_metrics(table, ["*"]) == spatial
+    paper = ["h_r_fx_T", "h_r_m_peak", "tracking_max"]
+    assert select_metrics(np.zeros(1, dtype=[(n, "f8") for n in fixed + paper])) == paper

@@ -3,6 +3,9 @@
 /// The figures of merit a sweep records for one run, computed from its Recording
 /// (docs/sweep.md, "sweep.csv").
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -13,7 +16,7 @@ namespace coop {
 /// Which internal-wrench components a sweep measures: the recording's internal wrenches
 /// (internal_wrench_columns()), each component by name. The paper's two-arm form has one, h_r
 /// with fx, fy, m; an object-space system has N − 1 (h_r, or h_r1, h_r2, …), each with the
-/// components of its space.
+/// components of its space, then the same in the object frame (h_r_obj, h_r1_obj, …).
 struct MetricSchema {
   std::vector<std::string> components;  ///< recording column names, e.g. h_r_fx, h_r1_mz
   /// Per component, the index of its internal wrench; force components are those whose name
@@ -21,6 +24,15 @@ struct MetricSchema {
   std::vector<int> wrench;
   std::vector<bool> force;
   int wrench_count = 0;
+  /// The object-space form: the force magnitudes measured, each a name (`h_r_f`, `h_r1_f`, an
+  /// arm's `h_int_<arm>_f`) and the recording's force columns whose norm it is; empty for the
+  /// paper's form.
+  struct Norm {
+    std::string name;
+    std::vector<std::string> columns;
+    bool operator==(const Norm&) const = default;
+  };
+  std::vector<Norm> norms;
   /// The object-space form: each arm's squeeze column (squeeze_<arm>, docs/model.md §8), in
   /// recording order; empty for the paper's form.
   std::vector<std::string> squeeze;
@@ -35,9 +47,14 @@ MetricSchema metric_schema(const std::vector<std::string>& recording_columns);
 
 /// Metrics of one run. Internal wrenches tension positive (docs/output.md).
 struct SweepMetrics {
-  std::vector<double> final;     ///< per schema component: its value at T
-  std::vector<double> peak;      ///< max_t |h|
+  std::vector<double> final;  ///< per schema component: its value at T
+  /// max |h| after the start transient: over the samples from the first one at which |h| stops
+  /// decreasing from its value at t = 0 (peak_after_start())
+  std::vector<double> peak;
   std::vector<double> rms_last;  ///< RMS over the samples with t ≥ T − 1 s
+  /// Per norm of the schema [N]: at T, its peak after the start transient, its RMS over the
+  /// last second.
+  std::vector<double> norm_final, norm_peak, norm_rms_last;
   /// Per squeeze column of the schema, tension positive [N]: its value at T, and its least
   /// (most compressive) and greatest value over the samples.
   std::vector<double> squeeze_final, squeeze_min, squeeze_max;
@@ -52,6 +69,19 @@ struct SweepMetrics {
   long rhs_evaluations = 0;  ///< right-hand-side evaluations
 };
 
+/// max_{k ≥ k₀} |x_k|, k₀ the first sample at which |x| stops decreasing (|x_{k₀+1}| > |x_{k₀}|;
+/// the last sample if it never does): the largest magnitude after the start transient, the decay
+/// from the force the model error gives at t = 0. A series that rises at once gives max_k |x_k|.
+/// `x(k)` is sample k of `n` > 0.
+template <class Sample>
+double peak_after_start(std::size_t n, Sample x) {
+  std::size_t k0 = 0;
+  while (k0 + 1 < n && std::abs(x(k0 + 1)) <= std::abs(x(k0))) ++k0;
+  double peak = 0.0;
+  for (std::size_t k = k0; k < n; ++k) peak = std::max(peak, std::abs(x(k)));
+  return peak;
+}
+
 /// The metrics of a complete recording, for the components of `schema`.
 /// @throws std::invalid_argument if the recording lacks one of the schema's columns.
 SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& stats,
@@ -61,8 +91,9 @@ SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& st
 SweepMetrics unmeasured_metrics(const MetricSchema& schema, const SimulationStats& stats);
 
 /// sweep.csv's metric columns, in the order of metric_fields(): <c>_T for each component, then
-/// <c>_peak, <c>_rms_last, then squeeze_<arm>_T, squeeze_<arm>_min, squeeze_<arm>_max for each
-/// squeeze column, then tracking_rms, tracking_max, settling_time, steps, rhs_evaluations.
+/// <c>_peak, <c>_rms_last, then <n>_T, <n>_peak, <n>_rms_last for each norm, then squeeze_<arm>_T,
+/// squeeze_<arm>_min, squeeze_<arm>_max for each squeeze column, then tracking_rms, tracking_max,
+/// settling_time, steps, rhs_evaluations.
 std::vector<std::string> metric_columns(const MetricSchema& schema);
 
 /// The unit of each metric column, in the order of metric_columns(): "N" for a force component
