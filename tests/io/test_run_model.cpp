@@ -13,18 +13,14 @@
 #include "coop/io/health.hpp"
 #include "coop/io/results.hpp"
 #include "coop/io/scenario.hpp"
+#include "support/text.hpp"
 
 namespace coop {
 namespace {
 
 const std::string kScenarios = std::string(COOP_SOURCE_DIR) + "/scenarios/";
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const std::string& path) { return test::file_text(path); }
 
 const RunSpec& run_named(const Scenario& sc, const std::string& name) {
   for (const RunSpec& r : sc.runs) {

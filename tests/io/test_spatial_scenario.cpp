@@ -16,18 +16,14 @@
 #include "coop/io/scenario.hpp"
 #include "support/compare.hpp"
 #include "support/static_equilibrium.hpp"
+#include "support/text.hpp"
 
 namespace coop {
 namespace {
 
 const std::string kScenarios = std::string(COOP_SOURCE_DIR) + "/scenarios/";
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const std::string& path) { return test::file_text(path); }
 
 // `text` with the first occurrence of `from` replaced by `to` (a test failure if absent).
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
