@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import figures
+from .page import data_uri
 
 STEMS = ("analysis_eigenvalues", "analysis_ellipsoids", "analysis_periods")
 
@@ -200,7 +201,6 @@ def write_figures(folder):
 def report_section(folder):
     """The report's "Analysis" section when ``folder/figures`` holds the analysis figures, else
     an empty list (HTML fragments)."""
-    from .report import data_uri
     folder = Path(folder)
     images = [(s, folder / "figures" / f"{s}.png") for s in STEMS]
     images = [(s, p) for s, p in images if p.is_file()]

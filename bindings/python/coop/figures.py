@@ -61,6 +61,8 @@ H_R_LABELS = (r"$f_x$ [N]", r"$f_y$ [N]", r"$m$ [N$\cdot$m]")
 H_R_UNITS = ("N", "N", "N·m")
 
 REQUIRED_COLUMNS = ("t", "p_a_x", "p_a_y", "p_a_ref_x", "p_a_ref_y") + H_R_COLUMNS
+OBJECT_SPACE_REQUIRED_COLUMNS = ("t", "e_p_o", "e_R_o")
+"""The columns every object-space run has (coop.object_figures draws it)."""
 
 BIAS_RELATIVE = 0.01
 """An internal-force bias is |f_r(T)| above this fraction of |f_r(0)| ..."""
@@ -278,14 +280,13 @@ def runs_from_results(results):
     Returns:
         dict run name -> :class:`RunData` (``path`` None), coloured as :func:`load_runs` does.
     """
-    from . import object_figures  # it imports this module
     out = {}
     for name, res in results.items():
         columns = {k: np.asarray(v, dtype=float) for k, v in res["signals"].items()}
         summary = res.get("summary")
         # a run's summary in the object-space form lists its internal wrenches
         object_space = "internal_wrenches" in summary if summary else "e_p_o" in columns
-        required = object_figures.REQUIRED_COLUMNS if object_space else REQUIRED_COLUMNS
+        required = OBJECT_SPACE_REQUIRED_COLUMNS if object_space else REQUIRED_COLUMNS
         missing = [c for c in required if c not in columns]
         if missing:
             raise ResultsError(f"results[{name!r}]: missing column(s) {', '.join(missing)}")

@@ -26,7 +26,7 @@ from matplotlib.lines import Line2D
 from . import figures
 from .figures import _mark_tf, _new_figure, _num, _time_label, fit_to_canvas, legend_row
 
-REQUIRED_COLUMNS = ("t", "e_p_o", "e_R_o")
+REQUIRED_COLUMNS = figures.OBJECT_SPACE_REQUIRED_COLUMNS
 COMPONENT_STYLES = {"x": "-", "y": (0, (5, 2)), "z": (0, (1, 1.5)), "": "-"}
 """Line style of a wrench component by its axis (a planar moment has none)."""
 COMPONENT_COLOURS = {"x": "#1f77b4", "y": "#d62728", "z": "#2ca02c", "": "#9467bd"}

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .page import CSS, data_uri
 from .sweep import read_sweep_table
 
 
@@ -195,8 +196,6 @@ def make_sweep_figures(results_dir, metrics=None):
 
 def build_sweep_report(results_dir, images):
     """The HTML text of a sweep folder's report (figures embedded)."""
-    from .report import CSS, data_uri
-
     results_dir = Path(results_dir)
     meta = json.loads((results_dir / "sweep.json").read_text())
     counts = meta.get("counts", {})

@@ -458,14 +458,11 @@ def write_view(results_dir, out=None, runs=None):
         coop.figures.ResultsError: the folder or one of its files is missing or malformed.
         ViewError: three.js is missing (Debian package libjs-three).
     """
-    from . import plot
+    from .folder import load_folder
 
     results_dir = Path(results_dir)
     option = ",".join(runs) if isinstance(runs, (list, tuple)) else runs
-    try:
-        _, scenario, arms, data = plot.load_folder(results_dir, option)
-    except plot._Usage as e:
-        raise figures.ResultsError(str(e)) from None
+    _, scenario, arms, data = load_folder(results_dir, option)
     if scenario is None:
         raise ViewError("the coop extension module is not importable (is PYTHONPATH "
                         "<build>/python?): the arms cannot be drawn")
