@@ -120,7 +120,8 @@ else()
   set(COOP_MPI_DEPENDENCY "")
 endif()
 
-add_executable(coop_cli apps/coop/main.cpp)
+add_executable(coop_cli apps/coop/main.cpp apps/coop/cli.cpp apps/coop/run.cpp apps/coop/plot.cpp
+  apps/coop/analyze.cpp apps/coop/inspect.cpp apps/coop/complete.cpp apps/coop/sweep.cpp)
 set_target_properties(coop_cli PROPERTIES OUTPUT_NAME coop)
 target_link_libraries(coop_cli PRIVATE coop CLI11::CLI11 fmt::fmt coop_warnings)
 target_compile_definitions(coop_cli PRIVATE COOP_VERSION="${PROJECT_VERSION}")
