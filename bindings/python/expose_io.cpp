@@ -74,6 +74,7 @@ py::dict run_entry(const std::string& name, const std::string& controller,
       python::simulation_error(e, name, controller);
       throw py::error_already_set();
     }
+    d["form"] = to_string(e.partial().form);
     d["signals"] = to_python(e.partial());
     d["stats"] = to_python(e.stats());
     d["summary"] = summary_entry(name, controller, e.partial(), e.stats());
@@ -81,6 +82,7 @@ py::dict run_entry(const std::string& name, const std::string& controller,
     d["failed_at"] = e.time();
     return d;
   }
+  d["form"] = to_string(rec.form);
   d["signals"] = to_python(rec);
   d["stats"] = to_python(stats);
   d["summary"] = summary_entry(name, controller, rec, stats, &health);
@@ -418,7 +420,9 @@ void expose_io(py::module_& m) {
           const py::object min_sv = entry["min_task_singular_value"];
           const Recording rec = recording_from_python(
               entry["signals"].cast<py::dict>(),
-              min_sv.is_none() ? std::numeric_limits<double>::infinity() : min_sv.cast<double>());
+              min_sv.is_none() ? std::numeric_limits<double>::infinity() : min_sv.cast<double>(),
+              entry["form"].cast<std::string>() == "object_space" ? RecordingForm::kObjectSpace
+                                                                  : RecordingForm::kPaper);
           const py::object failed = entry["failed"];
           if (failed.is_none()) {
             out.add(name, entry["controller"].cast<std::string>(), rec,

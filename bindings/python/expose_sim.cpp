@@ -69,9 +69,11 @@ py::dict to_python(const SimulationStats& s) {
   return d;
 }
 
-Recording recording_from_python(const py::dict& signals, double min_task_singular_value) {
+Recording recording_from_python(const py::dict& signals, double min_task_singular_value,
+                                RecordingForm form) {
   using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
   Recording rec;
+  rec.form = form;
   rec.min_task_singular_value = min_task_singular_value;
   std::vector<Array> columns;
   py::ssize_t rows = -1;

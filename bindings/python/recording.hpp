@@ -18,7 +18,8 @@ pybind11::dict to_python(const SimulationStats& stats);
 
 /// The recording of a {column: 1-D array} mapping (all arrays of one length), columns in
 /// mapping order. Raises ValueError naming the column that is not 1-D or has another length.
-Recording recording_from_python(const pybind11::dict& signals, double min_task_singular_value);
+Recording recording_from_python(const pybind11::dict& signals, double min_task_singular_value,
+                                RecordingForm form);
 /// SimulationStats from a dict with the keys of to_python(stats); missing keys are 0.
 SimulationStats stats_from_python(const pybind11::handle& stats);
 

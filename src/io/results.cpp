@@ -125,8 +125,7 @@ RunSummary summarize(const std::string& name, const std::string& controller,
     ++joint;
   }
   if (s.rows == 0) return s;
-  const auto& cols = recording.columns;
-  if (std::find(cols.begin(), cols.end(), "p_a_ref_x") == cols.end()) {
+  if (recording.form == RecordingForm::kObjectSpace) {
     return summarize_object_space(std::move(s), recording);
   }
   const std::size_t fx = recording.column("h_r_fx");
@@ -261,6 +260,9 @@ std::string to_summary_json(const std::string& scenario, const std::vector<RunSu
   j["units"] = {{"h_r", "[N, N, N m], tension positive"}, {"tracking", "m"}, {"wall_time", "s"}};
   nlohmann::ordered_json jr = nlohmann::ordered_json::object();
   const bool object_space = !runs.empty() && runs.front().object_space_form;
+  if (!runs.empty()) {
+    j["form"] = to_string(object_space ? RecordingForm::kObjectSpace : RecordingForm::kPaper);
+  }
   if (object_space) {
     j["units"] = {{"internal_wrenches", "[N, N m], world frame, at the object centre"},
                   {"squeeze",

@@ -116,6 +116,7 @@ class ObjectSpaceRecorder {
         data_(setup.plant),
         X_s_(static_cast<std::size_t>(setup.plant.n_arms())),
         qbar_(q_ref) {
+    rec.form = RecordingForm::kObjectSpace;
     rec.columns = object_space_columns(setup.plant, q_ref != nullptr);
     if (setup.controller.task) {
       task_ = *setup.controller.task;

@@ -23,7 +23,7 @@ std::string text(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x)
 
 }  // namespace
 
-MetricSchema metric_schema(const std::vector<std::string>& recording_columns) {
+MetricSchema metric_schema(const std::vector<std::string>& recording_columns, RecordingForm form) {
   MetricSchema s;
   for (const WrenchColumns& w : internal_wrench_columns(recording_columns)) {
     for (const std::string& c : w.components) {
@@ -33,8 +33,7 @@ MetricSchema metric_schema(const std::vector<std::string>& recording_columns) {
     }
     ++s.wrench_count;
   }
-  s.paper_form = std::find(recording_columns.begin(), recording_columns.end(), "p_a_ref_x") !=
-                 recording_columns.end();
+  s.paper_form = form == RecordingForm::kPaper;
   if (s.paper_form) return s;  // its columns as they have always been
   const auto has = [&](const std::string& c) {
     return std::find(recording_columns.begin(), recording_columns.end(), c) !=
@@ -91,6 +90,12 @@ SweepMetrics sweep_metrics(const Recording& recording, const SimulationStats& st
     }
     return static_cast<std::size_t>(it - recording.columns.begin());
   };
+  if (schema.paper_form != (recording.form == RecordingForm::kPaper)) {
+    throw std::invalid_argument(fmt::format(
+        "this point records the {} form, the sweep's scenario the {} form",
+        to_string(recording.form),
+        to_string(schema.paper_form ? RecordingForm::kPaper : RecordingForm::kObjectSpace)));
+  }
   const std::size_t n_c = schema.components.size();
   std::vector<std::size_t> col(n_c);
   for (std::size_t c = 0; c < n_c; ++c) col[c] = column_of(schema.components[c]);

@@ -427,8 +427,10 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source,
       }
       throw;
     }
-    spec.metrics = metric_schema(sc.is_spatial() ? recording_columns(sc.spatial_simulation_setup())
-                                                 : recording_columns(sc.simulation_setup()));
+    spec.metrics =
+        metric_schema(sc.is_spatial() ? recording_columns(sc.spatial_simulation_setup())
+                                      : recording_columns(sc.simulation_setup()),
+                      sc.is_object_space() ? RecordingForm::kObjectSpace : RecordingForm::kPaper);
     std::vector<std::string> names;
     for (const RunSpec& r : sc.runs) names.push_back(r.name);
     if (const auto runs = m.get("runs")) {

@@ -534,6 +534,25 @@ TEST(Cli, ARunsOwnModelSharesTheFolderWithTheNominalRun) {
   fs::remove_all(out);
 }
 
+// summary.json names the form its runs were recorded in (the recorder's, not guessed from
+// column names): the paper's for paper.yaml, the object-space form for a spatial file and for a
+// planar file with task.object. Catches: a form read from the columns of the wrong recorder.
+TEST(Cli, TheSummaryNamesTheRecordingForm) {
+  const fs::path out = fresh_dir("form");
+  const std::string scenarios = std::string(COOP_SOURCE_DIR) + "/scenarios/";
+  for (const auto& [file, form] : std::vector<std::pair<std::string, std::string>>{
+           {"paper.yaml", "paper"},
+           {"dual_arm_box.yaml", "object_space"},
+           {"redundant_planar.yaml", "object_space"}}) {
+    const Result r = run("run " + scenarios + file + " --out " + out.string() +
+                         " --set simulation.duration=0.01");
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream in(out / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(in)["form"], form) << file;
+  }
+  fs::remove_all(out);
+}
+
 TEST(Cli, StartFarFromTheRestShapeIsWarned) {
   const fs::path out = fresh_dir("far");
   // Arm 2's first joint 0.05 rad off q̄_21(0) = atan2(4, 3): its hand moves ~4 cm.

@@ -32,7 +32,7 @@ TEST(SweepMetrics, ClosedFormDecay) {
   SimulationStats stats;
   stats.steps = 12;
   stats.rhs_evaluations = 345;
-  const MetricSchema schema = metric_schema(rec.columns);
+  const MetricSchema schema = metric_schema(rec.columns, rec.form);
   // The paper's form: sweep.csv's metric columns as they have always been.
   EXPECT_EQ(metric_columns(schema),
             (std::vector<std::string>{
@@ -73,7 +73,8 @@ TEST(SweepMetrics, ClosedFormDecay) {
 TEST(SweepMetrics, AHeldForceSettlesToItsFinalValue) {
   Recording rec = decay(0.1, 2.0, 1e-3);
   for (std::size_t r = 0; r < rec.rows(); ++r) rec.values[r * rec.columns.size() + 5] -= 57.0;
-  const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns));
+  const SweepMetrics m =
+      sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns, rec.form));
   const double band = 0.01 * 157.0;
   EXPECT_NEAR(m.settling_time, 0.1 * std::log(100.0 / (band + 100.0 * std::exp(-20.0))), 1e-3);
   EXPECT_NEAR(m.settling_time, 0.1 * std::log(100.0 / band), 1e-3);
@@ -111,7 +112,8 @@ TEST(SweepMetrics, AForceStillMovingAtTheEndHasNoSettlingTime) {
     const double t = rec.values[r * rec.columns.size()];
     rec.values[r * rec.columns.size() + 5] -= 50.0 * std::sin(2.0 * kPi * 3.0 * t);  // 3 Hz
   }
-  const SweepMetrics m = sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns));
+  const SweepMetrics m =
+      sweep_metrics(rec, SimulationStats{}, metric_schema(rec.columns, rec.form));
   EXPECT_TRUE(std::isnan(m.settling_time));
   EXPECT_EQ(metric_fields(m)[11], "nan");
 }
@@ -124,6 +126,7 @@ TEST(SweepMetrics, AForceStillMovingAtTheEndHasNoSettlingTime) {
 // (least 1 at T, greatest 4 at 0), arm c's a constant 2.5 N.
 TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestForce) {
   Recording rec;
+  rec.form = RecordingForm::kObjectSpace;
   const std::vector<std::string> parts = {"fx", "fy", "fz", "mx", "my", "mz"};
   rec.columns = {"t"};
   for (const char* w : {"h_r1", "h_r2", "h_r1_obj", "h_r2_obj"}) {
@@ -148,7 +151,7 @@ TEST(SweepMetrics, ObjectSpaceMeasuresEveryInternalWrenchAndSettlesOnTheLargestF
     rec.values.push_back(4.0 - t);
     rec.values.push_back(2.5);
   }
-  const MetricSchema schema = metric_schema(rec.columns);
+  const MetricSchema schema = metric_schema(rec.columns, rec.form);
   EXPECT_EQ(schema.squeeze, (std::vector<std::string>{"squeeze_a", "squeeze_b", "squeeze_c"}));
   EXPECT_FALSE(schema.paper_form);
   EXPECT_EQ(schema.wrench_count, 4);

@@ -284,8 +284,11 @@ def runs_from_results(results):
     for name, res in results.items():
         columns = {k: np.asarray(v, dtype=float) for k, v in res["signals"].items()}
         summary = res.get("summary")
-        # a run's summary in the object-space form lists its internal wrenches
-        object_space = "internal_wrenches" in summary if summary else "e_p_o" in columns
+        # the form coop.run recorded; else a summary in the object-space form lists its
+        # internal wrenches; signals of one's own by their columns
+        form = res.get("form")
+        object_space = (form == "object_space" if form else
+                        "internal_wrenches" in summary if summary else "e_p_o" in columns)
         required = OBJECT_SPACE_REQUIRED_COLUMNS if object_space else REQUIRED_COLUMNS
         missing = [c for c in required if c not in columns]
         if missing:

@@ -34,7 +34,10 @@ COMPONENT_COLOURS = {"x": "#1f77b4", "y": "#d62728", "z": "#2ca02c", "": "#9467b
 
 
 def is_object_space(summary):
-    """True when summary.json describes runs in the object-space form."""
+    """True when summary.json describes runs in the object-space form (its "form"; a folder
+    written before "form" was recorded: its runs list internal wrenches)."""
+    if "form" in summary:
+        return summary["form"] == "object_space"
     runs = list(summary.get("runs", {}).values())
     return any("internal_wrenches" in r for r in runs)
 

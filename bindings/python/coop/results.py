@@ -111,13 +111,19 @@ def _entry(name, result):
         raise ValueError(f"results[{name!r}]: expected a dict with 'signals' "
                          "(a result of coop.run)")
     signals = dict(result["signals"])
-    required = OBJECT_SPACE_SIGNALS if "e_p_o" in signals else REQUIRED_SIGNALS
+    # the form the recorder wrote (coop.run's "form"); for signals of one's own, by their columns
+    form = result.get("form") or ("object_space" if "e_p_o" in signals else "paper")
+    if form not in ("paper", "object_space"):
+        raise ValueError(f"results[{name!r}]['form']: expected 'paper' or 'object_space', "
+                         f"got {form!r}")
+    required = OBJECT_SPACE_SIGNALS if form == "object_space" else REQUIRED_SIGNALS
     missing = [c for c in required if c not in signals]
     if missing:
         raise ValueError(f"results[{name!r}]['signals']: missing column(s) {', '.join(missing)}")
     summary = result.get("summary") or {}
     return {
         "name": str(name),
+        "form": form,
         "controller": str(result.get("controller") or summary.get("controller") or ""),
         "signals": signals,
         "stats": result.get("stats"),

@@ -299,6 +299,7 @@ def test_a_runs_own_model_reaches_python_as_the_cli_has_it(tmp_path):
     assert all(r.model_keys == [] for r in sc.runs if r.name != "joint_space_ff")
     res = coop.run(sc, ["joint_space_ff"])["joint_space_ff"]
     assert res["summary"]["model"] == ["object.model.mass=3.6"]
+    assert res["form"] == "object_space"
     own, _ = coop.simulate(sc.simulation_setup(run="joint_space_ff"), run.controller)
     expected, _ = coop.simulate(file.simulation_setup(), run.controller)
     nominal, _ = coop.simulate(sc.simulation_setup(), run.controller)

@@ -150,6 +150,8 @@ def test_write_results_rejects_what_it_cannot_write(results, tmp_path):
     signals["energy"] = signals["energy"][:-1]
     with pytest.raises(ValueError, match=r"signals\['energy'\]: 1000 values, but 't' has 1001"):
         coop.write_results(tmp_path, {"x": {"signals": signals}})
+    with pytest.raises(ValueError, match=r"\['form'\]: expected 'paper' or 'object_space'"):
+        coop.write_results(tmp_path, {"x": {**good, "form": "planar"}})
     blocker = tmp_path / "file"
     blocker.write_text("")
     with pytest.raises(ValueError, match="cannot create the results folder"):

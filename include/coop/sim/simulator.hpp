@@ -177,7 +177,17 @@ using Simulator = SimulatorTpl<Planar>;
 using SpatialSimulator = SimulatorTpl<Spatial>;
 
 /// Recorded signals, one row per output step from t = 0; columns as in docs/output.md.
+/// Which columns a recording has (docs/output.md): the paper's two-arm form (p_a, h_r of
+/// Eqs. (10)–(14), …) or the object-space form (the object's pose and error, h_r… per arm, …).
+enum class RecordingForm { kPaper, kObjectSpace };
+
+/// "paper" or "object_space", as summary.json's "form" names them.
+constexpr const char* to_string(RecordingForm form) {
+  return form == RecordingForm::kPaper ? "paper" : "object_space";
+}
+
 struct Recording {
+  RecordingForm form = RecordingForm::kPaper;  ///< set by the recorder that wrote the columns
   std::vector<std::string> columns;
   std::vector<double> values;  ///< row-major, rows() × columns.size()
   /// Smallest singular value of the task Jacobian of Eqs. (10)–(14) at the recorded states:

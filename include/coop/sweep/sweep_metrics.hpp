@@ -42,8 +42,9 @@ struct MetricSchema {
   bool operator==(const MetricSchema&) const = default;
 };
 
-/// The schema of a recording with these columns (Recording::columns, or recording_columns()).
-MetricSchema metric_schema(const std::vector<std::string>& recording_columns);
+/// The schema of a recording with these columns (Recording::columns, or recording_columns()) in
+/// that form (Recording::form).
+MetricSchema metric_schema(const std::vector<std::string>& recording_columns, RecordingForm form);
 
 /// Metrics of one run. Internal wrenches tension positive (docs/output.md).
 struct SweepMetrics {
