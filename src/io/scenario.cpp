@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -1027,6 +1028,7 @@ ControllerSetup Scenario::controller_setup() const {
 }
 
 SpatialControllerSetup Scenario::spatial_controller_setup() const {
+  assert(spatial.has_value());  // @pre is_spatial()
   SpatialControllerSetup setup;
   setup.model = spatial->model;
   setup.task = spatial->task;
@@ -1035,6 +1037,7 @@ SpatialControllerSetup Scenario::spatial_controller_setup() const {
 }
 
 SpatialSimulationSetup Scenario::spatial_simulation_setup() const {
+  assert(spatial.has_value());  // @pre is_spatial()
   SpatialSimulationSetup setup;
   setup.plant = spatial->plant;
   setup.controller = spatial_controller_setup();

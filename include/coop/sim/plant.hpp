@@ -2,7 +2,8 @@
 /// @file
 /// The simulated plant: the arms of a SystemModelTpl<S> (rigid links, viscous and Coulomb joint
 /// friction) closed through its object (docs/model.md §2–§3.1), the system as it is, in the
-/// plane or in space. State x = (q; q̇) stacked over the arms.
+/// plane or in space. State x = (q; q̇) stacked over the arms, then, for a rigid object, its
+/// pose (p_o, orientation) and body twist (SystemModelTpl::object_state_offset()).
 
 #include "coop/cooperative/system_model.hpp"
 

@@ -83,11 +83,6 @@ class Radau5 {
   double t_previous() const { return t_old_; }
   const Eigen::VectorXd& state() const { return x_; }
   const Radau5Stats& stats() const { return stats_; }
-  /// The tolerances and step bounds; the structure (second_order) stays the constructor's.
-  void set_options(const Radau5Options& o) {
-    options_ = o;
-    options_.second_order = m_;
-  }
 
  private:
   void evaluate(OdeSystem& system, double t, const Eigen::VectorXd& x,

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// Closed-loop simulation: plant (arms + object) driven by a Controller, integrated by a
-/// fixed-step RK4 or an error-controlled Dormand–Prince 5(4) stepper (Boost.Odeint), with
-/// continuous or sampled-data (zero-order hold) control, recorded at a fixed output step.
+/// Closed-loop simulation: the plant (arms, object) driven by a ControllerTpl, integrated by the
+/// implicit Radau IIA order 5 (radau5.hpp, for the stiff closed loops), an error-controlled
+/// Dormand–Prince 5(4) or a fixed-step RK4 stepper (Boost.Odeint), with continuous or
+/// sampled-data (zero-order hold) control, recorded at a fixed output step in the paper's form
+/// or the object-space form (RecordingForm).
 
 #include <atomic>
 #include <limits>
@@ -17,12 +19,12 @@
 
 namespace coop {
 
-/// Outcome of Simulator::advance_to(); negative values are failures.
+/// Outcome of SimulatorTpl::advance_to(); negative values are failures.
 enum class StepStatus : int {
   kOk = 0,
   kDiverged = -1,          ///< a state is NaN/Inf, or |q̇| > max_joint_speed, or |f_i| > max_force
   kStepTooSmall = -2,      ///< the adaptive step fell below min_step
-  kControllerFailed = -3,  ///< Controller::update() returned a failure status
+  kControllerFailed = -3,  ///< ControllerTpl::update() returned a failure status
 };
 
 /// How often one joint's demanded torque exceeded its effort limit (SimulationOptions::
@@ -126,9 +128,9 @@ class SimulatorTpl {
   /// far (sized at construction, zeroed by reset()).
   const std::vector<SampledChatter>& chatter() const { return chatter_; }
 
+ private:
   struct Impl;
 
- private:
   /// controller_.update() at (t, x), with the wrist wrenches at x first for a controller that
   /// senses them (ControllerTpl::senses_wrenches()).
   Status control(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
